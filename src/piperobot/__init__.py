@@ -1,0 +1,27 @@
+"""Simulations of a vibration-driven pipe robot with sign-dependent viscous friction.
+
+The model is x'' + 2h x' = f sin(w t) with 2h = 2 h2 for x' > 0 and 2 h1
+otherwise (Ragulskis et al., BALTRIB'2022, doi 10.15544/baltrib.2022.8).
+"""
+
+from piperobot.config import Case, ExactRun, ModelParams
+from piperobot.exact import ExactSolution, exact_samples, solve_exact
+from piperobot.io import read_samples, write_samples
+from piperobot.methods import simulate
+from piperobot.metrics import METRIC_NAMES, compute_metrics
+from piperobot.samples import COLUMNS
+
+__all__ = [
+    "COLUMNS",
+    "METRIC_NAMES",
+    "Case",
+    "ExactRun",
+    "ExactSolution",
+    "ModelParams",
+    "compute_metrics",
+    "exact_samples",
+    "read_samples",
+    "simulate",
+    "solve_exact",
+    "write_samples",
+]

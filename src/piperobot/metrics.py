@@ -1,0 +1,136 @@
+"""Metrics of one case (spec section 6): pure functions of samples and exact solution."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from piperobot.config import Case, ModelParams
+from piperobot.exact import ExactSolution, solve_exact
+from piperobot.model import friction_coefficients
+
+#: Names of the metrics, in the order they are reported.
+METRIC_NAMES = (
+    "n_steps",
+    "n_crossings",
+    "n_crossings_exact",
+    "x_end",
+    "x_end_exact",
+    "x_end_error",
+    "v_end",
+    "v_end_exact",
+    "drift_per_period",
+    "drift_per_period_exact",
+    "drift_per_period_error",
+    "max_abs_x_error",
+    "max_abs_v_error",
+    "crossing_time_error",
+    "force_error_origin",
+)
+
+
+def compute_metrics(
+    samples: pd.DataFrame, case: Case, exact: ExactSolution | None = None
+) -> dict[str, float | int]:
+    """Compute every metric of :data:`METRIC_NAMES` for one case.
+
+    Parameters
+    ----------
+    samples : pandas.DataFrame
+        Stored samples of the case (columns of spec section 4).
+    case : Case
+        The case that produced them.
+    exact : ExactSolution, optional
+        Exact solution on ``[0, case.t_end]``; solved here when omitted.
+
+    Returns
+    -------
+    dict
+        Flat mapping from metric name to value. ``crossing_time_error`` is
+        NaN where either solution has no crossing, ``drift_per_period`` NaN
+        where the run is shorter than one period.
+    """
+    p = case.model
+    if exact is None:
+        exact = solve_exact(p, case.t_end)
+    t = samples["t"].to_numpy()
+    x = samples["x"].to_numpy()
+    v = samples["v"].to_numpy()
+    t_end, period = t[-1], p.period
+    x_exact, v_exact, _ = exact(t)
+    x_back_exact = exact(np.array([t_end - period]))[0][0] if t_end >= period else math.nan
+    drift = x[-1] - hermite_displacement(t, x, v, t_end - period)
+    drift_exact = x_exact[-1] - x_back_exact
+    crossings = crossing_times(samples)
+    switches = exact.switch_times[exact.switch_times <= t_end]
+    return {
+        "n_steps": len(t) - 1,
+        "n_crossings": len(crossings),
+        "n_crossings_exact": len(switches),
+        "x_end": float(x[-1]),
+        "x_end_exact": float(x_exact[-1]),
+        "x_end_error": float(x[-1] - x_exact[-1]),
+        "v_end": float(v[-1]),
+        "v_end_exact": float(v_exact[-1]),
+        "drift_per_period": float(drift),
+        "drift_per_period_exact": float(drift_exact),
+        "drift_per_period_error": float(drift - drift_exact),
+        "max_abs_x_error": float(np.max(np.abs(x - x_exact))),
+        "max_abs_v_error": float(np.max(np.abs(v - v_exact))),
+        "crossing_time_error": _nearest_distance(crossings, switches),
+        "force_error_origin": float(np.max(force_law_residual(p, samples))),
+    }
+
+
+def crossing_times(samples: pd.DataFrame) -> np.ndarray:
+    """Times where the velocity changes sign.
+
+    Inserted zero-velocity samples count at their own time; a strict sign
+    change between two consecutive samples counts at the time found by
+    linear interpolation of v between them.
+    """
+    t = samples["t"].to_numpy()
+    v = samples["v"].to_numpy()
+    inserted = t[samples["crossing"].to_numpy()]
+    i = np.flatnonzero(v[:-1] * v[1:] < 0.0)
+    between = t[i] - v[i] * (t[i + 1] - t[i]) / (v[i + 1] - v[i])
+    return np.sort(np.concatenate((inserted, between)))
+
+
+def hermite_displacement(t: np.ndarray, x: np.ndarray, v: np.ndarray, t_query: float) -> float:
+    """Displacement at ``t_query`` by cubic Hermite interpolation on (x, v).
+
+    Returns NaN when ``t_query`` lies outside ``[t[0], t[-1]]``.
+    """
+    if not t[0] <= t_query <= t[-1]:
+        return math.nan
+    i = min(int(np.searchsorted(t, t_query, side="right")) - 1, len(t) - 2)
+    h = t[i + 1] - t[i]
+    if h == 0.0:
+        return float(x[i])
+    s = (t_query - t[i]) / h
+    h00 = (1 + 2 * s) * (1 - s) ** 2
+    h10 = s * (1 - s) ** 2
+    h01 = s * s * (3 - 2 * s)
+    h11 = s * s * (s - 1)
+    return float(h00 * x[i] + h10 * h * v[i] + h01 * x[i + 1] + h11 * h * v[i + 1])
+
+
+def force_law_residual(p: ModelParams, samples: pd.DataFrame) -> np.ndarray:
+    """|P - 2h(v, a) v| per sample, with 2h from law (4)."""
+    v = samples["v"].to_numpy()
+    c = friction_coefficients(p, v, samples["a"].to_numpy())
+    return np.abs(samples["P"].to_numpy() - c * v)
+
+
+def _nearest_distance(times: np.ndarray, reference: np.ndarray) -> float:
+    """Max over ``times`` of the distance to the nearest ``reference`` time."""
+    if not len(times) or not len(reference):
+        return math.nan
+    j = np.clip(np.searchsorted(reference, times), 1, len(reference) - 1)
+    if len(reference) == 1:
+        return float(np.max(np.abs(times - reference[0])))
+    nearest = np.minimum(np.abs(times - reference[j - 1]), np.abs(times - reference[j]))
+    return float(np.max(nearest))

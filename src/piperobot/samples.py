@@ -1,0 +1,48 @@
+"""The table of stored samples shared by the simulations and the exact solution."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from piperobot.config import ModelParams
+
+#: Stored columns, in order (spec section 4).
+COLUMNS = ("t", "x", "v", "a", "va", "P", "coef", "crossing")
+
+
+def samples_frame(
+    p: ModelParams, t, x, v, a, coef, crossing
+) -> pd.DataFrame:
+    """Assemble stored samples with the derived columns ``va`` and ``P``.
+
+    Parameters
+    ----------
+    p : ModelParams
+        The model, for the forcing in P = f sin(w t) - a.
+    t, x, v, a, coef : array_like of float, shape (n,)
+        Per-sample values.
+    crossing : array_like of bool, shape (n,)
+        Flags of inserted zero-velocity points.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`COLUMNS`, float64 except the bool ``crossing``.
+    """
+    t = np.asarray(t, dtype=np.float64)
+    a = np.asarray(a, dtype=np.float64)
+    v = np.asarray(v, dtype=np.float64)
+    return pd.DataFrame(
+        {
+            "t": t,
+            "x": np.asarray(x, dtype=np.float64),
+            "v": v,
+            "a": a,
+            "va": v * a,
+            "P": p.f * np.sin(p.omega * t) - a,
+            "coef": np.asarray(coef, dtype=np.float64),
+            "crossing": np.asarray(crossing, dtype=bool),
+        },
+        columns=list(COLUMNS),
+    )
