@@ -44,7 +44,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``piperobot`` command."""
+    """Build the argument parser of the ``piperobot`` command."""
     parser = _Parser(prog="piperobot", description=__doc__.splitlines()[0])
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
@@ -52,15 +52,22 @@ def build_parser() -> argparse.ArgumentParser:
     step = simulate_cmd.add_mutually_exclusive_group(required=True)
     step.add_argument("--steps-per-period", type=int, metavar="N", help="T = period / N")
     step.add_argument("--time-step", type=float, metavar="T", help="the time step itself")
-    simulate_cmd.add_argument("--method", required=True, metavar="M",
-                              help="conventional | improved")
-    simulate_cmd.add_argument("--integrator", default="newmark", metavar="I",
-                              help="newmark (default) | rk4")
+    simulate_cmd.add_argument(
+        "--method", required=True, metavar="M", help="conventional | improved"
+    )
+    simulate_cmd.add_argument(
+        "--integrator", default="newmark", metavar="I", help="newmark (default) | rk4"
+    )
     _add_run_options(simulate_cmd)
 
     exact_cmd = commands.add_parser("exact", help="sample the exact solution to a Parquet file")
-    exact_cmd.add_argument("--points-per-period", type=int, default=400, metavar="N",
-                           help="uniform samples per period, besides every switch (default 400)")
+    exact_cmd.add_argument(
+        "--points-per-period",
+        type=int,
+        default=400,
+        metavar="N",
+        help="uniform samples per period, besides every switch (default 400)",
+    )
     _add_run_options(exact_cmd)
 
     metrics_cmd = commands.add_parser("metrics", help="print the metrics of a samples file")
@@ -69,11 +76,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _add_run_options(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--periods", type=float, default=10.0, metavar="K",
-                        help="duration in excitation periods (default 10)")
+    parser.add_argument(
+        "--periods",
+        type=float,
+        default=10.0,
+        metavar="K",
+        help="duration in excitation periods (default 10)",
+    )
     for name, field in ModelParams.model_fields.items():
-        parser.add_argument(f"--{name}", type=float, default=field.default,
-                            help=f"{field.default} by default")
+        parser.add_argument(
+            f"--{name}", type=float, default=field.default, help=f"{field.default} by default"
+        )
     parser.add_argument("--out", type=Path, required=True, metavar="FILE.parquet")
 
 
@@ -93,23 +106,29 @@ def _model_values(args: argparse.Namespace) -> dict:
 
 
 def _run_simulate(args: argparse.Namespace) -> None:
-    case = _validate(Case, {
-        "model": _model_values(args),
-        "steps_per_period": args.steps_per_period,
-        "T": args.time_step,
-        "method": args.method,
-        "integrator": args.integrator,
-        "periods": args.periods,
-    })
+    case = _validate(
+        Case,
+        {
+            "model": _model_values(args),
+            "steps_per_period": args.steps_per_period,
+            "T": args.time_step,
+            "method": args.method,
+            "integrator": args.integrator,
+            "periods": args.periods,
+        },
+    )
     write_samples(simulate(case), case, args.out)
 
 
 def _run_exact(args: argparse.Namespace) -> None:
-    run = _validate(ExactRun, {
-        "model": _model_values(args),
-        "periods": args.periods,
-        "points_per_period": args.points_per_period,
-    })
+    run = _validate(
+        ExactRun,
+        {
+            "model": _model_values(args),
+            "periods": args.periods,
+            "points_per_period": args.points_per_period,
+        },
+    )
     solution = solve_exact(run.model, run.t_end)
     write_samples(exact_samples(solution, run.points_per_period), run, args.out)
 
@@ -135,7 +154,10 @@ COMMANDS = {"simulate": _run_simulate, "exact": _run_exact, "metrics": _run_metr
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as stop:  # argparse has printed its one line (or --help)
+        return int(stop.code or 0)
     try:
         COMMANDS[args.command](args)
     except UsageError as error:

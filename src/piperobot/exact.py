@@ -172,6 +172,8 @@ def solve_exact(p: ModelParams, t_end: float) -> ExactSolution:
     phases = [Phase(0.0, p.x0, p.v0, sign, coefficient[sign])]
     while (t_switch := _next_switch(p, phases[-1], t_end)) is not None:
         last = phases[-1]
+        if not t_switch > last.t0:
+            raise RuntimeError(f"exact solution: no progress past t = {last.t0!r} ({p})")
         x_switch, _ = phase_state(p, last.t0, last.x0, last.v0, last.c, t_switch)
         phases.append(Phase(t_switch, float(x_switch), 0.0, -last.sign, coefficient[-last.sign]))
     return ExactSolution(
@@ -285,7 +287,12 @@ def _first_bracket(t_grid, g_grid, dg_grid, g, dg, noise):
     j = bad[0] - 1
     while j > 0 and g_grid[j] < 0.0:
         j -= 1
-    return t_grid[j], t_grid[j + 1]
+    lo, hi = t_grid[j], t_grid[j + 1]
+    if g_grid[j] <= 0.0:
+        # a phase starting at rest rises (dg > 0) before it falls back
+        # through zero: bracket from the maximum in between
+        lo = _bisect(lambda t: dg(t) < 0.0, lo, hi)
+    return lo, hi
 
 
 def _bisect(is_right, lo: float, hi: float) -> float:

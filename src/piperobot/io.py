@@ -88,6 +88,6 @@ def read_samples(path: str | Path) -> tuple[pd.DataFrame, Case | ExactRun]:
 
 
 def read_metadata(path: str | Path) -> dict[str, str]:
-    """The piperobot key-value metadata of a samples file."""
+    """Return the piperobot key-value metadata of a samples file."""
     raw = pq.read_schema(path).metadata or {}
     return {k.decode(): v.decode() for k, v in raw.items() if k.startswith(b"piperobot.")}

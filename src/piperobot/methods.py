@@ -15,7 +15,7 @@ import pandas as pd
 from piperobot.config import Case
 from piperobot.integrators import INTEGRATORS
 from piperobot.model import friction_coefficient
-from piperobot.samples import COLUMNS, samples_frame
+from piperobot.samples import samples_frame
 
 #: A full step that would stop closer than this fraction of T short of t_end
 #: is stretched to end at t_end instead, so rounding in t never leaves a
@@ -36,7 +36,7 @@ def simulate(case: Case) -> pd.DataFrame:
     pandas.DataFrame
         One row per sample (the initial state, the end of every step and,
         for the improved method, every zero-velocity point), columns
-        :data:`COLUMNS`.
+        :data:`piperobot.samples.COLUMNS`.
     """
     t, x, v, a, coef, crossing = step_loop(case)
     return samples_frame(case.model, t, x, v, a, coef, crossing)

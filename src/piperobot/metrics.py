@@ -85,7 +85,7 @@ def compute_metrics(
 
 
 def crossing_times(samples: pd.DataFrame) -> np.ndarray:
-    """Times where the velocity changes sign.
+    """Return the times where the velocity changes sign.
 
     Inserted zero-velocity samples count at their own time; a strict sign
     change between two consecutive samples counts at the time found by

@@ -11,9 +11,7 @@ from piperobot.config import ModelParams
 COLUMNS = ("t", "x", "v", "a", "va", "P", "coef", "crossing")
 
 
-def samples_frame(
-    p: ModelParams, t, x, v, a, coef, crossing
-) -> pd.DataFrame:
+def samples_frame(p: ModelParams, t, x, v, a, coef, crossing) -> pd.DataFrame:
     """Assemble stored samples with the derived columns ``va`` and ``P``.
 
     Parameters

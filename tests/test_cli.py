@@ -1,0 +1,111 @@
+import json
+import subprocess
+import sys
+
+import pytest
+
+from piperobot.cli import main
+from piperobot.config import Case
+from piperobot.io import read_samples
+
+
+def test_simulate_then_metrics(tmp_path, capsys):
+    out = tmp_path / "n40.parquet"
+    assert (
+        main(["simulate", "--steps-per-period", "40", "--method", "improved", "--out", str(out)])
+        == 0
+    )
+    samples, case = read_samples(out)
+    assert case == Case(steps_per_period=40, method="improved")
+    assert main(["metrics", str(out)]) == 0
+    metrics = json.loads(capsys.readouterr().out)
+    assert metrics["n_crossings"] == 19
+    assert metrics["n_steps"] == len(samples) - 1
+
+
+def test_model_options_reach_the_case(tmp_path):
+    out = tmp_path / "c.parquet"
+    args = (
+        "simulate --time-step 0.1 --method conventional --periods 2 --omega 2 --f -1"
+        " --h1 0.5 --h2 0.2 --x0 1 --v0 -0.5 --integrator rk4"
+    )
+    assert main([*args.split(), "--out", str(out)]) == 0
+    _, case = read_samples(out)
+    assert case.model.model_dump() == dict(omega=2, f=-1, h1=0.5, h2=0.2, x0=1, v0=-0.5)
+    assert (case.T, case.integrator, case.periods) == (0.1, "rk4", 2)
+
+
+def test_exact_command(tmp_path, capsys):
+    out = tmp_path / "exact.parquet"
+    assert main(["exact", "--periods", "3", "--points-per-period", "50", "--out", str(out)]) == 0
+    samples, _ = read_samples(out)
+    assert samples.crossing.sum() == 5
+    assert main(["metrics", str(out)]) == 0
+    assert json.loads(capsys.readouterr().out)["max_abs_x_error"] == 0.0
+
+
+SIMULATE = ["simulate", "--steps-per-period", "40", "--method", "improved"]
+
+
+@pytest.mark.parametrize(
+    "args, option",
+    [
+        (["simulate", "--steps-per-period", "0", "--method", "improved"], "--steps-per-period"),
+        (["simulate", "--steps-per-period", "x", "--method", "improved"], "--steps-per-period"),
+        (["simulate", "--time-step", "-0.1", "--method", "improved"], "--time-step"),
+        (["simulate", "--method", "improved"], "--steps-per-period"),
+        (
+            ["simulate", "--steps-per-period", "4", "--time-step", "1", "--method", "improved"],
+            "--time-step",
+        ),
+        (["simulate", "--steps-per-period", "40", "--method", "smart"], "--method"),
+        ([*SIMULATE, "--integrator", "euler"], "--integrator"),
+        ([*SIMULATE, "--omega", "0"], "--omega"),
+        ([*SIMULATE, "--omega", "nan"], "--omega"),
+        ([*SIMULATE, "--f", "inf"], "--f"),
+        ([*SIMULATE, "--h1", "-1"], "--h1"),
+        ([*SIMULATE, "--h2", "nan"], "--h2"),
+        ([*SIMULATE, "--x0=-inf"], "--x0"),
+        ([*SIMULATE, "--v0", "nan"], "--v0"),
+        ([*SIMULATE, "--periods", "0"], "--periods"),
+        (["exact", "--points-per-period", "1"], "--points-per-period"),
+        (["exact", "--periods", "-2"], "--periods"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line_and_no_file(tmp_path, capsys, args, option):
+    out = tmp_path / "out.parquet"
+    assert main([*args, "--out", str(out)]) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1, captured.err
+    assert option in lines[0]
+    assert "Traceback" not in captured.err
+    assert captured.out == ""
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_metrics_of_missing_file(tmp_path, capsys):
+    assert main(["metrics", str(tmp_path / "nope.parquet")]) == 2
+    assert "no such file" in capsys.readouterr().err
+
+
+def test_console_script_reports_without_traceback(tmp_path):
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "piperobot.cli",
+            *SIMULATE,
+            "--h1",
+            "-3",
+            "--out",
+            str(tmp_path / "x.parquet"),
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert result.returncode == 2
+    assert result.stderr == (
+        "piperobot simulate: error: --h1: must be greater than or equal to 0 (got -3.0)\n"
+    )

@@ -1,0 +1,150 @@
+import math
+
+import numpy as np
+import pytest
+
+from piperobot.config import Case, ModelParams
+from piperobot.exact import solve_exact
+from piperobot.integrators import newmark_step
+from piperobot.methods import simulate
+from piperobot.metrics import compute_metrics
+
+PERIOD = 2 * math.pi
+
+
+def test_newmark_step_follows_the_spec_formulas():
+    t0, x0, v0, a0, s, c, f, w = 0.3, 0.1, -0.2, 0.4, 0.05, 1.7, 1.2, 0.9
+    t1, x1, v1, a1 = newmark_step(t0, x0, v0, a0, s, c, f, w)
+    assert t1 == t0 + s
+    assert a1 == pytest.approx(
+        (f * math.sin(w * t1) - c * (v0 + 0.5 * s * a0)) / (1 + 0.5 * s * c), rel=1e-15
+    )
+    assert v1 == pytest.approx(v0 + s * (0.5 * a0 + 0.5 * a1), rel=1e-15)
+    assert x1 == pytest.approx(x0 + s * v0 + s * s * 0.25 * (a0 + a1), rel=1e-15)
+    # average acceleration satisfies eq (1) at the end of the step
+    assert a1 + c * v1 == pytest.approx(f * math.sin(w * t1), abs=1e-15)
+
+
+@pytest.mark.parametrize("method", ["conventional", "improved"])
+def test_first_step_uses_h1_and_starts_from_rest(method):
+    samples = simulate(Case(steps_per_period=40, method=method))
+    first = samples.iloc[0]
+    assert (first.t, first.x, first.v, first.a, first.P) == (0.0, 0.0, 0.0, 0.0, 0.0)
+    # v = 0 and a = 0 at t = 0: law (4) picks 2 h1 (spec section 2)
+    assert samples.coef.iloc[0] == 2.0 and samples.coef.iloc[1] == 2.0
+    assert not samples.crossing.iloc[1]
+
+
+def test_improved_reduced_steps_follow_eqs_9_to_12():
+    case = Case(steps_per_period=40, method="improved")
+    p, T = case.model, case.time_step
+    samples = simulate(case)
+    rows = np.flatnonzero(samples.crossing.to_numpy())
+    assert len(rows) == 19
+    for i in rows:
+        prev, here = samples.iloc[i - 1], samples.iloc[i]
+        c = here.coef
+        _, x1, v1, a1 = newmark_step(prev.t, prev.x, prev.v, prev.a, T, c, p.f, p.omega)
+        assert prev.v * v1 < 0
+        Tr = -prev.v / (v1 - prev.v) * T
+        assert here.t == prev.t + Tr
+        assert here.x == prev.x + (x1 - prev.x) * Tr / T
+        assert here.v == 0.0
+        assert here.a == prev.a + (a1 - prev.a) * Tr / T
+        # v0 = 0 never triggers a reduced step: the next step is a full one
+        after = samples.iloc[i + 1]
+        assert not after.crossing
+        assert after.t - here.t == pytest.approx(T, rel=1e-12)
+
+
+def test_no_sign_change_survives_between_improved_samples():
+    samples = simulate(Case(steps_per_period=40, method="improved", periods=30))
+    v = samples.v.to_numpy()
+    assert not np.any(v[:-1] * v[1:] < 0)
+
+
+def test_conventional_takes_only_full_steps():
+    case = Case(steps_per_period=40, method="conventional")
+    samples = simulate(case)
+    assert not samples.crossing.any()
+    assert len(samples) == 401
+    assert np.allclose(np.diff(samples.t), case.time_step, rtol=1e-9, atol=0)
+    v = samples.v.to_numpy()
+    assert np.count_nonzero(v[:-1] * v[1:] < 0) == 19
+
+
+@pytest.mark.parametrize("method", ["conventional", "improved"])
+@pytest.mark.parametrize("T, periods", [(0.3, 2.5), (0.05, 1.0), (PERIOD / 7, 3.0)])
+def test_last_sample_is_at_t_end(method, T, periods):
+    case = Case(T=T, method=method, periods=periods)
+    samples = simulate(case)
+    t = samples.t.to_numpy()
+    assert t[-1] == case.t_end
+    steps = np.diff(t)
+    assert np.all(steps > 0)
+    assert np.all(steps <= T * (1 + 1e-9))
+    reduced = samples.crossing.to_numpy()[1:]
+    # every step is T long except reduced steps and the last one
+    assert np.allclose(steps[:-1][~reduced[:-1]], T, rtol=1e-9, atol=0)
+
+
+def test_columns_and_derived_values():
+    samples = simulate(Case(steps_per_period=40, method="improved"))
+    assert list(samples.columns) == ["t", "x", "v", "a", "va", "P", "coef", "crossing"]
+    assert [str(d) for d in samples.dtypes] == ["float64"] * 7 + ["bool"]
+    assert np.array_equal(samples.va, samples.v * samples.a)
+    assert np.array_equal(samples.P, np.sin(samples.t) - samples.a)
+    # for Newmark, P equals the coefficient used times v, up to rounding
+    regular = ~samples.crossing
+    assert np.allclose(samples.P[regular], (samples.coef * samples.v)[regular], atol=1e-14)
+
+
+def _errors(method, steps, exact):
+    case = Case(steps_per_period=steps, method=method)
+    return compute_metrics(simulate(case), case, exact)
+
+
+@pytest.fixture(scope="module")
+def paper_exact():
+    return solve_exact(ModelParams(), 10 * PERIOD)
+
+
+def test_improved_converges_at_second_order(paper_exact):
+    steps = [160, 320, 640, 1280]
+    metrics = [_errors("improved", n, paper_exact) for n in steps]
+    x_err = np.array([m["max_abs_x_error"] for m in metrics])
+    force = np.array([m["force_error_origin"] for m in metrics])
+    # second order: each halving of T divides the errors by about 4;
+    # the measured ratios are 3.96-4.12 (x) and 3.85-3.98 (force)
+    assert np.all((x_err[:-1] / x_err[1:] > 3.5) & (x_err[:-1] / x_err[1:] < 4.6))
+    assert np.all((force[:-1] / force[1:] > 3.5) & (force[:-1] / force[1:] < 4.6))
+    # and force_error_origin ~ C T^2 with one constant across the range
+    T = PERIOD / np.array(steps)
+    constants = force / T**2
+    assert constants.max() / constants.min() < 1.15
+
+
+def test_conventional_converges_but_force_error_stalls(paper_exact):
+    # measured, not assumed: x errors fall irregularly (ratio 2.2-8 per
+    # halving) and the force error stalls wherever a crossing lands late in
+    # a step; what holds throughout is convergence and a larger force error
+    # than the improved method at the same T.
+    for n in (40, 80, 160, 320):
+        conventional = _errors("conventional", n, paper_exact)
+        improved = _errors("improved", n, paper_exact)
+        assert conventional["force_error_origin"] > 5 * improved["force_error_origin"]
+    x_err = [_errors("conventional", n, paper_exact)["max_abs_x_error"] for n in (40, 320, 2560)]
+    assert x_err[0] > x_err[1] > x_err[2]
+
+
+def test_rk4_integrator_converges(paper_exact):
+    a = _errors("improved", 160, paper_exact)
+    case = Case(steps_per_period=160, method="improved", integrator="rk4")
+    b = compute_metrics(simulate(case), case, paper_exact)
+    assert b["max_abs_x_error"] < 0.1
+    assert b["n_crossings"] == a["n_crossings"] == 19
+
+
+def test_same_input_same_numbers():
+    case = Case(steps_per_period=80, method="improved")
+    assert simulate(case).equals(simulate(case))
