@@ -38,7 +38,7 @@ def test_non_finite_model_values_are_rejected(field, bad):
         ({"steps_per_period": 2.5}, "steps_per_period", "integer"),
         ({"periods": -1}, "periods", "greater than 0"),
         ({"method": "better"}, "method", "'conventional' or 'improved'"),
-        ({"integrator": "euler"}, "integrator", "'newmark' or 'rk4'"),
+        ({"integrator": "euler"}, "integrator", "must be 'newmark'"),
     ],
 )
 def test_bad_values_name_the_field_and_what_is_allowed(values, path, allowed):

@@ -2,9 +2,9 @@ import math
 
 import numpy as np
 import pytest
-from conftest import solve_ivp_reference
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from reference_ivp import solve_ivp_reference
 
 from piperobot.config import ModelParams
 from piperobot.exact import exact_samples, solve_exact

@@ -6,8 +6,10 @@ import pytest
 from piperobot.config import Case, ModelParams
 from piperobot.exact import solve_exact
 from piperobot.integrators import newmark_step
-from piperobot.methods import simulate
+from piperobot.methods import MERGE_FRACTION, simulate
 from piperobot.metrics import compute_metrics
+from piperobot.model import friction_coefficient
+from piperobot.samples import samples_frame
 
 PERIOD = 2 * math.pi
 
@@ -137,12 +139,42 @@ def test_conventional_converges_but_force_error_stalls(paper_exact):
     assert x_err[0] > x_err[1] > x_err[2]
 
 
-def test_rk4_integrator_converges(paper_exact):
-    a = _errors("improved", 160, paper_exact)
-    case = Case(steps_per_period=160, method="improved", integrator="rk4")
-    b = compute_metrics(simulate(case), case, paper_exact)
-    assert b["max_abs_x_error"] < 0.1
-    assert b["n_crossings"] == a["n_crossings"] == 19
+def reference_samples(case):
+    """The spec's loop written plainly on top of newmark_step."""
+    p, T, t_end = case.model, case.time_step, case.t_end
+    t, x, v = 0.0, p.x0, p.v0
+    a = p.f * math.sin(0.0) - friction_coefficient(p, v, p.f * math.sin(0.0)) * v
+    rows = [(t, x, v, a, friction_coefficient(p, v, a), False)]
+    while t < t_end:
+        c = friction_coefficient(p, v, a)
+        final = t > t_end - T - MERGE_FRACTION * T
+        s = t_end - t if final else T
+        t1, x1, v1, a1 = newmark_step(t, x, v, a, s, c, p.f, p.omega)
+        crossed = case.method == "improved" and (v < 0 < v1 or v > 0 > v1)
+        if crossed:
+            Tr = -v / (v1 - v) * s
+            t1, x1, v1, a1 = t + Tr, x + (x1 - x) * Tr / s, 0.0, a + (a1 - a) * Tr / s
+        elif final:
+            t1 = t_end
+        rows.append((t1, x1, v1, a1, c, crossed))
+        t, x, v, a = t1, x1, v1, a1
+    t, x, v, a, coef, crossing = map(np.array, zip(*rows, strict=True))
+    return samples_frame(p, t, x, v, a, coef, crossing)
+
+
+@pytest.mark.parametrize("method", ["conventional", "improved"])
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        {"steps_per_period": 40},
+        {"steps_per_period": 80, "periods": 3.3},
+        {"T": 0.37, "model": {"f": -1.2, "v0": 0.8, "x0": 0.1, "h1": 0.4, "h2": 1.5}},
+        {"T": 0.05, "model": {"h1": 0.0, "h2": 0.0, "omega": 2.5}},
+    ],
+)
+def test_inlined_loop_matches_newmark_step_bit_for_bit(method, overrides):
+    case = Case(method=method, **overrides)
+    assert simulate(case).equals(reference_samples(case))
 
 
 def test_same_input_same_numbers():

@@ -56,7 +56,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--method", required=True, metavar="M", help="conventional | improved"
     )
     simulate_cmd.add_argument(
-        "--integrator", default="newmark", metavar="I", help="newmark (default) | rk4"
+        "--integrator", default="newmark", metavar="I", help="newmark (the only one so far)"
     )
     _add_run_options(simulate_cmd)
 

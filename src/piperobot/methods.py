@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pandas as pd
 
 from piperobot.config import Case
-from piperobot.integrators import INTEGRATORS
-from piperobot.model import friction_coefficient
+from piperobot.integrators import BETA, GAMMA
+from piperobot.model import friction_coefficient, friction_coefficients
 from piperobot.samples import samples_frame
 
 #: A full step that would stop closer than this fraction of T short of t_end
@@ -38,53 +39,94 @@ def simulate(case: Case) -> pd.DataFrame:
         for the improved method, every zero-velocity point), columns
         :data:`piperobot.samples.COLUMNS`.
     """
-    t, x, v, a, coef, crossing = step_loop(case)
-    return samples_frame(case.model, t, x, v, a, coef, crossing)
+    p = case.model
+    t, x, v, a, crossing_rows = (_to_array(values) for values in step_loop(case))
+    # the coefficient of each step was chosen from the state at its start,
+    # which is the previous sample (at t = 0: the first step's own)
+    coef = np.empty_like(t)
+    coef[0] = friction_coefficient(p, v[0], a[0])
+    coef[1:] = friction_coefficients(p, v[:-1], a[:-1])
+    crossing = np.zeros(len(t), dtype=bool)
+    crossing[crossing_rows.astype(np.intp)] = True
+    return samples_frame(p, t, x, v, a, coef, crossing)
 
 
-def step_loop(case: Case) -> tuple[list, list, list, list, list, list]:
+def step_loop(case: Case) -> tuple[list, list, list, list, list]:
     """Run the stepping loop of ``case.method`` on plain floats.
+
+    The Newmark update of :func:`piperobot.integrators.newmark_step` is
+    written out here, and the full steps that keep the sign of v (so the
+    coefficient of law (4) cannot change) run in a tight inner loop: a
+    function call and the switching tests on every step would cost about a
+    third of the throughput. The step that changes sign, and the last step,
+    go through the general path. ``tests/test_methods.py`` checks the result
+    bit for bit against the spec's loop written on top of ``newmark_step``.
 
     Returns
     -------
     tuple of list
-        ``(t, x, v, a, coef, crossing)``: per-sample values, where ``coef`` is
-        the coefficient of the step that ended at the sample (at t = 0, the one
-        chosen for the first step) and ``crossing`` flags inserted
-        zero-velocity points.
+        ``(t, x, v, a, crossing_rows)``: per-sample values, and the row
+        numbers of the zero-velocity points inserted by the improved method.
     """
     p = case.model
-    step = INTEGRATORS[case.integrator]
     improved = case.method == "improved"
     T, t_end = case.time_step, case.t_end
-    f, omega = p.f, p.omega
+    f, omega, sin = p.f, p.omega, math.sin
     c_forward, c_backward = 2.0 * p.h2, 2.0 * p.h1
+    gamma, beta, one_minus_gamma, half_minus_beta = GAMMA, BETA, 1.0 - GAMMA, 0.5 - BETA
+    T_one_minus_gamma, T_squared = one_minus_gamma * T, T * T
     last_full_start = t_end - T - MERGE_FRACTION * T
 
     t, x, v = 0.0, p.x0, p.v0
-    force0 = f * math.sin(0.0)
+    force0 = f * sin(0.0)
     a = force0 - friction_coefficient(p, v, force0) * v
-    ts, xs, vs, as_, cs, flags = [t], [x], [v], [a], [friction_coefficient(p, v, a)], [False]
+    ts, xs, vs, as_, crossing_rows = [t], [x], [v], [a], []
     while t < t_end:
-        # eq (4), chosen from the state at the start of the step
-        c = c_forward if (v > 0.0 or (v == 0.0 and a > 0.0)) else c_backward
+        # eq (4), from the state at the start of the step
+        forward = v > 0.0 or (v == 0.0 and a > 0.0)
+        c = c_forward if forward else c_backward
+
+        # fast path: full steps whose end keeps the sign that chose c
+        denominator = 1.0 + gamma * T * c
+        while t <= last_full_start:
+            t1 = t + T
+            a1 = (f * sin(omega * t1) - c * (v + T_one_minus_gamma * a)) / denominator
+            v1 = v + T * (one_minus_gamma * a + gamma * a1)
+            if (v1 <= 0.0) if forward else (v1 >= 0.0):
+                break
+            x = x + T * v + T_squared * (half_minus_beta * a + beta * a1)
+            t, v, a = t1, v1, a1
+            ts.append(t)
+            xs.append(x)
+            vs.append(v)
+            as_.append(a)
+        else:
+            if t >= t_end:
+                break
+
+        # general path: the step that leaves the sign, or the last step
         final = t > last_full_start
         s = t_end - t if final else T
-        t1, x1, v1, a1 = step(t, x, v, a, s, c, f, omega)
-        crossed = improved and ((v < 0.0 < v1) or (v > 0.0 > v1))
-        if crossed:
+        t1 = t + s
+        a1 = (f * sin(omega * t1) - c * (v + one_minus_gamma * s * a)) / (1.0 + gamma * s * c)
+        v1 = v + s * (one_minus_gamma * a + gamma * a1)
+        x1 = x + s * v + s * s * (half_minus_beta * a + beta * a1)
+        if improved and ((v < 0.0 < v1) or (v > 0.0 > v1)):
             Tr = -v / (v1 - v) * s  # eq (9)
             t1 = t + Tr
             x1 = x + (x1 - x) * Tr / s  # eq (10)
             v1 = 0.0  # eq (11)
             a1 = a + (a1 - a) * Tr / s  # eq (12)
+            crossing_rows.append(len(ts))
         elif final:
             t1 = t_end  # t + (t_end - t) can miss t_end by one rounding
         ts.append(t1)
         xs.append(x1)
         vs.append(v1)
         as_.append(a1)
-        cs.append(c)
-        flags.append(crossed)
         t, x, v, a = t1, x1, v1, a1
-    return ts, xs, vs, as_, cs, flags
+    return ts, xs, vs, as_, crossing_rows
+
+
+def _to_array(values: list) -> np.ndarray:
+    return np.fromiter(values, dtype=np.float64, count=len(values))

@@ -43,4 +43,5 @@ def samples_frame(p: ModelParams, t, x, v, a, coef, crossing) -> pd.DataFrame:
             "crossing": np.asarray(crossing, dtype=bool),
         },
         columns=list(COLUMNS),
+        copy=False,  # no block consolidation: the frame shares the arrays given
     )
