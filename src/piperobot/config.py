@@ -9,16 +9,21 @@ float must be finite.
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal
+from pathlib import Path
+from typing import Annotated, Literal, get_args
 
+import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 Method = Literal["conventional", "improved"]
 Integrator = Literal["newmark"]
+PdfMode = Literal["auto", "always", "never"]
 
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+StepsPerPeriod = Annotated[int, Field(gt=0, le=10_000_000)]
+CaseName = Annotated[str, Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", max_length=64)]
 
 
 class StrictModel(BaseModel):
@@ -56,6 +61,13 @@ class ModelParams(StrictModel):
         return 2.0 * math.pi / self.omega
 
 
+def _check_one_time_step(item: BaseModel) -> None:
+    if (item.steps_per_period is None) == (item.T is None):
+        raise ValueError(
+            "give exactly one of steps_per_period (a positive integer) or T (a positive time step)"
+        )
+
+
 class Case(StrictModel):
     """One simulation: model, time step, friction method and duration.
 
@@ -64,7 +76,7 @@ class Case(StrictModel):
     """
 
     model: ModelParams = ModelParams()
-    steps_per_period: Annotated[int, Field(gt=0, le=10_000_000)] | None = None
+    steps_per_period: StepsPerPeriod | None = None
     T: PositiveFloat | None = None
     method: Method = "improved"
     integrator: Integrator = "newmark"
@@ -72,11 +84,7 @@ class Case(StrictModel):
 
     @model_validator(mode="after")
     def _one_time_step(self) -> Case:
-        if (self.steps_per_period is None) == (self.T is None):
-            raise ValueError(
-                "give exactly one of steps_per_period (a positive integer) "
-                "or T (a positive time step)"
-            )
+        _check_one_time_step(self)
         return self
 
     @property
@@ -105,6 +113,152 @@ class ExactRun(StrictModel):
         return self.periods * self.model.period
 
 
+class SimulationSettings(StrictModel):
+    """Settings shared by every case: duration and integrator."""
+
+    periods: PositiveFloat = 10.0
+    integrator: Integrator = "newmark"
+
+
+class ModelOverrides(StrictModel):
+    """Model values that one extra case changes; unset ones are inherited."""
+
+    omega: PositiveFloat | None = None
+    f: FiniteFloat | None = None
+    h1: NonNegativeFloat | None = None
+    h2: NonNegativeFloat | None = None
+    x0: FiniteFloat | None = None
+    v0: FiniteFloat | None = None
+
+
+class SimulationOverrides(StrictModel):
+    """Simulation settings that one extra case changes."""
+
+    periods: PositiveFloat | None = None
+    integrator: Integrator | None = None
+
+
+class Grid(StrictModel):
+    """Every combination of step size and method; step sizes vary slowest."""
+
+    steps_per_period: list[StepsPerPeriod] = [40, 80]
+    method: list[Method] = ["conventional", "improved"]
+
+
+class ExtraCase(StrictModel):
+    """One case beyond the grid, with optional name and overrides."""
+
+    name: CaseName | None = None
+    steps_per_period: StepsPerPeriod | None = None
+    T: PositiveFloat | None = None
+    method: Method
+    model: ModelOverrides = ModelOverrides()
+    simulation: SimulationOverrides = SimulationOverrides()
+
+    @model_validator(mode="after")
+    def _one_time_step(self) -> ExtraCase:
+        _check_one_time_step(self)
+        if self.T is not None and self.name is None:
+            raise ValueError("a case given by T needs a name (letters, digits, '_', '-', '.')")
+        return self
+
+
+class CaseList(StrictModel):
+    """The cases of a pipeline run: a grid, then extra items."""
+
+    grid: Grid = Grid()
+    extra: list[ExtraCase] = []
+
+    @model_validator(mode="after")
+    def _unique_ids(self) -> CaseList:
+        ids = self.ids()
+        if not ids:
+            raise ValueError("none given; add cases.grid values or cases.extra items")
+        repeated = sorted({i for i in ids if ids.count(i) > 1})
+        if repeated:
+            raise ValueError(f"case ids must be unique; repeated: {', '.join(repeated)}")
+        return self
+
+    def ids(self) -> list[str]:
+        """Case ids in figure order: ``n<steps>-<method>`` or the item's name."""
+        grid = [f"n{n}-{m}" for n in self.grid.steps_per_period for m in self.grid.method]
+        return grid + [x.name or f"n{x.steps_per_period}-{x.method}" for x in self.extra]
+
+
+class PaperSettings(StrictModel):
+    """Whether to compile the PDF: ``auto`` when latexmk is installed."""
+
+    pdf: PdfMode = "auto"
+
+
+class PipelineConfig(StrictModel):
+    """The whole ``config.yaml``; its defaults are the paper's study."""
+
+    model: ModelParams = ModelParams()
+    simulation: SimulationSettings = SimulationSettings()
+    cases: CaseList = CaseList()
+    paper: PaperSettings = PaperSettings()
+
+    def case_list(self) -> dict[str, Case]:
+        """Cases by id, in figure order: the grid, then the extra items."""
+        shared = self.simulation.model_dump()
+        cases = [
+            Case(model=self.model, steps_per_period=n, method=method, **shared)
+            for n in self.cases.grid.steps_per_period
+            for method in self.cases.grid.method
+        ]
+        for item in self.cases.extra:
+            model = self.model.model_dump() | item.model.model_dump(exclude_none=True)
+            settings = shared | item.simulation.model_dump(exclude_none=True)
+            cases.append(
+                Case(
+                    model=model,
+                    steps_per_period=item.steps_per_period,
+                    T=item.T,
+                    method=item.method,
+                    **settings,
+                )
+            )
+        return dict(zip(self.cases.ids(), cases, strict=True))
+
+
+class ConfigError(ValueError):
+    """An invalid pipeline configuration; the message names every bad key path."""
+
+
+def load_pipeline_config(values: dict) -> PipelineConfig:
+    """Validate a parsed ``config.yaml`` (or a merge of several).
+
+    Raises
+    ------
+    ConfigError
+        With one line per problem, each starting with the full key path.
+    """
+    try:
+        return PipelineConfig.model_validate(values)
+    except ValidationError as error:
+        raise ConfigError(format_validation_error(error)) from None
+
+
+def load_config_file(path: str | Path) -> PipelineConfig:
+    """Read and validate a YAML config file; missing keys take the paper's defaults."""
+    try:
+        values = yaml.safe_load(Path(path).read_text()) or {}
+    except (OSError, yaml.YAMLError) as error:
+        raise ConfigError(f"{path}: cannot read: {error}") from None
+    if not isinstance(values, dict):
+        raise ConfigError(f"{path}: the top level must be a mapping of keys")
+    return load_pipeline_config(values)
+
+
+def config_schema() -> dict:
+    """JSON Schema of ``config.yaml``, for editors and for checking by hand."""
+    schema = PipelineConfig.model_json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "piperobot config.yaml"
+    return schema
+
+
 def format_validation_error(error: ValidationError, prefix: str = "") -> str:
     """Turn a pydantic error into one readable line per problem.
 
@@ -124,13 +278,13 @@ def format_validation_error(error: ValidationError, prefix: str = "") -> str:
     lines = []
     for item in error.errors(include_url=False):
         path = _join_path(prefix, item["loc"])
-        message = item["msg"]
+        message = item["msg"].removeprefix("Value error, ")
         if item["type"] == "extra_forbidden":
             allowed = _allowed_keys(error.title, item["loc"][:-1])
             message = "unknown key" + (f"; allowed keys: {', '.join(allowed)}" if allowed else "")
         elif item["type"] == "literal_error":
             message = message.replace("Input should be", "must be")
-        if "input" in item and item["type"] not in ("extra_forbidden", "missing"):
+        if not isinstance(item.get("input", {}), dict) and item["type"] != "extra_forbidden":
             message += f" (got {item['input']!r})"
         lines.append(f"{path}: {message}" if path else message)
     return "\n".join(lines)
@@ -146,19 +300,28 @@ def _join_path(prefix: str, loc: tuple) -> str:
     return path
 
 
-_MODELS: dict[str, type[BaseModel]] = {
-    "ModelParams": ModelParams,
-    "Case": Case,
-    "ExactRun": ExactRun,
-}
-
-
 def _allowed_keys(title: str, loc: tuple) -> list[str]:
-    """Field names of the model found by following ``loc`` from model ``title``."""
-    model = _MODELS.get(title)
+    """Field names of the model reached by following ``loc`` from model ``title``."""
+    model = next((m for m in _strict_models() if m.__name__ == title), None)
     for part in loc:
-        if model is None or isinstance(part, int):
+        if model is None:
             return []
-        annotation = model.model_fields[part].annotation
-        model = annotation if isinstance(annotation, type) else None
+        if isinstance(part, str):
+            model = _nested_model(model.model_fields[part].annotation)
     return list(model.model_fields) if model is not None else []
+
+
+def _strict_models() -> list[type[StrictModel]]:
+    found, todo = [], [StrictModel]
+    while todo:
+        subclasses = todo.pop().__subclasses__()
+        found += subclasses
+        todo += subclasses
+    return found
+
+
+def _nested_model(annotation) -> type[BaseModel] | None:
+    """Find the model inside an annotation such as ``Grid`` or ``list[ExtraCase]``."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    return next((m for m in map(_nested_model, get_args(annotation)) if m), None)

@@ -134,3 +134,59 @@ def _nearest_distance(times: np.ndarray, reference: np.ndarray) -> float:
         return float(np.max(np.abs(times - reference[0])))
     nearest = np.minimum(np.abs(times - reference[j - 1]), np.abs(times - reference[j]))
     return float(np.max(nearest))
+
+
+#: Columns of a metrics table that hold timings and may differ between runs.
+RUNTIME_COLUMNS = ("runtime_s",)
+
+
+def metrics_frame(rows: dict[str, dict]) -> pd.DataFrame:
+    """One row per case: column ``case``, then :data:`METRIC_NAMES`."""
+    frame = pd.DataFrame.from_dict(rows, orient="index", columns=list(METRIC_NAMES))
+    return frame.rename_axis("case").reset_index()
+
+
+def compare_metrics(
+    new: pd.DataFrame, baseline: pd.DataFrame, rtol: float = 1e-9, atol: float = 1e-12
+) -> pd.DataFrame:
+    """List every value that moved beyond ``atol + rtol * |baseline|``.
+
+    Parameters
+    ----------
+    new, baseline : pandas.DataFrame
+        Metrics tables with a ``case`` column.
+    rtol, atol : float
+        Relative and absolute tolerance. NaN equals NaN.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``case, metric, baseline, new, difference``, one row per moved
+        value; a case or metric present in only one table is a row too, with
+        NaN on the missing side. Columns in :data:`RUNTIME_COLUMNS` are ignored.
+    """
+    old = baseline.set_index("case")
+    cur = new.set_index("case")
+    cases = list(dict.fromkeys([*old.index, *cur.index]))
+    names = [c for c in dict.fromkeys([*old.columns, *cur.columns]) if c not in RUNTIME_COLUMNS]
+    moved = []
+    for case in cases:
+        for name in names:
+            a = _cell(old, case, name)
+            b = _cell(cur, case, name)
+            missing = (
+                case not in old.index
+                or name not in old.columns
+                or case not in cur.index
+                or name not in cur.columns
+            )
+            both_nan = math.isnan(a) and math.isnan(b)
+            if missing or (not both_nan and not abs(b - a) <= atol + rtol * abs(a)):
+                moved.append((case, name, a, b, b - a))
+    return pd.DataFrame(moved, columns=["case", "metric", "baseline", "new", "difference"])
+
+
+def _cell(table: pd.DataFrame, case: str, name: str) -> float:
+    if case in table.index and name in table.columns:
+        return float(table.at[case, name])
+    return math.nan
