@@ -22,6 +22,6 @@ switches = solve_exact(model, 2 * model.period).switch_times
 out = snakemake.output
 metrics.to_csv(out.csv, index=False)
 Path(out.table).write_text(metrics_table_tex(metrics, cases))
-Path(out.macros).write_text(macros_tex(metrics, cases, list(switches)))
+Path(out.macros).write_text(macros_tex(metrics, cases, model, list(switches)))
 Path(out.figures).write_text(figures_tex(cases))
 logging.info("%d cases tabulated", len(cases))
