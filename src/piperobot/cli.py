@@ -1,4 +1,4 @@
-"""Command line: ``piperobot simulate | exact | metrics``.
+"""Command line: ``piperobot simulate | exact | metrics | check-config | compare-metrics``.
 
 Every input is validated before anything is computed or written; a bad one
 ends the program with exit status 2 and one line on stderr that names the
@@ -14,13 +14,21 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+import pandas as pd
 from pydantic import BaseModel, ValidationError
 
-from piperobot.config import Case, ExactRun, ModelParams
+from piperobot.config import (
+    Case,
+    ConfigError,
+    ExactRun,
+    ModelParams,
+    config_schema,
+    load_config_file,
+)
 from piperobot.exact import exact_samples, solve_exact
 from piperobot.io import read_samples, write_samples
 from piperobot.methods import simulate
-from piperobot.metrics import compute_metrics
+from piperobot.metrics import compare_metrics, compute_metrics
 
 #: Command-line spelling of each validated field.
 OPTION_NAMES = {
@@ -72,6 +80,20 @@ def build_parser() -> argparse.ArgumentParser:
 
     metrics_cmd = commands.add_parser("metrics", help="print the metrics of a samples file")
     metrics_cmd.add_argument("file", type=Path, metavar="FILE.parquet")
+
+    check_cmd = commands.add_parser("check-config", help="validate a pipeline config file")
+    check_cmd.add_argument("path", type=Path, metavar="PATH")
+
+    compare_cmd = commands.add_parser(
+        "compare-metrics", help="list metrics that moved from a baseline; exit 1 if any did"
+    )
+    compare_cmd.add_argument("new", type=Path, metavar="NEW.csv")
+    compare_cmd.add_argument("baseline", type=Path, metavar="BASELINE.csv")
+    compare_cmd.add_argument("--rtol", type=float, default=1e-9, help="default 1e-9")
+    compare_cmd.add_argument("--atol", type=float, default=1e-12, help="default 1e-12")
+
+    schema_cmd = commands.add_parser("schema", help="print the JSON Schema of config.yaml")
+    schema_cmd.add_argument("--out", type=Path, metavar="FILE.json", help="write it here")
     return parser
 
 
@@ -144,11 +166,57 @@ def _run_metrics(args: argparse.Namespace) -> None:
     print(json.dumps({k: None if _is_nan(v) else v for k, v in values.items()}))
 
 
+def _run_check_config(args: argparse.Namespace) -> None:
+    try:
+        settings = load_config_file(args.path)
+    except ConfigError as error:
+        raise UsageError(f"{args.path}: {error}".replace("\n", f"\n{args.path}: ")) from None
+    cases = settings.case_list()
+    print(f"{args.path}: valid; {len(cases)} cases: {', '.join(cases)}")
+
+
+def _run_compare_metrics(args: argparse.Namespace) -> int:
+    for name in ("rtol", "atol"):
+        value = getattr(args, name)
+        if not (math.isfinite(value) and value >= 0):
+            raise UsageError(f"--{name}: must be a finite number >= 0 (got {value!r})")
+    tables = []
+    for label, path in (("NEW", args.new), ("BASELINE", args.baseline)):
+        try:
+            tables.append(pd.read_csv(path))
+        except (OSError, pd.errors.ParserError) as error:
+            raise UsageError(f"{label}: cannot read {path}: {error}") from None
+        if "case" not in tables[-1].columns:
+            raise UsageError(f"{label}: {path} has no 'case' column")
+    moved = compare_metrics(*tables, rtol=args.rtol, atol=args.atol)
+    if moved.empty:
+        print(f"no metric moved beyond rtol={args.rtol:g}, atol={args.atol:g}")
+        return 0
+    print(f"{len(moved)} values moved beyond rtol={args.rtol:g}, atol={args.atol:g}:")
+    print(moved.to_string(index=False, float_format=lambda v: f"{v:.10g}"))
+    return 1
+
+
+def _run_schema(args: argparse.Namespace) -> None:
+    text = json.dumps(config_schema(), indent=2, sort_keys=True) + "\n"
+    if args.out is None:
+        print(text, end="")
+    else:
+        args.out.write_text(text)
+
+
 def _is_nan(value: float | int) -> bool:
     return isinstance(value, float) and math.isnan(value)
 
 
-COMMANDS = {"simulate": _run_simulate, "exact": _run_exact, "metrics": _run_metrics}
+COMMANDS = {
+    "simulate": _run_simulate,
+    "exact": _run_exact,
+    "metrics": _run_metrics,
+    "check-config": _run_check_config,
+    "compare-metrics": _run_compare_metrics,
+    "schema": _run_schema,
+}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -159,11 +227,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as stop:  # argparse has printed its one line (or --help)
         return int(stop.code or 0)
     try:
-        COMMANDS[args.command](args)
+        return COMMANDS[args.command](args) or 0
     except UsageError as error:
         print(f"piperobot {args.command}: error: {error}", file=sys.stderr)
         return 2
-    return 0
 
 
 if __name__ == "__main__":

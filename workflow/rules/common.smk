@@ -16,7 +16,7 @@ from piperobot.config import ConfigError, load_pipeline_config  # noqa: E402
 try:
     SETTINGS = load_pipeline_config(config)
 except ConfigError as error:
-    sys.exit(f"config error: {error}")
+    sys.exit("\n".join(f"config error: {line}" for line in str(error).splitlines()))
 
 CASES = SETTINGS.case_list()
 CASE_IDS = list(CASES)
