@@ -41,8 +41,8 @@ STYLE = {
     "ytick.right": True,
     "xtick.major.width": 0.6,
     "ytick.major.width": 0.6,
-    "xtick.minor.visible": True,
-    "ytick.minor.visible": True,
+    "xtick.minor.visible": False,  # minor ticks would double the drawing time
+    "ytick.minor.visible": False,
     "axes.grid": False,
     "axes.formatter.use_mathtext": True,
     "axes.formatter.limits": (-3, 4),
@@ -58,66 +58,82 @@ LAW_COLOR = "#b22222"
 CROSSING_COLOR = "#d95f02"
 
 
-def _figure(width: float, height: float) -> Figure:
-    return Figure(figsize=(width, height), layout="constrained")
+def _panels(width: float, height: float, rows: int, cols: int, margins: dict):
+    """Make a figure with a fixed grid of axes (fixed margins draw fast)."""
+    fig = Figure(figsize=(width, height))
+    axes = fig.subplots(rows, cols, squeeze=False, gridspec_kw=margins)
+    return fig, axes.flat
 
 
-def _panel(subfigure, caption: str, xlabel: str, ylabel: str):
-    ax = subfigure.subplots()
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    subfigure.supxlabel(caption, fontsize=STYLE["font.size"])
-    return ax
+def _caption(ax, caption: str) -> None:
+    """Write a panel caption under the axis labels, as the paper does."""
+    ax.annotate(
+        caption,
+        xy=(0.5, 0.0),
+        xycoords="axes fraction",
+        xytext=(0, -24),
+        textcoords="offset points",
+        ha="center",
+        va="top",
+    )
 
 
 def dynamics_figure(samples: pd.DataFrame) -> Figure:
     """Four panels against time: a) x, b) v, c) a, d) v*a."""
+    panels = [
+        ("x", "a) Displacement as function of time", "$x$"),
+        ("v", "b) Velocity as function of time", r"$\dot{x}$"),
+        ("a", "c) Acceleration as function of time", r"$\ddot{x}$"),
+        (
+            "va",
+            "d) Velocity multiplied by acceleration as function of time",
+            r"$\dot{x}\,\ddot{x}$",
+        ),
+    ]
+    t = samples["t"].to_numpy()
     with mpl.rc_context(STYLE):
-        fig = _figure(TEXT_WIDTH, 0.62 * TEXT_WIDTH)
-        panels = fig.subfigures(2, 2)
-        t = samples["t"].to_numpy()
-        for subfigure, (column, caption, ylabel) in zip(
-            panels.flat,
-            [
-                ("x", "a) Displacement as function of time", "$x$"),
-                ("v", "b) Velocity as function of time", r"$\dot{x}$"),
-                ("a", "c) Acceleration as function of time", r"$\ddot{x}$"),
-                (
-                    "va",
-                    "d) Velocity multiplied by acceleration as function of time",
-                    r"$\dot{x}\,\ddot{x}$",
-                ),
-            ],
-            strict=True,
-        ):
-            ax = _panel(subfigure, caption, "$t$", ylabel)
+        fig, axes = _panels(
+            TEXT_WIDTH,
+            0.62 * TEXT_WIDTH,
+            2,
+            2,
+            dict(left=0.075, right=0.985, bottom=0.125, top=0.985, wspace=0.2, hspace=0.62),
+        )
+        for ax, (column, caption, ylabel) in zip(axes, panels, strict=True):
             ax.plot(t, samples[column].to_numpy(), color=LINE_COLOR)
             ax.set_xlim(t[0], t[-1])
+            ax.set_xlabel("$t$", labelpad=1)
+            ax.set_ylabel(ylabel, labelpad=2)
+            _caption(ax, caption)
     return fig
 
 
 def phase_figure(samples: pd.DataFrame) -> Figure:
     """Three phase trajectories: a) v(x), b) a(v), c) v*a(x)."""
+    panels = [
+        ("x", "v", "a) Velocity as function of displacement", "$x$", r"$\dot{x}$"),
+        ("v", "a", "b) Acceleration as function of velocity", r"$\dot{x}$", r"$\ddot{x}$"),
+        (
+            "x",
+            "va",
+            "c) Velocity multiplied by acceleration\nas function of displacement",
+            "$x$",
+            r"$\dot{x}\,\ddot{x}$",
+        ),
+    ]
     with mpl.rc_context(STYLE):
-        fig = _figure(TEXT_WIDTH, 0.36 * TEXT_WIDTH)
-        panels = fig.subfigures(1, 3)
-        for subfigure, (xcol, ycol, caption, xlabel, ylabel) in zip(
-            panels.flat,
-            [
-                ("x", "v", "a) Velocity as function of displacement", "$x$", r"$\dot{x}$"),
-                ("v", "a", "b) Acceleration as function of velocity", r"$\dot{x}$", r"$\ddot{x}$"),
-                (
-                    "x",
-                    "va",
-                    "c) Velocity multiplied by acceleration\nas function of displacement",
-                    "$x$",
-                    r"$\dot{x}\,\ddot{x}$",
-                ),
-            ],
-            strict=True,
-        ):
-            ax = _panel(subfigure, caption, xlabel, ylabel)
+        fig, axes = _panels(
+            TEXT_WIDTH,
+            0.36 * TEXT_WIDTH,
+            1,
+            3,
+            dict(left=0.07, right=0.99, bottom=0.29, top=0.975, wspace=0.32),
+        )
+        for ax, (xcol, ycol, caption, xlabel, ylabel) in zip(axes, panels, strict=True):
             ax.plot(samples[xcol].to_numpy(), samples[ycol].to_numpy(), color=LINE_COLOR)
+            ax.set_xlabel(xlabel, labelpad=1)
+            ax.set_ylabel(ylabel, labelpad=2)
+            _caption(ax, caption)
     return fig
 
 
@@ -133,8 +149,13 @@ def force_figure(samples: pd.DataFrame, model: ModelParams) -> Figure:
     force = samples["P"].to_numpy()
     crossing = samples["crossing"].to_numpy()
     with mpl.rc_context(STYLE):
-        fig = _figure(0.55 * TEXT_WIDTH, 0.45 * TEXT_WIDTH)
-        ax = fig.subplots()
+        fig, (ax,) = _panels(
+            0.55 * TEXT_WIDTH,
+            0.45 * TEXT_WIDTH,
+            1,
+            1,
+            dict(left=0.14, right=0.975, bottom=0.13, top=0.975),
+        )
         ax.set_xlabel(r"$\dot{x}$")
         ax.set_ylabel("$P$")
         _draw_force(ax, v, force, crossing, model, v.min(), v.max())

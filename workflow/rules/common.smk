@@ -7,9 +7,10 @@ import sys
 from pathlib import Path
 
 SRC = Path(workflow.basedir) / "src"
-# jobs and this file import the package from this checkout, whatever else is installed
+# this file and every job import the package from this checkout, so that the
+# code the rules list as input is the code that runs, whatever else is installed
 sys.path.insert(0, str(SRC))
-os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, [str(SRC), os.environ.get("PYTHONPATH")]))
+os.environ["PYTHONPATH"] = str(SRC)
 
 from piperobot.config import ConfigError, load_pipeline_config  # noqa: E402
 
