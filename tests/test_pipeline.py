@@ -216,3 +216,17 @@ def test_lint_leaves_only_the_documented_warnings(two_builds):
         "* Specify a conda environment or container for each rule.:",
         "* Environment variable PYTHONPATH used but not asserted with envvars directive",
     }
+
+
+def test_html_report_holds_every_figure_with_its_caption(two_builds):
+    root = two_builds[1]
+    snakemake(root, "--configfile", "always.yaml", "--report", "results/report.html")
+    html = (root / "results" / "report.html").read_text()
+    for n in range(1, 13):
+        assert f"fig{n:02d}.png" in html
+    for caption in (
+        "Dynamics of the pipe robot",
+        "Phase trajectories of the pipe robot",
+        "Force of viscous friction P",
+    ):
+        assert caption in html
