@@ -11,24 +11,15 @@ from __future__ import annotations
 
 import argparse
 import re
-import shutil
 import statistics
 import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
-IGNORED = shutil.ignore_patterns(
-    ".git",
-    "results",
-    ".snakemake",
-    "__pycache__",
-    "*.egg-info",
-    ".pytest_cache",
-    ".ruff_cache",
-    ".hypothesis",
-)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from checkout import checkout  # noqa: E402
 
 
 def timed_snakemake(cwd: Path, cores: int) -> tuple[float, str]:
@@ -51,8 +42,7 @@ def main() -> None:
     cold, noop, jobs = [], [], None
     for _ in range(args.repeats):
         with tempfile.TemporaryDirectory() as tmp:
-            root = Path(tmp) / "piperobot"
-            shutil.copytree(REPO, root, ignore=IGNORED)
+            root = checkout(Path(tmp) / "piperobot")
             (root / "nopdf.yaml").write_text("paper: {pdf: never}\n")
             seconds, log = timed_snakemake(root, args.cores)
             cold.append(seconds)

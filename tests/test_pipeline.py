@@ -7,7 +7,6 @@ PDF, as `.ci/run` installs it: without latexmk the rebuild with
 
 import json
 import os
-import shutil
 import signal
 import subprocess
 import time
@@ -15,29 +14,14 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from checkout import REPO, checkout
 
 from piperobot.cli import main
 from piperobot.config import PipelineConfig, config_schema, load_config_file
 from piperobot.metrics import compare_metrics
 
-REPO = Path(__file__).resolve().parents[1]
-IGNORED = shutil.ignore_patterns(
-    ".git",
-    "results",
-    ".snakemake",
-    "__pycache__",
-    "*.egg-info",
-    ".pytest_cache",
-    ".ruff_cache",
-    ".hypothesis",
-)
 NO_PDF = "paper: {pdf: never}\n"
 EXTRA_CASE = "cases:\n  extra:\n    - {steps_per_period: 160, method: improved}\n"
-
-
-def checkout(dest: Path) -> Path:
-    shutil.copytree(REPO, dest, ignore=IGNORED)
-    return dest
 
 
 def snakemake(cwd: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:

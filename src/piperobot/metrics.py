@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from piperobot.config import Case, ModelParams
+from piperobot.config import Case, ExactRun, ModelParams
 from piperobot.exact import ExactSolution, solve_exact
 from piperobot.model import friction_coefficients
 
@@ -32,7 +32,7 @@ METRIC_NAMES = (
 
 
 def compute_metrics(
-    samples: pd.DataFrame, case: Case, exact: ExactSolution | None = None
+    samples: pd.DataFrame, case: Case | ExactRun, exact: ExactSolution | None = None
 ) -> dict[str, float | int]:
     """Compute every metric of :data:`METRIC_NAMES` for one case.
 
@@ -40,8 +40,8 @@ def compute_metrics(
     ----------
     samples : pandas.DataFrame
         Stored samples of the case (columns of spec section 4).
-    case : Case
-        The case that produced them.
+    case : Case or ExactRun
+        What produced them (its model and end time are used).
     exact : ExactSolution, optional
         Exact solution on ``[0, case.t_end]``; solved here when omitted.
 
