@@ -1,9 +1,12 @@
-"""Validated descriptions of the model and of one simulation case.
+"""Validated descriptions of the model, of one case, and of the whole ``config.yaml``.
 
-This module is the one place that knows which inputs are admissible
-(spec section 1). Every model forbids unknown keys, so a typo such as
-``omgea`` is an error rather than a silently ignored value, and every
-float must be finite.
+This module is the one place that knows which inputs are admissible: the
+physical ranges of the model (w > 0, h1, h2 >= 0, T > 0, a positive
+duration, f any real number), the case list of the pipeline, and the paper
+settings. Every model forbids unknown keys, so a typo such as ``omgea`` is
+an error rather than a silently ignored value, and every float must be
+finite. :func:`format_validation_error` turns pydantic's errors into lines
+that start with the full key path.
 """
 
 from __future__ import annotations
@@ -27,7 +30,7 @@ CaseName = Annotated[str, Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", max_len
 
 
 class StrictModel(BaseModel):
-    """Base class: unknown keys are rejected, values are checked on assignment."""
+    """Base class: unknown keys are rejected and validated values are frozen."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
 
