@@ -34,7 +34,6 @@ FIGURE_KINDS = (
 )
 #: Ratios conventional / improved given for each step size with both methods.
 RATIOS = (("x_ratio", "max_abs_x_error"), ("force_ratio", "force_error_origin"))
-METHOD_WORDS = {"conventional": "conventional", "improved": "improved"}
 
 
 def format_number(value: float | int, kind: str = "num") -> str:
@@ -86,7 +85,7 @@ def metrics_table_tex(metrics: pd.DataFrame, cases: dict[str, Case]) -> str:
     exact_columns = [exact for _, exact, _, _ in TABLE_ROWS if exact]
     shared_exact = all(metrics[c].nunique(dropna=False) == 1 for c in exact_columns)
     header_steps = [step_label(case) for case in cases.values()]
-    header_methods = [METHOD_WORDS[case.method] for case in cases.values()]
+    header_methods = [case.method for case in cases.values()]
     if shared_exact:
         header_steps.append("exact")
         header_methods.append("solution")
@@ -168,7 +167,7 @@ def figures_tex(cases: dict[str, Case]) -> str:
     blocks = []
     for index, (case_id, case) in enumerate(cases.items()):
         numbers = figure_numbers(index)
-        where = f"{step_label(case)}, {METHOD_WORDS[case.method]} calculation of viscous friction"
+        where = f"{step_label(case)}, {case.method} calculation of viscous friction"
         for kind, caption in FIGURE_KINDS:
             width = r"0.62\textwidth" if kind == "force" else r"\textwidth"
             blocks.append(
