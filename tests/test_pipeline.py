@@ -7,6 +7,7 @@ PDF, as `.ci/run` installs it: without latexmk the rebuild with
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import time
@@ -214,3 +215,31 @@ def test_html_report_holds_every_figure_with_its_caption(two_builds):
         "Force of viscous friction P",
     ):
         assert caption in html
+
+
+def _without_tex(root: Path, *args: str) -> subprocess.CompletedProcess:
+    """A dry run with a PATH that holds Python and snakemake but no latexmk."""
+    python_bin = str(Path(shutil.which("snakemake")).parent)
+    env = dict(os.environ, PATH=python_bin)
+    assert shutil.which("latexmk", path=python_bin) is None
+    return subprocess.run(
+        ["snakemake", "-n", "--quiet", "rules", *args],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+
+
+def test_pdf_modes_without_tex(tmp_path):
+    root = checkout(tmp_path / "piperobot")
+    auto = _without_tex(root)
+    assert auto.returncode == 0
+    notes = [line for line in auto.stderr.splitlines() if line.startswith("paper.pdf:")]
+    assert len(notes) == 1 and "apt-get install latexmk" in notes[0]
+    assert "build_paper" not in auto.stdout and "make_tables" in auto.stdout
+    (root / "always.yaml").write_text("paper: {pdf: always}\n")
+    always = _without_tex(root, "--configfile", "always.yaml")
+    assert always.returncode != 0
+    assert "paper.pdf is 'always' but latexmk is not installed" in always.stderr
