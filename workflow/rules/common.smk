@@ -43,17 +43,20 @@ def case_json(wildcards):
     return CASES[wildcards.case].model_dump_json()
 
 
+TEX_HINT = (
+    "install TeX with `bash scripts/setup.sh` or `apt-get install latexmk texlive-latex-base "
+    "texlive-latex-recommended texlive-fonts-recommended`"
+)
+
+
 def paper_pdf():
     """The PDF target, or nothing when paper.pdf says not to build it."""
     mode = SETTINGS.paper.pdf
     has_tex = shutil.which("latexmk") is not None
     if mode == "always" and not has_tex:
-        sys.exit("config error: paper.pdf is 'always' but latexmk is not installed "
-                 "(Debian: apt-get install latexmk texlive-latex-recommended texlive-fonts-recommended)")
+        sys.exit(f"config error: paper.pdf is 'always' but latexmk is not installed; {TEX_HINT}")
     if mode == "auto" and not has_tex:
-        print("paper.pdf: latexmk not found, skipping the PDF; install TeX to build it "
-              "(Debian: apt-get install latexmk texlive-latex-recommended "
-              "texlive-fonts-recommended)", file=sys.stderr)
+        print(f"paper.pdf: latexmk not found, skipping the PDF; {TEX_HINT}", file=sys.stderr)
     return ["results/paper/main.pdf"] if mode == "always" or (mode == "auto" and has_tex) else []
 
 
