@@ -44,7 +44,7 @@ STYLE = {
     "xtick.minor.visible": False,  # minor ticks would double the drawing time
     "ytick.minor.visible": False,
     "axes.grid": False,
-    "axes.formatter.use_mathtext": True,
+    "axes.formatter.use_mathtext": False,  # plain tick labels: a third faster to draw
     "axes.formatter.limits": (-3, 4),
     "legend.frameon": False,
     "savefig.dpi": 300,
