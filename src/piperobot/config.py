@@ -244,13 +244,16 @@ def load_pipeline_config(values: dict) -> PipelineConfig:
 
 
 def load_config_file(path: str | Path) -> PipelineConfig:
-    """Read and validate a YAML config file; missing keys take the paper's defaults."""
+    """Read and validate a YAML config file; missing keys take the paper's defaults.
+
+    Error lines do not repeat ``path``: the caller names the file.
+    """
     try:
         values = yaml.safe_load(Path(path).read_text()) or {}
     except (OSError, yaml.YAMLError) as error:
-        raise ConfigError(f"{path}: cannot read: {error}") from None
+        raise ConfigError("cannot read: " + " ".join(str(error).split())) from None
     if not isinstance(values, dict):
-        raise ConfigError(f"{path}: the top level must be a mapping of keys")
+        raise ConfigError("the top level must be a mapping of keys")
     return load_pipeline_config(values)
 
 

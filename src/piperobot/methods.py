@@ -40,14 +40,15 @@ def simulate(case: Case) -> pd.DataFrame:
         :data:`piperobot.samples.COLUMNS`.
     """
     p = case.model
-    t, x, v, a, crossing_rows = (_to_array(values) for values in step_loop(case))
+    *state, crossing_rows = step_loop(case)
+    t, x, v, a = (_to_array(values) for values in state)
     # the coefficient of each step was chosen from the state at its start,
     # which is the previous sample (at t = 0: the first step's own)
     coef = np.empty_like(t)
     coef[0] = friction_coefficient(p, v[0], a[0])
     coef[1:] = friction_coefficients(p, v[:-1], a[:-1])
     crossing = np.zeros(len(t), dtype=bool)
-    crossing[crossing_rows.astype(np.intp)] = True
+    crossing[crossing_rows] = True
     return samples_frame(p, t, x, v, a, coef, crossing)
 
 

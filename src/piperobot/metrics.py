@@ -172,21 +172,17 @@ def compare_metrics(
     moved = []
     for case in cases:
         for name in names:
-            a = _cell(old, case, name)
-            b = _cell(cur, case, name)
-            missing = (
-                case not in old.index
-                or name not in old.columns
-                or case not in cur.index
-                or name not in cur.columns
-            )
+            a, b = _cell(old, case, name), _cell(cur, case, name)
+            missing = a is None or b is None
+            a, b = (math.nan if x is None else x for x in (a, b))
             both_nan = math.isnan(a) and math.isnan(b)
             if missing or (not both_nan and not abs(b - a) <= atol + rtol * abs(a)):
                 moved.append((case, name, a, b, b - a))
     return pd.DataFrame(moved, columns=["case", "metric", "baseline", "new", "difference"])
 
 
-def _cell(table: pd.DataFrame, case: str, name: str) -> float:
+def _cell(table: pd.DataFrame, case: str, name: str) -> float | None:
+    """Return the value of ``name`` for ``case``, or None where the table lacks either."""
     if case in table.index and name in table.columns:
         return float(table.at[case, name])
-    return math.nan
+    return None
