@@ -1,5 +1,6 @@
 # Rebuild the paper: simulate every case, score it against the exact
-# solution, draw its figures, then write the table, the numbers and the PDF.
+# solution, draw its figures, run the studies, then write the tables, the
+# numbers and the PDF.
 #
 #   snakemake -c2                       the whole paper (config.yaml)
 #   snakemake -c2 --configfile my.yaml  your cases, merged over config.yaml
@@ -10,6 +11,7 @@ configfile: "config.yaml"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/cases.smk"
+include: "workflow/rules/studies.smk"
 include: "workflow/rules/paper.smk"
 
 
@@ -19,7 +21,11 @@ report: "workflow/report/workflow.rst"
 rule all:
     input:
         expand(rules.simulate_case.output.samples, case=CASE_IDS),
-        ALL_FIGURES,
+        expand(rules.compute_metrics.output.metrics, case=CASE_IDS),
+        expand("results/figures/{case}/{kind}.{ext}", case=DRAWN, kind=FIGURE_KINDS,
+               ext=("pdf", "png")),
+        expand("{name}.{ext}", name=STUDY_FIGURES, ext=("pdf", "png")),
         rules.make_tables.output,
+        rules.compute_convergence.output,
         PAPER_PDF,
     default_target: True

@@ -11,6 +11,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 GENERATED = shutil.ignore_patterns(
     ".git",
+    ".venv",
     "results",
     ".snakemake",
     "__pycache__",

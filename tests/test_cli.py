@@ -27,12 +27,12 @@ def test_model_options_reach_the_case(tmp_path):
     out = tmp_path / "c.parquet"
     args = (
         "simulate --time-step 0.1 --method conventional --periods 2 --omega 2 --f -1"
-        " --h1 0.5 --h2 0.2 --x0 1 --v0 -0.5 --integrator newmark"
+        " --h1 0.5 --h2 0.2 --x0 1 --v0 -0.5"
     )
     assert main([*args.split(), "--out", str(out)]) == 0
     _, case = read_samples(out)
     assert case.model.model_dump() == dict(omega=2, f=-1, h1=0.5, h2=0.2, x0=1, v0=-0.5)
-    assert (case.T, case.integrator, case.periods) == (0.1, "newmark", 2)
+    assert (case.T, case.periods) == (0.1, 2)
 
 
 def test_exact_command(tmp_path, capsys):

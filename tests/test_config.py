@@ -17,7 +17,7 @@ def test_paper_defaults():
     assert case.model == ModelParams(omega=1.0, f=1.0, h1=1.0, h2=0.1, x0=0.0, v0=0.0)
     assert case.time_step == 2 * math.pi / 40
     assert case.t_end == 10 * 2 * math.pi
-    assert (case.method, case.integrator) == ("improved", "newmark")
+    assert case.method == "improved"
 
 
 @pytest.mark.parametrize("field", ["omega", "f", "h1", "h2", "x0", "v0"])
@@ -31,14 +31,19 @@ def test_non_finite_model_values_are_rejected(field, bad):
 @pytest.mark.parametrize(
     "values, path, allowed",
     [
-        ({"model": {"omega": 0.0}}, "model.omega", "greater than 0"),
+        ({"model": {"omega": 0.0}}, "model.omega", "greater than or equal to 1e-100"),
         ({"model": {"h1": -0.5}}, "model.h1", "greater than or equal to 0"),
         ({"model": {"h2": -1e-9}}, "model.h2", "greater than or equal to 0"),
         ({"steps_per_period": 0}, "steps_per_period", "greater than 0"),
         ({"steps_per_period": 2.5}, "steps_per_period", "integer"),
         ({"periods": -1}, "periods", "greater than 0"),
         ({"method": "better"}, "method", "'conventional' or 'improved'"),
-        ({"integrator": "euler"}, "integrator", "must be 'newmark'"),
+        ({"integrator": "newmark"}, "integrator", "removed: Newmark is the only integrator"),
+        ({"steps_per_period": True}, "steps_per_period", "valid integer"),
+        ({"steps_per_period": "40"}, "steps_per_period", "valid integer"),
+        ({"model": {"h1": True}}, "model.h1", "valid number"),
+        ({"periods": 1e9}, "periods", "less than or equal to 100000"),
+        ({"model": {"f": 1e308}}, "model.f", "less than or equal to 1e+100"),
     ],
 )
 def test_bad_values_name_the_field_and_what_is_allowed(values, path, allowed):

@@ -1,8 +1,9 @@
 """The Snakemake pipeline end to end, in copies of this checkout.
 
-These tests run real pipelines (about a minute in all) and need TeX for the
-PDF, as `.ci/run` installs it: without latexmk the rebuild with
-``paper.pdf: always`` fails, and so do they.
+These tests run real pipelines (a few minutes in all) with the snakemake of
+the environment that runs the tests, and need TeX for the PDF, as
+`scripts/setup.sh` installs it: without latexmk the rebuilds with
+``paper.pdf: always`` fail, and so do they.
 """
 
 import json
@@ -10,6 +11,7 @@ import os
 import shutil
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -18,16 +20,20 @@ import pytest
 from checkout import REPO, checkout
 
 from piperobot.cli import main
-from piperobot.config import PipelineConfig, config_schema, load_config_file
+from piperobot.config import PipelineConfig, config_schema
+from piperobot.configfile import load_config_files
 from piperobot.metrics import compare_metrics
 
 NO_PDF = "paper: {pdf: never}\n"
+ALWAYS = "paper: {pdf: always}\n"
 EXTRA_CASE = "cases:\n  extra:\n    - {steps_per_period: 160, method: improved}\n"
+#: The snakemake of the Python that runs the tests, whatever is first on PATH.
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 
 
-def snakemake(cwd: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+def snakemake(cwd: Path, *args: str, check: bool = True, env=None) -> subprocess.CompletedProcess:
     result = subprocess.run(
-        ["snakemake", "-c2", *args], cwd=cwd, capture_output=True, text=True, timeout=900
+        [*SNAKEMAKE, "-c2", *args], cwd=cwd, capture_output=True, text=True, timeout=900, env=env
     )
     if check and result.returncode != 0:
         raise AssertionError(f"snakemake {args} failed:\n{result.stdout}\n{result.stderr}")
@@ -60,30 +66,20 @@ def two_builds(tmp_path_factory):
     roots = []
     for name in ("first", "second"):
         root = checkout(tmp_path_factory.mktemp(name) / "piperobot")
-        (root / "always.yaml").write_text("paper: {pdf: always}\n")
-        snakemake(root, "--configfile", "always.yaml")
+        (root / "always.yaml").write_text(ALWAYS)
+        result = snakemake(root, "--configfile", "always.yaml")
+        (root / "build-output.txt").write_text(result.stdout + result.stderr)
         roots.append(root)
     return roots
 
 
 def test_config_yaml_is_the_models_default():
-    assert load_config_file(REPO / "config.yaml") == PipelineConfig()
+    assert load_config_files([REPO / "config.yaml"]) == PipelineConfig()
 
 
 def test_committed_schema_matches_the_models():
     committed = json.loads((REPO / "config.schema.json").read_text())
     assert committed == config_schema()
-
-
-def test_check_config(tmp_path, capsys):
-    assert main(["check-config", str(REPO / "config.yaml")]) == 0
-    assert "4 cases" in capsys.readouterr().out
-    bad = tmp_path / "bad.yaml"
-    bad.write_text("cases:\n  grid: {steps_per_period: [40, 0]}\nmodel: {h2: .nan}\n")
-    assert main(["check-config", str(bad)]) == 2
-    err = capsys.readouterr().err
-    assert "cases.grid.steps_per_period[1]: Input should be greater than 0" in err
-    assert "model.h2: Input should be a finite number" in err
 
 
 def test_bad_config_stops_the_dry_run_before_anything_is_written(tmp_path):
@@ -100,14 +96,48 @@ def test_bad_config_stops_the_dry_run_before_anything_is_written(tmp_path):
 def test_rebuilds_are_identical_to_the_byte(two_builds):
     first, second = (result_files(root) for root in two_builds)
     assert "paper/main.pdf" in first
-    expected = {f"figures/fig{n:02d}.{ext}" for n in range(1, 13) for ext in ("pdf", "png")}
+    expected = {
+        f"figures/{case}/{kind}.{ext}"
+        for case in PipelineConfig().case_list()
+        for kind in ("dynamics", "phase", "force")
+        for ext in ("pdf", "png")
+    }
     assert expected <= set(first)
+    assert {"figures/studies/errors-n40.pdf", "figures/studies/convergence.png"} <= set(first)
     assert first.keys() == second.keys()
     assert [name for name in first if first[name] != second[name]] == []
+    # nothing of the LaTeX build is left behind
+    assert not (two_builds[0] / "results" / "paper" / ".build").exists()
+
+
+def test_the_build_prints_a_few_lines_a_job(two_builds):
+    output = (two_builds[0] / "build-output.txt").read_text()
+    jobs = sum(planned_jobs_from(output).values())
+    lines = output.splitlines()
+    assert len(lines) <= 6 * jobs + 25, output
+    assert "input:" not in output and '"model"' not in output
+
+
+def planned_jobs_from(output: str) -> dict[str, int]:
+    table = output.split("Job stats:")[1].split("\n\n")[0]
+    rows = [line.split() for line in table.splitlines()[3:]]
+    return {r[0]: int(r[1]) for r in rows if len(r) == 2 and r[0] != "total"}
+
+
+def test_the_pdf_has_no_bitmap_fonts(two_builds):
+    fonts = subprocess.run(
+        ["pdffonts", str(two_builds[0] / "results" / "paper" / "main.pdf")],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    assert "Type 1" in fonts
+    assert "Type 3" not in fonts, fonts
 
 
 def test_metrics_match_the_committed_baseline(two_builds):
-    new = pd.read_csv(two_builds[0] / "results" / "metrics.csv")
+    results = two_builds[0] / "results"
+    new = pd.read_csv(results / "metrics.csv")
     baseline = pd.read_csv(REPO / "tests" / "baseline" / "metrics.csv")
     assert list(new.case) == [
         "n40-conventional",
@@ -116,10 +146,25 @@ def test_metrics_match_the_committed_baseline(two_builds):
         "n80-improved",
     ]
     assert compare_metrics(new, baseline).empty
+    errors = pd.read_csv(results / "studies" / "convergence" / "errors.csv")
+    committed = pd.read_csv(REPO / "tests" / "baseline" / "convergence-errors.csv")
+    assert compare_metrics(errors, committed).empty
 
 
 def test_second_run_has_nothing_to_do(two_builds):
     assert planned_jobs(two_builds[0], "--configfile", "always.yaml") == {}
+
+
+def test_every_documented_output_is_a_target(two_builds, tmp_path):
+    root = checkout(tmp_path / "piperobot")
+    shutil.copytree(two_builds[0] / "results", root / "results")
+    shutil.copytree(two_builds[0] / ".snakemake", root / ".snakemake")
+    (root / "always.yaml").write_text(ALWAYS)
+    # a finished checkout copied elsewhere is up to date there
+    assert planned_jobs(root, "--configfile", "always.yaml") == {}
+    (root / "results" / "metrics" / "n80-conventional.json").unlink()
+    jobs = planned_jobs(root, "--configfile", "always.yaml")
+    assert jobs["compute_metrics"] == 1 and "simulate_case" not in jobs
 
 
 def test_a_new_case_is_a_config_edit(two_builds):
@@ -130,7 +175,7 @@ def test_a_new_case_is_a_config_edit(two_builds):
         "all": 1,
         "compute_metrics": 1,
         "make_tables": 1,
-        "plot_case_5": 1,
+        "plot_case": 1,
         "simulate_case": 1,
     }
     snakemake(root, "--configfile", "extra.yaml")
@@ -139,11 +184,12 @@ def test_a_new_case_is_a_config_edit(two_builds):
     metrics = pd.read_csv(results / "metrics.csv")
     assert list(metrics.case)[-1] == "n160-improved"
     assert metrics.set_index("case").at["n160-improved", "n_crossings"] == 19
-    for n in (13, 14, 15):
-        assert (results / "figures" / f"fig{n}.pdf").is_file()
-    table = (results / "tables" / "metrics.tex").read_text()
-    assert r"$T = 2\pi/160$" in table
-    assert r"\label{fig:15}" in (results / "tables" / "figures.tex").read_text()
+    for kind in ("dynamics", "phase", "force"):
+        assert (results / "figures" / "n160-improved" / f"{kind}.pdf").is_file()
+    assert r"\texttt{n160-improved}" in (results / "tables" / "tables.tex").read_text()
+    figures = (results / "tables" / "figures.tex").read_text()
+    assert r"\setcounter{figure}{12}" in figures  # Figs 13-15
+    assert r"\casefigures{n160-improved}" in (results / "tables" / "appendix.tex").read_text()
 
 
 def test_editing_one_case_reruns_only_that_case(two_builds):
@@ -155,16 +201,33 @@ def test_editing_one_case_reruns_only_that_case(two_builds):
         "all": 1,
         "compute_metrics": 1,
         "make_tables": 1,
-        "plot_case_5": 1,
+        "plot_case": 1,
         "simulate_case": 1,
     }
+
+
+def test_a_case_in_front_of_the_grid_redraws_no_other_figure(tmp_path, two_builds):
+    root = checkout(tmp_path / "piperobot")
+    shutil.copytree(two_builds[1] / "results", root / "results")
+    shutil.copytree(two_builds[1] / ".snakemake", root / ".snakemake")
+    figures = root / "results" / "figures"
+    before = {p: p.stat().st_mtime_ns for p in figures.glob("n*/*")}
+    (root / "front.yaml").write_text(NO_PDF + "cases: {grid: {steps_per_period: [20, 40, 80]}}\n")
+    snakemake(root, "--configfile", "front.yaml")
+    assert (figures / "n20-improved" / "force.pdf").is_file()
+    after = {p: p.stat().st_mtime_ns for p in before}
+    assert after == before
+    # the paper's numbering follows the case order: n40-conventional is now Figs 7-9
+    text = (root / "results" / "tables" / "figures.tex").read_text()
+    block = text.split(r"\@namedef{casefig@n40-conventional}")[1]
+    assert block.split("\n")[1].startswith(r"\setcounter{figure}{6}")
 
 
 def test_killed_run_leaves_nothing_trusted_and_resumes(tmp_path, two_builds):
     root = checkout(tmp_path / "piperobot")
     (root / "nopdf.yaml").write_text(NO_PDF)
     run = subprocess.Popen(
-        ["snakemake", "-c2", "--configfile", "nopdf.yaml"],
+        [*SNAKEMAKE, "-c2", "--configfile", "nopdf.yaml"],
         cwd=root,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
@@ -189,6 +252,118 @@ def test_killed_run_leaves_nothing_trusted_and_resumes(tmp_path, two_builds):
     assert [name for name in resumed if resumed[name] != reference[name]] == []
 
 
+def test_a_failing_job_logs_its_traceback_and_says_where(tmp_path):
+    root = checkout(tmp_path / "piperobot")
+    (root / "nopdf.yaml").write_text(NO_PDF)
+    snakemake(root, "results/simulations/n40-improved.parquet", "--configfile", "nopdf.yaml")
+    # a corrupt input: the job that reads it fails, names the file and the way out
+    samples = root / "results" / "simulations" / "n40-improved.parquet"
+    samples.write_bytes(samples.read_bytes()[:-200])
+    result = snakemake(
+        root, "results/metrics/n40-improved.json", "--configfile", "nopdf.yaml", check=False
+    )
+    assert result.returncode != 0
+    output = result.stdout + result.stderr
+    assert "delete it and run again" in output and str(samples.relative_to(root)) in output
+    log = (root / "results" / "logs" / "compute_metrics" / "n40-improved.log").read_text()
+    assert "Traceback (most recent call last)" in log and "InputError" in log
+    # a plot log holds our lines only, not every font fontTools subsets
+    snakemake(root, "results/figures/n80-improved/force.pdf", "--configfile", "nopdf.yaml")
+    plot_log = (root / "results" / "logs" / "plot_case" / "n80-improved.log").read_text()
+    assert len(plot_log.splitlines()) == 3, plot_log
+
+
+def test_another_grid_is_refused_before_any_job_unless_the_pdf_is_off(tmp_path):
+    root = checkout(tmp_path / "piperobot")
+    (root / "grid.yaml").write_text("cases: {grid: {steps_per_period: [20, 40]}}\n")
+    refused = snakemake(root, "-n", "--configfile", "grid.yaml", check=False)
+    assert refused.returncode != 0
+    line = next(x for x in refused.stderr.splitlines() if x.startswith("config error"))
+    assert "needs case n80-conventional" in line and "pdf: never" in line
+    assert not (root / "results").exists()
+    assert main(["check-config", str(root / "grid.yaml")]) == 2
+    (root / "grid.yaml").write_text("cases: {grid: {steps_per_period: [20, 40]}}\n" + NO_PDF)
+    snakemake(root, "--configfile", "grid.yaml")
+    assert (root / "results" / "figures" / "studies" / "errors-n20.png").is_file()
+
+
+def test_thirty_extra_cases_build_the_pdf(tmp_path):
+    root = checkout(tmp_path / "piperobot")
+    extra = [
+        f"    - {{name: extra_{k:02d}, steps_per_period: {20 + 4 * k}, method: "
+        f"{'improved' if k % 2 else 'conventional'}, figures: {str(k < 3).lower()}}}"
+        for k in range(30)
+    ]
+    (root / "many.yaml").write_text(ALWAYS + "cases:\n  extra:\n" + "\n".join(extra) + "\n")
+    snakemake(root, "--configfile", "many.yaml")
+    pdf = root / "results" / "paper" / "main.pdf"
+    info = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True).stdout
+    info = " ".join(info.split())
+    for k in range(30):
+        assert f"extra_{k:02d}" in info  # a table row each, underscores and all
+    assert "Figure 21" in info  # extra_02's force figure: case 7, figure 3
+    assert "34 cases" in info
+
+
+def test_check_config_merges_over_config_yaml_as_snakemake_does(tmp_path, capsys):
+    root = checkout(tmp_path / "piperobot")
+    config = (root / "config.yaml").read_text()
+    (root / "config.yaml").write_text(config.replace("[40, 80]", "[40, 80, 160]"))
+    (root / "mine.yaml").write_text(
+        NO_PDF + "cases:\n  grid: {method: [improved]}\n  extra:\n"
+        "    - {name: stiff, T: 0.05, method: conventional}\n"
+    )
+    jobs = planned_jobs(root, "--configfile", "mine.yaml")
+    cwd = os.getcwd()
+    os.chdir(root)
+    try:
+        assert main(["check-config", "mine.yaml"]) == 0
+    finally:
+        os.chdir(cwd)
+    out = capsys.readouterr().out
+    assert "merged over config.yaml" in out
+    assert "4 cases: n40-improved, n80-improved, n160-improved, stiff" in out
+    assert jobs["simulate_case"] == 4
+
+
+@pytest.mark.parametrize(
+    "text, expected, by_snakemake",
+    [
+        ("model: {f: 1.0}\nmodel: {f: 2.0}\n", "model: repeated key", None),
+        (
+            "simulation: {periods: 10, integrator: newmark}\n",
+            "simulation.integrator: removed",
+            None,
+        ),
+        ("cases: {grid: {steps_per_period: [true]}}\n", "steps_per_period[0]", None),
+        ("# nothing but a comment\n", "the top level must be a mapping", "keys at top level"),
+        ("simulation: {periods: 1e9}\n", "simulation.periods", None),
+        (
+            "cases: {extra: [{name: run00000000000000000000, steps_per_period: 8, "
+            "method: improved}]}\n",
+            "periodic wildcard",
+            None,
+        ),
+    ],
+)
+def test_check_config_and_snakemake_refuse_alike(tmp_path, capsys, text, expected, by_snakemake):
+    root = checkout(tmp_path / "piperobot")
+    (root / "bad.yaml").write_text(text)
+    result = snakemake(root, "-n", "--configfile", "bad.yaml", check=False)
+    assert result.returncode != 0
+    output = result.stdout + result.stderr
+    assert (by_snakemake or expected) in output, output
+    assert "Traceback" not in output
+    cwd = os.getcwd()
+    os.chdir(root)
+    try:
+        assert main(["check-config", "bad.yaml"]) == 2
+    finally:
+        os.chdir(cwd)
+    err = capsys.readouterr().err
+    assert expected in err and len(err.strip().splitlines()) == 1
+
+
 def test_lint_leaves_only_the_documented_warnings(two_builds):
     out = snakemake(two_builds[0], "--lint", check=False)
     warnings = {
@@ -203,27 +378,28 @@ def test_lint_leaves_only_the_documented_warnings(two_builds):
     }
 
 
-def test_html_report_holds_every_figure_with_its_caption(two_builds):
+def test_html_report_holds_every_figure_with_its_label(two_builds):
     root = two_builds[1]
     snakemake(root, "--configfile", "always.yaml", "--report", "results/report.html")
     html = (root / "results" / "report.html").read_text()
     for n in range(1, 13):
-        assert f"fig{n:02d}.png" in html
+        assert f"Fig. {n}" in html
     for caption in (
         "Dynamics of the pipe robot",
         "Phase trajectories of the pipe robot",
         "Force of viscous friction P",
+        "Convergence study",
     ):
         assert caption in html
 
 
 def _without_tex(root: Path, *args: str) -> subprocess.CompletedProcess:
     """A dry run with a PATH that holds Python and snakemake but no latexmk."""
-    python_bin = str(Path(shutil.which("snakemake")).parent)
+    python_bin = str(Path(sys.executable).parent)
     env = dict(os.environ, PATH=python_bin)
     assert shutil.which("latexmk", path=python_bin) is None
     return subprocess.run(
-        ["snakemake", "-n", "--quiet", "rules", *args],
+        [*SNAKEMAKE, "-n", "--quiet", "rules", *args],
         cwd=root,
         env=env,
         capture_output=True,
@@ -239,7 +415,7 @@ def test_pdf_modes_without_tex(tmp_path):
     notes = [line for line in auto.stderr.splitlines() if line.startswith("paper.pdf:")]
     assert len(notes) == 1 and "apt-get install latexmk" in notes[0]
     assert "build_paper" not in auto.stdout and "make_tables" in auto.stdout
-    (root / "always.yaml").write_text("paper: {pdf: always}\n")
+    (root / "always.yaml").write_text(ALWAYS)
     always = _without_tex(root, "--configfile", "always.yaml")
     assert always.returncode != 0
     assert "paper.pdf is 'always' but latexmk is not installed" in always.stderr

@@ -1,17 +1,19 @@
-"""Command line: ``piperobot simulate | exact | metrics | check-config | compare-metrics``.
+"""The ``piperobot`` command: simulate, exact, metrics, check-config, compare-metrics, schema.
 
 Every input is validated before anything is computed or written; a bad one
 ends the program with exit status 2 and one line on stderr that names the
-option and what it allows.
+option and what it allows. Ctrl-C ends it quietly with status 130.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import math
+import os
+import shutil
 import sys
 from collections.abc import Sequence
+from importlib.metadata import version
 from pathlib import Path
 
 import pandas as pd
@@ -23,23 +25,31 @@ from piperobot.config import (
     ExactRun,
     ModelParams,
     config_schema,
-    load_config_file,
+    error_message,
+    short_repr,
 )
+from piperobot.configfile import load_config_files
 from piperobot.exact import exact_samples, solve_exact
-from piperobot.io import read_samples, write_samples
-from piperobot.methods import simulate
-from piperobot.metrics import compare_metrics, compute_metrics
+from piperobot.io import OutputError, SamplesError, read_samples, write_output, write_samples
+from piperobot.methods import SimulationError, simulate
+from piperobot.metrics import METRIC_NAMES, compare_metrics, compute_metrics, metrics_json
 
 #: Command-line spelling of each validated field.
 OPTION_NAMES = {
     "steps_per_period": "--steps-per-period",
     "T": "--time-step",
     "method": "--method",
-    "integrator": "--integrator",
     "periods": "--periods",
     "points_per_period": "--points-per-period",
     **{name: f"--{name}" for name in ModelParams.model_fields},
 }
+#: Options a whole-run check (e.g. the step limit) is about.
+RUN_OPTIONS = {
+    "simulate": "--steps-per-period/--time-step/--periods",
+    "exact": "--points-per-period/--periods",
+}
+#: Columns of a metrics table that must hold numbers (others compare as text).
+NUMERIC_COLUMNS = (*METRIC_NAMES, "steps_per_period", "T")
 
 
 class UsageError(Exception):
@@ -54,21 +64,36 @@ class _Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     """Build the argument parser of the ``piperobot`` command."""
     parser = _Parser(prog="piperobot", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"%(prog)s {version('piperobot')}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    simulate_cmd = commands.add_parser("simulate", help="integrate one case to a Parquet file")
+    def command(name: str, summary: str, description: str) -> argparse.ArgumentParser:
+        return commands.add_parser(name, help=summary, description=description)
+
+    simulate_cmd = command(
+        "simulate",
+        "integrate one case to a Parquet file",
+        "Integrate x'' + 2h x' = f sin(w t) with Newmark's average-acceleration scheme, "
+        "conventionally or with the reduced step at every zero of the velocity, and write "
+        "the samples (t, x, v, a, va, P, coef, crossing) to a Parquet file.",
+    )
     step = simulate_cmd.add_mutually_exclusive_group(required=True)
-    step.add_argument("--steps-per-period", type=int, metavar="N", help="T = period / N")
+    step.add_argument("--steps-per-period", type=int, metavar="N", help="T = (2 pi / w) / N")
     step.add_argument("--time-step", type=float, metavar="T", help="the time step itself")
     simulate_cmd.add_argument(
-        "--method", required=True, metavar="M", help="conventional | improved"
-    )
-    simulate_cmd.add_argument(
-        "--integrator", default="newmark", metavar="I", help="newmark (the only one so far)"
+        "--method",
+        required=True,
+        choices=["conventional", "improved"],
+        help="friction treatment at the velocity's sign changes",
     )
     _add_run_options(simulate_cmd)
 
-    exact_cmd = commands.add_parser("exact", help="sample the exact solution to a Parquet file")
+    exact_cmd = command(
+        "exact",
+        "sample the exact solution to a Parquet file",
+        "Sample the closed-form piecewise solution on a uniform grid and at every switch "
+        "of the velocity's sign, with the columns of a simulation.",
+    )
     exact_cmd.add_argument(
         "--points-per-period",
         type=int,
@@ -78,22 +103,48 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_run_options(exact_cmd)
 
-    metrics_cmd = commands.add_parser("metrics", help="print the metrics of a samples file")
-    metrics_cmd.add_argument("file", type=Path, metavar="FILE.parquet")
-
-    check_cmd = commands.add_parser("check-config", help="validate a pipeline config file")
-    check_cmd.add_argument("path", type=Path, metavar="PATH")
-
-    compare_cmd = commands.add_parser(
-        "compare-metrics", help="list metrics that moved from a baseline; exit 1 if any did"
+    metrics_cmd = command(
+        "metrics",
+        "print the metrics of a samples file",
+        "Score a samples file against the exact solution of its own run and print the "
+        "metrics as one JSON object (a missing value is null).",
     )
-    compare_cmd.add_argument("new", type=Path, metavar="NEW.csv")
-    compare_cmd.add_argument("baseline", type=Path, metavar="BASELINE.csv")
+    metrics_cmd.add_argument(
+        "file", type=Path, metavar="FILE.parquet", help="written by simulate or exact"
+    )
+
+    check_cmd = command(
+        "check-config",
+        "validate a pipeline config file",
+        "Validate FILE merged over ./config.yaml, the way `snakemake --configfile FILE` "
+        "merges it, and list the cases Snakemake would run. Exit 0 valid, 2 invalid.",
+    )
+    check_cmd.add_argument(
+        "path", type=Path, metavar="FILE", help="a YAML config (config.yaml itself, or yours)"
+    )
+
+    compare_cmd = command(
+        "compare-metrics",
+        "list metrics that moved from a baseline; exit 1 if any did",
+        "Compare two metrics tables by case and list every value that moved beyond "
+        "atol + rtol * |baseline|. Exit 0 nothing moved, 1 something moved, 2 bad input.",
+    )
+    compare_cmd.add_argument("new", type=Path, metavar="NEW.csv", help="the table just made")
+    compare_cmd.add_argument(
+        "baseline", type=Path, metavar="BASELINE.csv", help="the committed table"
+    )
     compare_cmd.add_argument("--rtol", type=float, default=1e-9, help="default 1e-9")
     compare_cmd.add_argument("--atol", type=float, default=1e-12, help="default 1e-12")
 
-    schema_cmd = commands.add_parser("schema", help="print the JSON Schema of config.yaml")
-    schema_cmd.add_argument("--out", type=Path, metavar="FILE.json", help="write it here")
+    schema_cmd = command(
+        "schema",
+        "print the JSON Schema of config.yaml",
+        "Print (or write) the JSON Schema of config.yaml, generated from the models that "
+        "validate it.",
+    )
+    schema_cmd.add_argument(
+        "--out", type=Path, metavar="FILE.json", help="write it here instead of stdout"
+    )
     return parser
 
 
@@ -109,18 +160,21 @@ def _add_run_options(parser: argparse.ArgumentParser) -> None:
         parser.add_argument(
             f"--{name}", type=float, default=field.default, help=f"{field.default} by default"
         )
-    parser.add_argument("--out", type=Path, required=True, metavar="FILE.parquet")
+    parser.add_argument(
+        "--out", type=Path, required=True, metavar="FILE.parquet", help="where to write"
+    )
 
 
-def _validate(model: type[BaseModel], values: dict) -> BaseModel:
+def _validate(model: type[BaseModel], values: dict, command: str) -> BaseModel:
     try:
         return model.model_validate(values)
     except ValidationError as error:
         item = error.errors(include_url=False)[0]
         field = next((str(p) for p in reversed(item["loc"]) if isinstance(p, str)), "")
-        option = OPTION_NAMES.get(field, field)
-        message = item["msg"].replace("Input should be", "must be")
-        raise UsageError(f"{option}: {message} (got {item.get('input')!r})") from None
+        option = OPTION_NAMES.get(field) or RUN_OPTIONS[command]
+        message = error_message(item).replace("Input should be", "must be")
+        got = f" (got {short_repr(item['input'])})" if field else ""
+        raise UsageError(f"{option}: {message}{got}") from None
 
 
 def _model_values(args: argparse.Namespace) -> dict:
@@ -135,11 +189,15 @@ def _run_simulate(args: argparse.Namespace) -> None:
             "steps_per_period": args.steps_per_period,
             "T": args.time_step,
             "method": args.method,
-            "integrator": args.integrator,
             "periods": args.periods,
         },
+        "simulate",
     )
-    write_samples(simulate(case), case, args.out)
+    try:
+        samples = simulate(case)
+    except SimulationError as error:
+        raise UsageError(str(error)) from None
+    _write(lambda: write_samples(samples, case, args.out))
 
 
 def _run_exact(args: argparse.Namespace) -> None:
@@ -150,29 +208,77 @@ def _run_exact(args: argparse.Namespace) -> None:
             "periods": args.periods,
             "points_per_period": args.points_per_period,
         },
+        "exact",
     )
     solution = solve_exact(run.model, run.t_end)
-    write_samples(exact_samples(solution, run.points_per_period), run, args.out)
+    samples = exact_samples(solution, run.points_per_period)
+    _write(lambda: write_samples(samples, run, args.out))
+
+
+def _write(write) -> None:
+    try:
+        write()
+    except OutputError as error:
+        raise UsageError(f"--out: {error}") from None
 
 
 def _run_metrics(args: argparse.Namespace) -> None:
-    if not args.file.is_file():
-        raise UsageError(f"FILE: no such file: {args.file}")
     try:
         samples, run = read_samples(args.file)
-    except (ValueError, OSError) as error:
-        raise UsageError(f"FILE: cannot read {args.file}: {error}") from None
-    values = compute_metrics(samples, run)
-    print(json.dumps({k: None if _is_nan(v) else v for k, v in values.items()}))
+    except SamplesError as error:
+        raise UsageError(f"FILE: {args.file}: {error}") from None
+    print(metrics_json(compute_metrics(samples, run)), end="")
 
 
 def _run_check_config(args: argparse.Namespace) -> None:
+    base = Path("config.yaml")
+    paths = [args.path]
+    if base.is_file() and not (args.path.exists() and base.samefile(args.path)):
+        paths = [base, args.path]
     try:
-        settings = load_config_file(args.path)
+        settings = load_config_files(paths)
     except ConfigError as error:
-        raise UsageError(f"{args.path}: {error}".replace("\n", f"\n{args.path}: ")) from None
-    cases = settings.case_list()
-    print(f"{args.path}: valid; {len(cases)} cases: {', '.join(cases)}")
+        raise UsageError(str(error).splitlines()[0]) from None
+    problem = settings.paper_problem()
+    if problem is None and settings.paper.pdf == "always" and shutil.which("latexmk") is None:
+        problem = "paper.pdf: 'always' but latexmk is not installed here"
+    if problem:
+        raise UsageError(problem)
+    ids = list(settings.case_list())
+    shown = ", ".join(ids[:12]) + (f", ... ({len(ids) - 12} more)" if len(ids) > 12 else "")
+    merged = f" (merged over {base})" if len(paths) == 2 else ""
+    print(f"{args.path}: valid{merged}; {len(ids)} cases: {shown}")
+
+
+def _read_metrics_table(label: str, path: Path) -> pd.DataFrame:
+    try:
+        table = pd.read_csv(path, encoding="utf-8", keep_default_na=True)
+    except FileNotFoundError:
+        raise UsageError(f"{label}: {path}: no such file") from None
+    except UnicodeDecodeError:
+        raise UsageError(f"{label}: {path}: not UTF-8 text") from None
+    except pd.errors.EmptyDataError:
+        raise UsageError(f"{label}: {path}: empty") from None
+    except (OSError, pd.errors.ParserError) as error:
+        reason = " ".join(str(error).split())[:200]
+        raise UsageError(f"{label}: cannot read {path}: {reason}") from None
+    if "case" not in table.columns:
+        raise UsageError(f"{label}: {path} has no 'case' column")
+    repeated = table["case"][table["case"].duplicated()]
+    if len(repeated):
+        raise UsageError(f"{label}: {path}: case {repeated.iloc[0]!r} appears more than once")
+    for column in table.columns:
+        if column in NUMERIC_COLUMNS:
+            numbers = pd.to_numeric(table[column], errors="coerce")
+            bad = numbers.isna() & table[column].notna()
+            if bad.any():
+                row = int(bad.to_numpy().nonzero()[0][0])
+                raise UsageError(
+                    f"{label}: {path}: {column} of case {table['case'].iloc[row]!r} is not "
+                    f"a number (got {short_repr(table[column].iloc[row])})"
+                )
+            table[column] = numbers
+    return table
 
 
 def _run_compare_metrics(args: argparse.Namespace) -> int:
@@ -180,15 +286,9 @@ def _run_compare_metrics(args: argparse.Namespace) -> int:
         value = getattr(args, name)
         if not (math.isfinite(value) and value >= 0):
             raise UsageError(f"--{name}: must be a finite number >= 0 (got {value!r})")
-    tables = []
-    for label, path in (("NEW", args.new), ("BASELINE", args.baseline)):
-        try:
-            tables.append(pd.read_csv(path))
-        except (OSError, pd.errors.ParserError) as error:
-            raise UsageError(f"{label}: cannot read {path}: {error}") from None
-        if "case" not in tables[-1].columns:
-            raise UsageError(f"{label}: {path} has no 'case' column")
-    moved = compare_metrics(*tables, rtol=args.rtol, atol=args.atol)
+    new = _read_metrics_table("NEW", args.new)
+    baseline = _read_metrics_table("BASELINE", args.baseline)
+    moved = compare_metrics(new, baseline, rtol=args.rtol, atol=args.atol)
     if moved.empty:
         print(f"no metric moved beyond rtol={args.rtol:g}, atol={args.atol:g}")
         return 0
@@ -198,15 +298,13 @@ def _run_compare_metrics(args: argparse.Namespace) -> int:
 
 
 def _run_schema(args: argparse.Namespace) -> None:
+    import json
+
     text = json.dumps(config_schema(), indent=2, sort_keys=True) + "\n"
     if args.out is None:
         print(text, end="")
     else:
-        args.out.write_text(text)
-
-
-def _is_nan(value: float | int) -> bool:
-    return isinstance(value, float) and math.isnan(value)
+        _write(lambda: write_output(text.encode(), args.out))
 
 
 COMMANDS = {
@@ -221,16 +319,22 @@ COMMANDS = {
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status."""
-    parser = build_parser()
     try:
-        args = parser.parse_args(argv)
-    except SystemExit as stop:  # argparse has printed its one line (or --help)
-        return int(stop.code or 0)
-    try:
-        return COMMANDS[args.command](args) or 0
-    except UsageError as error:
-        print(f"piperobot {args.command}: error: {error}", file=sys.stderr)
-        return 2
+        parser = build_parser()
+        try:
+            args = parser.parse_args(argv)
+        except SystemExit as stop:  # argparse has printed its one line (or --help)
+            return int(stop.code or 0)
+        try:
+            return COMMANDS[args.command](args) or 0
+        except UsageError as error:
+            print(f"piperobot {args.command}: error: {error}", file=sys.stderr)
+            return 2
+    except KeyboardInterrupt:
+        return 130
+    except BrokenPipeError:  # e.g. `piperobot schema | head`
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
 
 
 if __name__ == "__main__":

@@ -2,37 +2,72 @@
 
 This module is the one place that knows which inputs are admissible: the
 physical ranges of the model (w > 0, h1, h2 >= 0, T > 0, a positive
-duration, f any real number), the case list of the pipeline, and the paper
-settings. Every model forbids unknown keys, so a typo such as ``omgea`` is
-an error rather than a silently ignored value, and every float must be
-finite. :func:`format_validation_error` turns pydantic's errors into lines
-that start with the full key path.
+duration, f any real number), the case list of the pipeline, the studies
+and the paper settings. Every model forbids unknown keys, so a typo such as
+``omgea`` is an error rather than a silently ignored value; types are strict
+(``true`` is not a number and ``'40'`` is not an integer) and every float
+must be finite. :func:`format_validation_error` turns pydantic's errors into
+lines that start with the full key path.
+
+Work is bounded before it starts, by limits that are the same on every
+machine (so a config is valid everywhere or nowhere):
+
+- :data:`MAX_STEPS` full steps per case. A sample takes about 200 bytes
+  while a case is stepped (four Python lists of floats, then the columns),
+  and the improved method can add one sample per step, so a case needs at
+  most about 0.8 GB. The bound also keeps T far above the rounding unit of
+  t (T >= t_end / MAX_STEPS), so t + T == t cannot happen.
+- :data:`MAX_PERIODS` excitation periods per run: the exact solution locates
+  its two switches per period one by one.
+- :data:`MAX_SAMPLES` samples of the exact solution written by one run.
+- :data:`MAX_MAGNITUDE` on |f|, |x0|, |v0|, h1, h2, w and 1/w: beyond it the
+  state overflows for any step. A run that still produces a non-finite value
+  stops with an error that names the case.
 """
 
 from __future__ import annotations
 
 import math
-from pathlib import Path
+import re
 from typing import Annotated, Literal, get_args
 
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 Method = Literal["conventional", "improved"]
-Integrator = Literal["newmark"]
 PdfMode = Literal["auto", "always", "never"]
 
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
-PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-StepsPerPeriod = Annotated[int, Field(gt=0, le=10_000_000)]
+#: Full steps one case may take (see the module docstring).
+MAX_STEPS = 2_000_000
+#: Excitation periods one run may span.
+MAX_PERIODS = 100_000
+#: Samples of the exact solution one run may write (57 bytes each on disk).
+MAX_SAMPLES = 4_000_000
+#: Largest magnitude of a model parameter, and of 1/omega.
+MAX_MAGNITUDE = 1e100
+#: Cases of the pipeline (each a few jobs) and points of the design map.
+MAX_CASES = 10_000
+MAX_DESIGN_POINTS = 10_000_000
+#: Numerical cases one design job advances together (about 300 bytes each).
+MAX_BATCH_CASES = 1_000_000
+
+#: The cases the paper's text discusses by name (spec section 7).
+PAPER_CASES = ("n40-conventional", "n40-improved", "n80-conventional", "n80-improved")
+
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False, ge=-MAX_MAGNITUDE, le=MAX_MAGNITUDE)]
+PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False, le=MAX_MAGNITUDE)]
+NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False, le=MAX_MAGNITUDE)]
+Frequency = Annotated[float, Field(ge=1 / MAX_MAGNITUDE, le=MAX_MAGNITUDE, allow_inf_nan=False)]
+StepsPerPeriod = Annotated[int, Field(gt=0, le=MAX_STEPS)]
+Periods = Annotated[float, Field(gt=0, le=MAX_PERIODS, allow_inf_nan=False)]
 CaseName = Annotated[str, Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", max_length=64)]
+#: Snakemake refuses a wildcard value that ends in 20 repeats of a substring.
+_PERIODIC_SUFFIX = re.compile(r"(.+?)\1{19,}$")
 
 
 class StrictModel(BaseModel):
-    """Base class: unknown keys are rejected and validated values are frozen."""
+    """Base class: unknown keys are rejected, types are strict, values are frozen."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True, strict=True)
 
 
 class ModelParams(StrictModel):
@@ -51,7 +86,7 @@ class ModelParams(StrictModel):
         Initial displacement and velocity.
     """
 
-    omega: PositiveFloat = 1.0
+    omega: Frequency = 1.0
     f: FiniteFloat = 1.0
     h1: NonNegativeFloat = 1.0
     h2: NonNegativeFloat = 0.1
@@ -71,23 +106,34 @@ def _check_one_time_step(item: BaseModel) -> None:
         )
 
 
+def full_steps(t_end: float, T: float) -> int:
+    """Count the steps of length T (the last one shortened) that reach ``t_end``."""
+    return max(1, math.ceil(t_end / T))
+
+
 class Case(StrictModel):
     """One simulation: model, time step, friction method and duration.
 
     Give exactly one of ``steps_per_period`` (T = period / steps_per_period)
-    or ``T`` (the time step itself).
+    or ``T`` (the time step itself). Newmark's average-acceleration scheme is
+    the integrator (spec section 2).
     """
 
     model: ModelParams = ModelParams()
     steps_per_period: StepsPerPeriod | None = None
     T: PositiveFloat | None = None
     method: Method = "improved"
-    integrator: Integrator = "newmark"
-    periods: PositiveFloat = 10.0
+    periods: Periods = 10.0
 
     @model_validator(mode="after")
-    def _one_time_step(self) -> Case:
+    def _bounded(self) -> Case:
         _check_one_time_step(self)
+        steps = full_steps(self.t_end, self.time_step)
+        if steps > MAX_STEPS:
+            raise ValueError(
+                f"{steps} time steps exceed the limit of {MAX_STEPS} per case; "
+                "use a larger time step or fewer periods"
+            )
         return self
 
     @property
@@ -107,8 +153,18 @@ class ExactRun(StrictModel):
     """The exact solution of a model sampled on a uniform grid over ``periods``."""
 
     model: ModelParams = ModelParams()
-    periods: PositiveFloat = 10.0
-    points_per_period: Annotated[int, Field(ge=2, le=1_000_000)] = 400
+    periods: Periods = 10.0
+    points_per_period: Annotated[int, Field(ge=2, le=MAX_SAMPLES)] = 400
+
+    @model_validator(mode="after")
+    def _bounded(self) -> ExactRun:
+        samples = math.ceil(self.periods * self.points_per_period)
+        if samples > MAX_SAMPLES:
+            raise ValueError(
+                f"{samples} samples (periods x points_per_period) exceed the limit of "
+                f"{MAX_SAMPLES}; use fewer periods or points per period"
+            )
+        return self
 
     @property
     def t_end(self) -> float:
@@ -117,16 +173,15 @@ class ExactRun(StrictModel):
 
 
 class SimulationSettings(StrictModel):
-    """Settings shared by every case: duration and integrator."""
+    """Settings shared by every case: the duration in excitation periods."""
 
-    periods: PositiveFloat = 10.0
-    integrator: Integrator = "newmark"
+    periods: Periods = 10.0
 
 
 class ModelOverrides(StrictModel):
     """Model values that one extra case changes; unset ones are inherited."""
 
-    omega: PositiveFloat | None = None
+    omega: Frequency | None = None
     f: FiniteFloat | None = None
     h1: NonNegativeFloat | None = None
     h2: NonNegativeFloat | None = None
@@ -137,8 +192,7 @@ class ModelOverrides(StrictModel):
 class SimulationOverrides(StrictModel):
     """Simulation settings that one extra case changes."""
 
-    periods: PositiveFloat | None = None
-    integrator: Integrator | None = None
+    periods: Periods | None = None
 
 
 class Grid(StrictModel):
@@ -146,6 +200,7 @@ class Grid(StrictModel):
 
     steps_per_period: list[StepsPerPeriod] = [40, 80]
     method: list[Method] = ["conventional", "improved"]
+    figures: bool = True
 
 
 class ExtraCase(StrictModel):
@@ -157,12 +212,18 @@ class ExtraCase(StrictModel):
     method: Method
     model: ModelOverrides = ModelOverrides()
     simulation: SimulationOverrides = SimulationOverrides()
+    figures: bool = True
 
     @model_validator(mode="after")
     def _one_time_step(self) -> ExtraCase:
         _check_one_time_step(self)
         if self.T is not None and self.name is None:
             raise ValueError("a case given by T needs a name (letters, digits, '_', '-', '.')")
+        if self.name is not None and (repeat := _PERIODIC_SUFFIX.search(self.name)):
+            raise ValueError(
+                f"name ends in 20 or more repeats of {repeat.group(1)!r}, which Snakemake "
+                "refuses as a periodic wildcard; choose another name"
+            )
         return self
 
 
@@ -177,6 +238,8 @@ class CaseList(StrictModel):
         ids = self.ids()
         if not ids:
             raise ValueError("none given; add cases.grid values or cases.extra items")
+        if len(ids) > MAX_CASES:
+            raise ValueError(f"{len(ids)} cases exceed the limit of {MAX_CASES}")
         repeated = sorted({i for i in ids if ids.count(i) > 1})
         if repeated:
             raise ValueError(f"case ids must be unique; repeated: {', '.join(repeated)}")
@@ -187,11 +250,115 @@ class CaseList(StrictModel):
         grid = [f"n{n}-{m}" for n in self.grid.steps_per_period for m in self.grid.method]
         return grid + [x.name or f"n{x.steps_per_period}-{x.method}" for x in self.extra]
 
+    def with_figures(self) -> list[str]:
+        """Ids of the cases that draw figures, in figure order."""
+        grid = self.grid.figures
+        flags = [grid] * (len(self.grid.steps_per_period) * len(self.grid.method))
+        flags += [x.figures for x in self.extra]
+        return [i for i, drawn in zip(self.ids(), flags, strict=True) if drawn]
+
 
 class PaperSettings(StrictModel):
     """Whether to compile the PDF: ``auto`` when latexmk is installed."""
 
     pdf: PdfMode = "auto"
+
+
+class ConvergenceStudy(StrictModel):
+    """Errors against the exact solution over a ladder of step sizes (spec section 9).
+
+    The observed order of a metric is the least-squares slope of log(error)
+    against log(T) over the step sizes with at least ``fit_from`` steps per
+    period.
+    """
+
+    steps_per_period: list[StepsPerPeriod] = [20, 40, 80, 160, 320, 640, 1280, 2560, 5120]
+    method: list[Method] = ["conventional", "improved"]
+    periods: Periods = 10.0
+    fit_from: Annotated[int, Field(gt=0)] = 160
+
+    @model_validator(mode="after")
+    def _fit_has_points(self) -> ConvergenceStudy:
+        fitted = {n for n in self.steps_per_period if n >= self.fit_from}
+        if len(fitted) < 2:
+            raise ValueError(
+                f"at least two distinct steps_per_period >= fit_from ({self.fit_from}) "
+                "are needed to fit an order"
+            )
+        if not self.method:
+            raise ValueError("method: give at least one method")
+        Case(steps_per_period=max(self.steps_per_period), periods=self.periods)
+        return self
+
+
+class OmegaRange(StrictModel):
+    """``num`` frequencies evenly spaced from ``start`` to ``stop``."""
+
+    start: Frequency = 0.1
+    stop: Frequency = 5.0
+    num: Annotated[int, Field(ge=1, le=MAX_DESIGN_POINTS)] = 60
+
+    @model_validator(mode="after")
+    def _ordered(self) -> OmegaRange:
+        if self.stop < self.start:
+            raise ValueError(f"stop ({self.stop}) must not be below start ({self.start})")
+        return self
+
+
+HRatio = Annotated[float, Field(ge=0.0, lt=1.0, allow_inf_nan=False)]
+
+
+class DesignStudy(StrictModel):
+    """Steady drift over frequency and friction asymmetry (spec section 9).
+
+    Each point (omega, h_ratio) takes h1 and f from the model and
+    h2 = h_ratio * h1; ``chunk_size`` points make one job.
+    """
+
+    omega: OmegaRange = OmegaRange()
+    h_ratio: list[HRatio] = [0.05, 0.1, 0.2, 0.5]
+    steps_per_period: list[StepsPerPeriod] = [40, 80]
+    method: list[Method] = ["conventional", "improved"]
+    periods: Annotated[int, Field(ge=1, le=MAX_PERIODS)] = 100
+    chunk_size: Annotated[int, Field(ge=1)] = 2000
+
+    @model_validator(mode="after")
+    def _bounded(self) -> DesignStudy:
+        if not (self.h_ratio and self.steps_per_period and self.method):
+            raise ValueError("h_ratio, steps_per_period and method need one value each at least")
+        points = self.omega.num * len(self.h_ratio)
+        if points > MAX_DESIGN_POINTS:
+            raise ValueError(f"{points} points exceed the limit of {MAX_DESIGN_POINTS}")
+        steps = self.periods * max(self.steps_per_period)
+        if steps > MAX_STEPS:
+            raise ValueError(
+                f"periods x steps_per_period = {steps} time steps exceed the limit of "
+                f"{MAX_STEPS} per case"
+            )
+        batch = min(self.chunk_size, points) * len(self.steps_per_period) * len(self.method)
+        if batch > MAX_BATCH_CASES:
+            raise ValueError(
+                f"a chunk of {min(self.chunk_size, points)} points makes {batch} cases, over "
+                f"the limit of {MAX_BATCH_CASES} per job; lower chunk_size"
+            )
+        return self
+
+    @property
+    def n_points(self) -> int:
+        """Number of (omega, h_ratio) points."""
+        return self.omega.num * len(self.h_ratio)
+
+    @property
+    def n_chunks(self) -> int:
+        """Number of chunk jobs."""
+        return math.ceil(self.n_points / self.chunk_size)
+
+
+class Studies(StrictModel):
+    """The studies beyond the paper (spec section 9)."""
+
+    convergence: ConvergenceStudy = ConvergenceStudy()
+    design: DesignStudy = DesignStudy()
 
 
 class PipelineConfig(StrictModel):
@@ -201,28 +368,63 @@ class PipelineConfig(StrictModel):
     simulation: SimulationSettings = SimulationSettings()
     cases: CaseList = CaseList()
     paper: PaperSettings = PaperSettings()
+    studies: Studies = Studies()
+
+    @model_validator(mode="after")
+    def _cases_valid(self) -> PipelineConfig:
+        self.case_list()  # each case within its bounds, with its overrides applied
+        return self
 
     def case_list(self) -> dict[str, Case]:
         """Cases by id, in figure order: the grid, then the extra items."""
         shared = self.simulation.model_dump()
         cases = [
-            Case(model=self.model, steps_per_period=n, method=method, **shared)
+            (
+                f"cases.grid (steps_per_period {n}, method {method})",
+                dict(model=self.model, steps_per_period=n, method=method, **shared),
+            )
             for n in self.cases.grid.steps_per_period
             for method in self.cases.grid.method
         ]
-        for item in self.cases.extra:
+        for k, item in enumerate(self.cases.extra):
             model = self.model.model_dump() | item.model.model_dump(exclude_none=True)
             settings = shared | item.simulation.model_dump(exclude_none=True)
-            cases.append(
-                Case(
-                    model=model,
-                    steps_per_period=item.steps_per_period,
-                    T=item.T,
-                    method=item.method,
-                    **settings,
-                )
+            values = dict(
+                model=model, steps_per_period=item.steps_per_period, T=item.T, method=item.method
             )
-        return dict(zip(self.cases.ids(), cases, strict=True))
+            cases.append((f"cases.extra[{k}]", values | settings))
+        built = []
+        for where, values in cases:
+            try:
+                built.append(Case.model_validate(values))
+            except ValidationError as error:
+                first = format_validation_error(error).splitlines()[0]
+                raise ValueError(f"{where}: {first}") from None
+        return dict(zip(self.cases.ids(), built, strict=True))
+
+    def paper_problem(self) -> str | None:
+        """Why the paper's PDF cannot be built from this config, or None.
+
+        The text discusses the paper's four cases by name and shows their
+        figures, so it needs them unless ``paper.pdf`` is ``never``.
+        """
+        if self.paper.pdf == "never":
+            return None
+        ids, drawn = self.cases.ids(), self.cases.with_figures()
+        for case_id in PAPER_CASES:
+            steps, method = case_id[1:].split("-")
+            if case_id not in ids:
+                return (
+                    f"paper.pdf: the paper's text needs case {case_id} (steps_per_period "
+                    f"{steps}, method {method}, in cases.grid or cases.extra); add it or "
+                    "set paper: {pdf: never}"
+                )
+            if case_id not in drawn:
+                return (
+                    f"paper.pdf: the paper's text shows the figures of case {case_id}; "
+                    "set figures: true for it or paper: {pdf: never}"
+                )
+        return None
 
 
 class ConfigError(ValueError):
@@ -243,26 +445,20 @@ def load_pipeline_config(values: dict) -> PipelineConfig:
         raise ConfigError(format_validation_error(error)) from None
 
 
-def load_config_file(path: str | Path) -> PipelineConfig:
-    """Read and validate a YAML config file; missing keys take the paper's defaults.
-
-    Error lines do not repeat ``path``: the caller names the file.
-    """
-    try:
-        values = yaml.safe_load(Path(path).read_text()) or {}
-    except (OSError, yaml.YAMLError) as error:
-        raise ConfigError("cannot read: " + " ".join(str(error).split())) from None
-    if not isinstance(values, dict):
-        raise ConfigError("the top level must be a mapping of keys")
-    return load_pipeline_config(values)
-
-
 def config_schema() -> dict:
     """JSON Schema of ``config.yaml``, for editors and for checking by hand."""
     schema = PipelineConfig.model_json_schema()
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "piperobot config.yaml"
     return schema
+
+
+#: Keys that earlier versions accepted, with what to do instead.
+REMOVED_KEYS = {
+    "integrator": "removed: Newmark is the only integrator (spec section 2); delete this key",
+}
+#: Longest excerpt of a bad input that an error line repeats.
+MAX_ECHO = 80
 
 
 def format_validation_error(error: ValidationError, prefix: str = "") -> str:
@@ -279,21 +475,52 @@ def format_validation_error(error: ValidationError, prefix: str = "") -> str:
     -------
     str
         Lines of the form ``path: message``; an unknown key lists the keys
-        that are allowed at that place.
+        that are allowed at that place. A repeated input is cut to
+        :data:`MAX_ECHO` characters.
     """
     lines = []
     for item in error.errors(include_url=False):
         path = _join_path(prefix, item["loc"])
-        message = item["msg"].removeprefix("Value error, ")
+        message = error_message(item)
         if item["type"] == "extra_forbidden":
+            key = item["loc"][-1]
             allowed = _allowed_keys(error.title, item["loc"][:-1])
-            message = "unknown key" + (f"; allowed keys: {', '.join(allowed)}" if allowed else "")
+            message = REMOVED_KEYS.get(key) or "unknown key" + (
+                f"; allowed keys: {', '.join(allowed)}" if allowed else ""
+            )
         elif item["type"] == "literal_error":
             message = message.replace("Input should be", "must be")
         if not isinstance(item.get("input", {}), dict) and item["type"] != "extra_forbidden":
-            message += f" (got {item['input']!r})"
+            message += f" (got {short_repr(item['input'])})"
         lines.append(f"{path}: {message}" if path else message)
     return "\n".join(lines)
+
+
+#: Bounds of pydantic's comparison errors, in words.
+_BOUNDS = {
+    "greater_than": ("gt", "greater than"),
+    "greater_than_equal": ("ge", "greater than or equal to"),
+    "less_than": ("lt", "less than"),
+    "less_than_equal": ("le", "less than or equal to"),
+}
+
+
+def error_message(item: dict) -> str:
+    """Phrase one pydantic error item, with bounds written as ``1e+100``."""
+    if item["type"] in _BOUNDS:
+        key, words = _BOUNDS[item["type"]]
+        bound = item.get("ctx", {}).get(key)
+        if isinstance(bound, int | float):
+            return f"Input should be {words} {bound:g}"
+    return item["msg"].removeprefix("Value error, ")
+
+
+def short_repr(value: object) -> str:
+    """``repr(value)`` cut to :data:`MAX_ECHO` characters."""
+    if isinstance(value, list | tuple | dict) and len(value) > MAX_ECHO:
+        return f"a {type(value).__name__} of {len(value)} items"
+    text = repr(value)
+    return text if len(text) <= MAX_ECHO else text[: MAX_ECHO - 3] + "..."
 
 
 def _join_path(prefix: str, loc: tuple) -> str:

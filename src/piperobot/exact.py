@@ -19,6 +19,7 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import ModelParams
+from piperobot.model import forcing
 from piperobot.samples import samples_frame
 
 #: Coarse scan spacing, as a fraction of the excitation period.
@@ -148,7 +149,7 @@ class ExactSolution:
         x, v = phase_state(
             self.params, self.starts[i], self.x_starts[i], self.v_starts[i], self.coefs[i], t
         )
-        a = self.params.f * np.sin(self.params.omega * t) - self.coefs[i] * v
+        a = forcing(self.params, t) - self.coefs[i] * v
         return x, v, a
 
 
@@ -211,7 +212,7 @@ def exact_samples(solution: ExactSolution, points_per_period: int) -> pd.DataFra
     x, v, _ = solution(t)
     v[crossing] = 0.0
     coef = solution.coefs[solution.phase_index(t, side="left")]
-    a = p.f * np.sin(p.omega * t) - coef * v
+    a = forcing(p, t) - coef * v
     return samples_frame(p, t, x, v, a, coef, crossing)
 
 
@@ -223,7 +224,7 @@ def _starts_forward(p: ModelParams, t: float, v: float) -> bool:
     """
     if v != 0.0:
         return v > 0.0
-    a = p.f * math.sin(p.omega * t)
+    a = float(forcing(p, t))
     if a != 0.0:
         return a > 0.0
     return p.f * p.omega * math.cos(p.omega * t) > 0.0

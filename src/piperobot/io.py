@@ -1,21 +1,45 @@
 """Parquet files of samples: the only module that knows the file format.
 
-Files are written with an explicit schema and carry the validated run
-description (a :class:`~piperobot.config.Case` or
+Files are written with an explicit schema and page checksums, and carry the
+validated run description (a :class:`~piperobot.config.Case` or
 :class:`~piperobot.config.ExactRun`) and the package and library versions in
 their key-value metadata, never anything that changes between runs.
-Writes go to a temporary file that is renamed into place, so an interrupted
-run never leaves a half-written file under the final name.
+
+Where a file goes (:func:`write_output`):
+
+- a new path or a regular file is replaced atomically: the bytes go to a
+  temporary file beside it, which is renamed over it, so an interrupted run
+  never leaves a half-written file under the final name. A new file gets
+  the mode the umask gives, a replaced one keeps its mode. (A rename splits
+  a hard link: the other names keep the old contents.)
+- a symbolic link is followed: its target is written as above, the link
+  stays;
+- a character device (``/dev/null``) or a FIFO is written through;
+- a folder, a path ending in ``/``, a read-only file and anything else are
+  refused with one line.
+
+Temporary files are named ``.piperobot-<hash of the name>-<random>.tmp`` and
+locked while written; a later write to the same name removes the ones left
+by a killed run, and only those (a lock that no process holds).
+
+:func:`read_samples` refuses, in one line, a file that is not a piperobot
+samples file, fails its checksums, or holds values that no run produces:
+non-finite numbers, times that go backwards, or an end other than the run's.
 """
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
+import hashlib
 import json
 import os
+import stat
 import tempfile
 from importlib.metadata import version
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -28,6 +52,16 @@ SCHEMA = pa.schema(
 )
 _LIBRARIES = ("numpy", "pandas", "pyarrow", "pydantic")
 _KIND = {Case: "simulation", ExactRun: "exact"}
+#: Test hook: a writer stops (as if killed) at the named point, see tests/test_io.py.
+STOP_AT_ENV = "PIPEROBOT_TEST_STOP_AT"
+
+
+class OutputError(ValueError):
+    """An output path that cannot be written; the message is one line."""
+
+
+class SamplesError(ValueError):
+    """A samples file that cannot be trusted; the message is one line."""
 
 
 def library_versions() -> dict[str, str]:
@@ -35,8 +69,26 @@ def library_versions() -> dict[str, str]:
     return {name: version(name) for name in ("piperobot", *_LIBRARIES)}
 
 
+def samples_bytes(samples: pd.DataFrame, run: Case | ExactRun) -> bytes:
+    """Serialize ``samples`` and their run description to Parquet bytes."""
+    table = pa.Table.from_pandas(samples, schema=SCHEMA, preserve_index=False)
+    metadata = {
+        "piperobot.kind": _KIND[type(run)],
+        "piperobot.run": run.model_dump_json(),
+        "piperobot.versions": json.dumps(library_versions(), sort_keys=True),
+    }
+    sink = pa.BufferOutputStream()
+    pq.write_table(
+        table.replace_schema_metadata(metadata),
+        sink,
+        compression="zstd",
+        write_page_checksum=True,
+    )
+    return sink.getvalue().to_pybytes()
+
+
 def write_samples(samples: pd.DataFrame, run: Case | ExactRun, path: str | Path) -> None:
-    """Write samples and their run description to a Parquet file, atomically.
+    """Write samples and their run description to a Parquet file.
 
     Parameters
     ----------
@@ -45,29 +97,121 @@ def write_samples(samples: pd.DataFrame, run: Case | ExactRun, path: str | Path)
     run : Case or ExactRun
         What produced the samples; stored as JSON in the metadata.
     path : str or Path
-        Destination; its folder is created if missing.
+        Destination, handled by :func:`write_output`.
     """
-    path = Path(path)
-    table = pa.Table.from_pandas(samples, schema=SCHEMA, preserve_index=False)
-    metadata = {
-        "piperobot.kind": _KIND[type(run)],
-        "piperobot.run": run.model_dump_json(),
-        "piperobot.versions": json.dumps(library_versions(), sort_keys=True),
-    }
-    table = table.replace_schema_metadata(metadata)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
+    write_output(samples_bytes(samples, run), path)
+
+
+def write_output(data: bytes, path: str | Path) -> None:
+    """Write ``data`` to ``path`` by the rules of this module's docstring.
+
+    Raises
+    ------
+    OutputError
+        Naming the path and why it cannot be written.
+    """
+    text = os.fspath(path)
+    if not text:
+        raise OutputError("empty path")
+    if text.endswith(os.sep):
+        raise OutputError(f"{text}: ends in '/', a folder; give a file name")
+    target = Path(os.path.realpath(text)) if os.path.islink(text) else Path(text)
     try:
-        pq.write_table(table, tmp, compression="zstd")
-        os.replace(tmp, path)
+        info = target.stat()
+    except FileNotFoundError:
+        info = None
+    except OSError as error:
+        raise OutputError(f"{text}: {error.strerror}") from None
+    if info is not None:
+        if stat.S_ISDIR(info.st_mode):
+            raise OutputError(f"{text}: is a folder; give a file name")
+        if stat.S_ISCHR(info.st_mode) or stat.S_ISFIFO(info.st_mode):
+            try:
+                with open(target, "wb") as stream:
+                    stream.write(data)
+            except OSError as error:
+                raise OutputError(f"{text}: {error.strerror}") from None
+            return
+        if not stat.S_ISREG(info.st_mode):
+            raise OutputError(f"{text}: not a regular file, character device or FIFO")
+        if not info.st_mode & 0o222:
+            raise OutputError(f"{text}: is read-only; remove it or make it writable first")
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        _replace_atomically(data, target, info)
+    except OSError as error:
+        where = error.filename or text
+        raise OutputError(f"{where}: {error.strerror or error}") from None
+
+
+def _replace_atomically(data: bytes, target: Path, info: os.stat_result | None) -> None:
+    prefix = _temporary_prefix(target)
+    remove_stale_temporaries(target)
+    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=prefix, suffix=".tmp")
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        if os.stat(tmp).st_ino != os.fstat(fd).st_ino:
+            raise OSError(f"temporary file {tmp} was removed while being written")
+        if info is not None:
+            mode = stat.S_IMODE(info.st_mode)
+        else:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = 0o666 & ~umask
+        os.fchmod(fd, mode)
+        with os.fdopen(os.dup(fd), "wb") as stream:
+            half = len(data) // 2
+            stream.write(data[:half])
+            _stop_here_for_tests("write")
+            stream.write(data[half:])
+        os.replace(tmp, target)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
         raise
+    finally:
+        os.close(fd)
+
+
+def _temporary_prefix(target: Path) -> str:
+    digest = hashlib.sha256(target.name.encode("utf-8", "surrogateescape")).hexdigest()[:12]
+    return f".piperobot-{digest}-"
+
+
+def remove_stale_temporaries(target: str | Path) -> list[Path]:
+    """Remove temporary files of ``target`` left by killed writers; return them.
+
+    A temporary file whose lock no process holds belongs to no running
+    writer.
+    """
+    target = Path(target)
+    removed = []
+    for candidate in target.parent.glob(_temporary_prefix(target) + "*.tmp"):
+        try:
+            fd = os.open(candidate, os.O_RDONLY)
+        except OSError:
+            continue
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            continue  # a live writer holds it
+        else:
+            with contextlib.suppress(OSError):
+                candidate.unlink()
+                removed.append(candidate)
+        finally:
+            os.close(fd)
+    return removed
+
+
+def _stop_here_for_tests(point: str) -> None:
+    """Kill this process at ``point`` when the test hook asks for it."""
+    if os.environ.get(STOP_AT_ENV) == point:
+        os.kill(os.getpid(), 9)
 
 
 def read_samples(path: str | Path) -> tuple[pd.DataFrame, Case | ExactRun]:
-    """Read a file written by :func:`write_samples`.
+    """Read and check a file written by :func:`write_samples`.
 
     Returns
     -------
@@ -75,16 +219,52 @@ def read_samples(path: str | Path) -> tuple[pd.DataFrame, Case | ExactRun]:
         The stored columns.
     run : Case or ExactRun
         The run description, validated again.
+
+    Raises
+    ------
+    SamplesError
+        One line saying what is wrong with the file.
     """
-    table = pq.read_table(path)
-    metadata = read_metadata(path)
+    if not os.path.exists(path):
+        raise SamplesError("no such file")
+    if os.path.isdir(path):
+        raise SamplesError("is a folder, not a samples file")
+    try:
+        table = pq.read_table(path, page_checksum_verification=True)
+    except (OSError, pa.ArrowException) as error:
+        reason = " ".join(str(error).split())[:200]
+        raise SamplesError(f"not a readable Parquet file or corrupt ({reason})") from None
+    raw = table.schema.metadata or {}
+    metadata = {k.decode(): v.decode() for k, v in raw.items() if k.startswith(b"piperobot.")}
     if "piperobot.run" not in metadata:
-        raise ValueError("not a piperobot samples file (no run metadata)")
+        raise SamplesError("not a piperobot samples file (no run metadata)")
     if not table.schema.remove_metadata().equals(SCHEMA):
-        raise ValueError(f"columns are not those of piperobot samples: {table.schema.names}")
+        raise SamplesError(f"columns are not those of piperobot samples: {table.schema.names}")
     model = Case if metadata.get("piperobot.kind") == "simulation" else ExactRun
-    run = model.model_validate_json(metadata["piperobot.run"])
-    return table.replace_schema_metadata(None).to_pandas(), run
+    try:
+        run = model.model_validate_json(metadata["piperobot.run"])
+    except ValueError:
+        raise SamplesError("its run description is not valid") from None
+    samples = table.replace_schema_metadata(None).to_pandas()
+    _check_values(samples, run)
+    return samples, run
+
+
+def _check_values(samples: pd.DataFrame, run: Case | ExactRun) -> None:
+    if len(samples) < 2:
+        raise SamplesError(f"{len(samples)} rows; a run has at least 2")
+    numbers = samples[[name for name in SCHEMA.names if name != "crossing"]]
+    bad = ~np.isfinite(numbers.to_numpy())
+    if bad.any():
+        row, column = np.argwhere(bad)[0]
+        raise SamplesError(f"non-finite {numbers.columns[column]} in row {row}")
+    t = samples["t"].to_numpy()
+    if (back := np.flatnonzero(np.diff(t) < 0)).size:
+        raise SamplesError(f"time goes backwards at row {back[0] + 1}")
+    if t[0] != 0.0 or not abs(t[-1] - run.t_end) <= 1e-9 * run.t_end:
+        raise SamplesError(
+            f"runs from t = {t[0]:g} to {t[-1]:g}; its run spans 0 to {run.t_end:g}"
+        )
 
 
 def read_metadata(path: str | Path) -> dict[str, str]:

@@ -24,13 +24,17 @@ from piperobot.samples import samples_frame
 MERGE_FRACTION = 1e-9
 
 
+class SimulationError(ArithmeticError):
+    """A run whose state left the floating-point range; the message is one line."""
+
+
 def simulate(case: Case) -> pd.DataFrame:
     """Integrate one case and return its samples.
 
     Parameters
     ----------
     case : Case
-        Model, time step, method, integrator and duration.
+        Model, time step, method and duration.
 
     Returns
     -------
@@ -38,6 +42,11 @@ def simulate(case: Case) -> pd.DataFrame:
         One row per sample (the initial state, the end of every step and,
         for the improved method, every zero-velocity point), columns
         :data:`piperobot.samples.COLUMNS`.
+
+    Raises
+    ------
+    SimulationError
+        When the state overflows to an infinity or NaN.
     """
     p = case.model
     *state, crossing_rows = step_loop(case)
@@ -49,7 +58,19 @@ def simulate(case: Case) -> pd.DataFrame:
     coef[1:] = friction_coefficients(p, v[:-1], a[:-1])
     crossing = np.zeros(len(t), dtype=bool)
     crossing[crossing_rows] = True
+    check_finite(t, x, v, a)
     return samples_frame(p, t, x, v, a, coef, crossing)
+
+
+def check_finite(t: np.ndarray, *states: np.ndarray) -> None:
+    """Raise :class:`SimulationError` at the first sample where a state is not finite."""
+    bad = ~np.isfinite(np.stack(states))
+    if bad.any():
+        row = int(np.flatnonzero(bad.any(axis=0))[0])
+        raise SimulationError(
+            f"the state overflowed at t = {t[row]:.6g} (sample {row}); "
+            "the model's values are too large for floating point"
+        )
 
 
 def step_loop(case: Case) -> tuple[list, list, list, list, list]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -28,6 +29,8 @@ METRIC_NAMES = (
     "max_abs_v_error",
     "crossing_time_error",
     "force_error_origin",
+    "force_error_startup",
+    "force_error_max",
 )
 
 
@@ -80,7 +83,33 @@ def compute_metrics(
         "max_abs_x_error": float(np.max(np.abs(x - x_exact))),
         "max_abs_v_error": float(np.max(np.abs(v - v_exact))),
         "crossing_time_error": _nearest_distance(crossings, switches),
-        "force_error_origin": float(np.max(force_law_residual(p, samples))),
+        **force_errors(force_law_residual(p, samples)),
+    }
+
+
+def force_errors(residual: np.ndarray) -> dict[str, float]:
+    """Split the force-law residual of the samples into its two sources (spec section 6).
+
+    Parameters
+    ----------
+    residual : ndarray, shape (n,)
+        |P - 2h(v, a) v| per sample, from :func:`force_law_residual`.
+
+    Returns
+    -------
+    dict
+        ``force_error_origin``: the largest residual after the first step
+        (the switches, next to the origin of the force-velocity plot; NaN
+        for a run of one step); ``force_error_startup``: the residual at the
+        end of the first step, where (4) picks 2 h1 at rest; and
+        ``force_error_max``: the larger of the two.
+    """
+    origin = float(np.max(residual[2:])) if len(residual) > 2 else math.nan
+    startup = float(residual[1])
+    return {
+        "force_error_origin": origin,
+        "force_error_startup": startup,
+        "force_error_max": float(np.max(residual)),
     }
 
 
@@ -94,7 +123,9 @@ def crossing_times(samples: pd.DataFrame) -> np.ndarray:
     t = samples["t"].to_numpy()
     v = samples["v"].to_numpy()
     inserted = t[samples["crossing"].to_numpy()]
-    i = np.flatnonzero(v[:-1] * v[1:] < 0.0)
+    # compare signs, not a product, which underflows for tiny velocities
+    sign = np.sign(v)
+    i = np.flatnonzero(sign[:-1] * sign[1:] < 0.0)
     between = t[i] - v[i] * (t[i + 1] - t[i]) / (v[i + 1] - v[i])
     return np.sort(np.concatenate((inserted, between)))
 
@@ -136,8 +167,25 @@ def _nearest_distance(times: np.ndarray, reference: np.ndarray) -> float:
     return float(np.max(nearest))
 
 
-#: Columns of a metrics table that hold timings and may differ between runs.
-RUNTIME_COLUMNS = ("runtime_s",)
+def metrics_json(values: dict[str, float | int]) -> str:
+    """Metrics as a JSON object; NaN and infinities become ``null`` (valid JSON)."""
+    clean = {
+        k: None if isinstance(v, float) and not math.isfinite(v) else v for k, v in values.items()
+    }
+    return json.dumps(clean, indent=1, allow_nan=False) + "\n"
+
+
+def errors_in_time(samples: pd.DataFrame, exact: ExactSolution) -> pd.DataFrame:
+    """Per sample: ``t``, ``x_error`` = x - x_exact(t) and ``v_error`` = v - v_exact(t)."""
+    t = samples["t"].to_numpy()
+    x_exact, v_exact, _ = exact(t)
+    return pd.DataFrame(
+        {
+            "t": t,
+            "x_error": samples["x"].to_numpy() - x_exact,
+            "v_error": samples["v"].to_numpy() - v_exact,
+        }
+    )
 
 
 def metrics_frame(rows: dict[str, dict]) -> pd.DataFrame:
@@ -156,23 +204,28 @@ def compare_metrics(
     new, baseline : pandas.DataFrame
         Metrics tables with a ``case`` column.
     rtol, atol : float
-        Relative and absolute tolerance. NaN equals NaN.
+        Relative and absolute tolerance for numbers; NaN equals NaN, and text
+        (such as a ``method`` column) must match exactly.
 
     Returns
     -------
     pandas.DataFrame
         Columns ``case, metric, baseline, new, difference``, one row per moved
         value; a case or metric present in only one table is a row too, with
-        NaN on the missing side. Columns in :data:`RUNTIME_COLUMNS` are ignored.
+        NaN on the missing side.
     """
     old = baseline.set_index("case")
     cur = new.set_index("case")
     cases = list(dict.fromkeys([*old.index, *cur.index]))
-    names = [c for c in dict.fromkeys([*old.columns, *cur.columns]) if c not in RUNTIME_COLUMNS]
+    names = list(dict.fromkeys([*old.columns, *cur.columns]))
     moved = []
     for case in cases:
         for name in names:
             a, b = _cell(old, case, name), _cell(cur, case, name)
+            if isinstance(a, str) or isinstance(b, str):  # a text column: exact match
+                if a != b:
+                    moved.append((case, name, a, b, math.nan))
+                continue
             missing = a is None or b is None
             a, b = (math.nan if x is None else x for x in (a, b))
             both_nan = math.isnan(a) and math.isnan(b)
@@ -181,8 +234,14 @@ def compare_metrics(
     return pd.DataFrame(moved, columns=["case", "metric", "baseline", "new", "difference"])
 
 
-def _cell(table: pd.DataFrame, case: str, name: str) -> float | None:
-    """Return the value of ``name`` for ``case``, or None where the table lacks either."""
-    if case in table.index and name in table.columns:
-        return float(table.at[case, name])
-    return None
+def _cell(table: pd.DataFrame, case: str, name: str) -> float | str | None:
+    """Return the value of ``name`` for ``case``, or None where the table lacks either.
+
+    Numbers come back as floats, text as str, a missing cell as NaN.
+    """
+    if case not in table.index or name not in table.columns:
+        return None
+    value = table.at[case, name]
+    if isinstance(value, str):
+        return value
+    return math.nan if pd.isna(value) else float(value)

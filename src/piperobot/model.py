@@ -6,16 +6,14 @@ build on these definitions.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from piperobot.config import ModelParams
 
 
-def forcing(p: ModelParams, t: float) -> float:
-    """Right-hand side f sin(w t) of eq (1) at one time."""
-    return p.f * math.sin(p.omega * t)
+def forcing(p: ModelParams, t):
+    """Right-hand side f sin(w t) of eq (1), at one time or an array of times."""
+    return p.f * np.sin(p.omega * np.asarray(t, dtype=np.float64))
 
 
 def friction_coefficient(p: ModelParams, v: float, a: float) -> float:

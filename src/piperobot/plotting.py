@@ -1,13 +1,14 @@
-"""Figures of one case: dynamics, phase trajectories and force-velocity.
+"""Figures: data in, :class:`matplotlib.figure.Figure` out, in one shared style.
 
-Each function turns samples into a :class:`matplotlib.figure.Figure` in the
-one shared style :data:`STYLE`; :func:`save_figure` writes it as PDF and PNG
-with no date or version that would change from run to run. Panel captions
-sit under the panels and follow the paper's wording.
+The three figures of a case follow the paper's panels (dynamics, phase
+trajectories, force against velocity); the study figures compare the
+methods with the exact solution. :func:`save_figure` writes PDF and PNG
+with no date or version that would change from run to run.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import matplotlib as mpl
@@ -17,7 +18,9 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.backends.backend_pdf import FigureCanvasPdf
 from matplotlib.figure import Figure
 
-from piperobot.config import ModelParams
+from piperobot.config import Case, ModelParams
+from piperobot.exact import exact_samples, solve_exact
+from piperobot.metrics import errors_in_time, force_law_residual
 
 #: Shared look: serif text at the size of a journal's captions, thin lines,
 #: inward ticks on all sides, no chart junk.
@@ -54,32 +57,54 @@ STYLE = {
 #: Full text width of a journal page, in inches.
 TEXT_WIDTH = 6.3
 LINE_COLOR = "#1f3b73"
-LAW_COLOR = "#b22222"
+EXACT_COLOR = "#b9b9b9"
+LAW_COLOR = "#e8a0a0"
 CROSSING_COLOR = "#d95f02"
+OFF_LAW_COLOR = "#a50f15"
+METHOD_COLORS = {"conventional": "#d95f02", "improved": "#1f3b73"}
+#: A sample lies on the friction law when |P - 2h v| is at most this fraction
+#: of the largest |P| of its run: rounding leaves about 1e-16 of it, the
+#: smallest defect of a switch in the studies is about 1e-6.
+ON_LAW_RTOL = 1e-9
+#: Samples per period of the exact curves drawn under the computed ones.
+EXACT_POINTS_PER_PERIOD = 400
 
 
 def _panels(width: float, height: float, rows: int, cols: int, margins: dict):
     """Make a figure with a fixed grid of axes (fixed margins draw fast)."""
     fig = Figure(figsize=(width, height))
     axes = fig.subplots(rows, cols, squeeze=False, gridspec_kw=margins)
-    return fig, axes.flat
+    return fig, list(axes.flat)
 
 
-def _caption(ax, caption: str) -> None:
+def _caption(ax, caption: str, offset: float = -24) -> None:
     """Write a panel caption under the axis labels, as the paper does."""
     ax.annotate(
         caption,
         xy=(0.5, 0.0),
         xycoords="axes fraction",
-        xytext=(0, -24),
+        xytext=(0, offset),
         textcoords="offset points",
         ha="center",
         va="top",
     )
 
 
-def dynamics_figure(samples: pd.DataFrame) -> Figure:
-    """Four panels against time: a) x, b) v, c) a, d) v*a."""
+def _exact_under(ax, x: np.ndarray, y: np.ndarray) -> None:
+    """Draw the exact curve, wide and light, under the computed one."""
+    ax.plot(x, y, color=EXACT_COLOR, linewidth=2.2, solid_capstyle="round", zorder=1)
+
+
+def dynamics_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) -> Figure:
+    """Four panels against time: a) x, b) v, c) a, d) v*a.
+
+    Parameters
+    ----------
+    samples : pandas.DataFrame
+        Computed samples (columns of spec section 4).
+    exact : pandas.DataFrame, optional
+        Exact samples on a fine grid, drawn wide and light underneath.
+    """
     panels = [
         ("x", "a) Displacement as function of time", "$x$"),
         ("v", "b) Velocity as function of time", r"$\dot{x}$"),
@@ -97,19 +122,38 @@ def dynamics_figure(samples: pd.DataFrame) -> Figure:
             0.62 * TEXT_WIDTH,
             2,
             2,
-            dict(left=0.075, right=0.985, bottom=0.125, top=0.985, wspace=0.2, hspace=0.62),
+            dict(left=0.075, right=0.985, bottom=0.125, top=0.95, wspace=0.2, hspace=0.62),
         )
         for ax, (column, caption, ylabel) in zip(axes, panels, strict=True):
-            ax.plot(t, samples[column].to_numpy(), color=LINE_COLOR)
+            if exact is not None:
+                _exact_under(ax, exact["t"].to_numpy(), exact[column].to_numpy())
+            ax.plot(t, samples[column].to_numpy(), color=LINE_COLOR, zorder=2)
             ax.set_xlim(t[0], t[-1])
             ax.set_xlabel("$t$", labelpad=1)
             ax.set_ylabel(ylabel, labelpad=2)
             _caption(ax, caption)
+        if exact is not None:
+            _exact_legend(fig)
     return fig
 
 
-def phase_figure(samples: pd.DataFrame) -> Figure:
-    """Three phase trajectories: a) v(x), b) a(v), c) v*a(x)."""
+def _exact_legend(fig: Figure) -> None:
+    handles = [
+        mpl.lines.Line2D([], [], color=LINE_COLOR, linewidth=0.8),
+        mpl.lines.Line2D([], [], color=EXACT_COLOR, linewidth=2.2),
+    ]
+    fig.legend(
+        handles,
+        ["computed", "exact"],
+        loc="upper center",
+        ncols=2,
+        bbox_to_anchor=(0.5, 1.0),
+        handlelength=2.5,
+    )
+
+
+def phase_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) -> Figure:
+    """Three phase trajectories: a) v(x), b) a(v), c) v*a(x); exact ones underneath."""
     panels = [
         ("x", "v", "a) Velocity as function of displacement", "$x$", r"$\dot{x}$"),
         ("v", "a", "b) Acceleration as function of velocity", r"$\dot{x}$", r"$\ddot{x}$"),
@@ -124,63 +168,108 @@ def phase_figure(samples: pd.DataFrame) -> Figure:
     with mpl.rc_context(STYLE):
         fig, axes = _panels(
             TEXT_WIDTH,
-            0.36 * TEXT_WIDTH,
+            0.38 * TEXT_WIDTH,
             1,
             3,
-            dict(left=0.07, right=0.99, bottom=0.29, top=0.975, wspace=0.32),
+            dict(left=0.07, right=0.99, bottom=0.28, top=0.9, wspace=0.32),
         )
         for ax, (xcol, ycol, caption, xlabel, ylabel) in zip(axes, panels, strict=True):
-            ax.plot(samples[xcol].to_numpy(), samples[ycol].to_numpy(), color=LINE_COLOR)
+            if exact is not None:
+                _exact_under(ax, exact[xcol].to_numpy(), exact[ycol].to_numpy())
+            ax.plot(samples[xcol].to_numpy(), samples[ycol].to_numpy(), color=LINE_COLOR, zorder=2)
             ax.set_xlabel(xlabel, labelpad=1)
             ax.set_ylabel(ylabel, labelpad=2)
             _caption(ax, caption)
+        if exact is not None:
+            _exact_legend(fig)
     return fig
 
 
-def force_figure(samples: pd.DataFrame, model: ModelParams) -> Figure:
-    """Friction force P against velocity, with the law (2) and a zoom on the origin.
+def off_law(residual: np.ndarray, force: np.ndarray) -> np.ndarray:
+    """Which samples leave the friction law (see :data:`ON_LAW_RTOL`)."""
+    scale = float(np.max(np.abs(force))) if len(force) else 0.0
+    return residual > ON_LAW_RTOL * (scale or 1.0)
 
-    The samples are drawn as points joined in time order; the two branches
-    P = 2 h2 v (v > 0) and P = 2 h1 v (v < 0) are drawn as dashed lines, so
-    that points off the law stand out. The inset magnifies the origin, where
-    the two methods differ.
+
+def force_figure(samples: pd.DataFrame, model: ModelParams, residual: np.ndarray) -> Figure:
+    """Friction force P against velocity, the law (2) underneath, an inset at the origin.
+
+    Parameters
+    ----------
+    samples : pandas.DataFrame
+        Computed samples.
+    model : ModelParams
+        The model, for the two branches of the law.
+    residual : ndarray, shape (n,)
+        |P - 2h v| per sample (:func:`piperobot.metrics.force_law_residual`).
+
+    Notes
+    -----
+    The samples are points joined in time order. The law P = 2 h2 v (v > 0),
+    2 h1 v (v < 0) is drawn wide and light under them, so both stay visible;
+    samples off the law are marked with crosses, the zero-velocity points of
+    the improved method with circles. The inset spans every off-law sample.
     """
     v = samples["v"].to_numpy()
     force = samples["P"].to_numpy()
     crossing = samples["crossing"].to_numpy()
+    off = off_law(residual, force)
     with mpl.rc_context(STYLE):
         fig, (ax,) = _panels(
             0.55 * TEXT_WIDTH,
-            0.45 * TEXT_WIDTH,
+            0.47 * TEXT_WIDTH,
             1,
             1,
-            dict(left=0.14, right=0.975, bottom=0.13, top=0.975),
+            dict(left=0.14, right=0.975, bottom=0.12, top=0.975),
         )
         ax.set_xlabel(r"$\dot{x}$")
         ax.set_ylabel("$P$")
-        _draw_force(ax, v, force, crossing, model, v.min(), v.max())
+        _draw_force(ax, v, force, crossing, off, model, v.min(), v.max())
         ax.axhline(0.0, color="0.6", linewidth=0.4, zorder=0)
         ax.axvline(0.0, color="0.6", linewidth=0.4, zorder=0)
-        ax.legend(loc="upper left")
-        # the inset spans 6 % of the velocity range on each side of zero
-        zoom = 0.06 * np.max(np.abs(v))
-        near = np.abs(v) <= zoom
-        law = np.array([-2 * model.h1 * zoom, 2 * model.h2 * zoom])
-        low, high = min(law.min(), force[near].min()), max(law.max(), force[near].max())
-        pad = 0.1 * (high - low)
-        inset = ax.inset_axes((0.62, 0.08, 0.35, 0.35))
-        _draw_force(inset, v, force, crossing, model, -zoom, zoom)
-        inset.set_xlim(-zoom, zoom)
-        inset.set_ylim(low - pad, high + pad)
+        ax.legend(loc="upper left", handlelength=1.8)
+        (v_lo, v_hi), (p_lo, p_hi) = _inset_limits(v, force, off, model)
+        inset = ax.inset_axes((0.6, 0.07, 0.37, 0.37))
+        _draw_force(inset, v, force, crossing, off, model, v_lo, v_hi)
+        inset.axhline(0.0, color="0.6", linewidth=0.4, zorder=0)
+        inset.axvline(0.0, color="0.6", linewidth=0.4, zorder=0)
+        inset.set_xlim(v_lo, v_hi)
+        inset.set_ylim(p_lo, p_hi)
         inset.tick_params(labelsize=5.5)
         inset.set_title("near the origin", fontsize=6.0, pad=2)
         ax.indicate_inset_zoom(inset, edgecolor="0.4", linewidth=0.5)
     return fig
 
 
-def _draw_force(ax, v, force, crossing, model: ModelParams, v_min: float, v_max: float) -> None:
+def _inset_limits(v, force, off, model: ModelParams):
+    """Velocity and force ranges that hold the origin and every off-law sample."""
+    span = float(np.max(np.abs(v))) or 1.0
+    v_off = v[off]
+    v_lo, v_hi = min(0.0, *v_off) if v_off.size else 0.0, max(0.0, *v_off) if v_off.size else 0.0
+    width = max(v_hi - v_lo, 0.04 * span)
+    v_lo, v_hi = v_lo - 0.2 * width, v_hi + 0.2 * width
+    near = (v >= v_lo) & (v <= v_hi)
+    law = [2 * model.h1 * v_lo, 2 * model.h2 * v_hi, 0.0]
+    p_lo = min(*law, *force[near]) if near.any() else min(law)
+    p_hi = max(*law, *force[near]) if near.any() else max(law)
+    pad = 0.1 * ((p_hi - p_lo) or 1.0)
+    return (v_lo, v_hi), (p_lo - pad, p_hi + pad)
+
+
+def _draw_force(ax, v, force, crossing, off, model: ModelParams, v_min, v_max) -> None:
+    backward, forward = np.array([min(v_min, 0.0), 0.0]), np.array([0.0, max(v_max, 0.0)])
+    law = {"color": LAW_COLOR, "linewidth": 2.6, "solid_capstyle": "butt", "zorder": 1}
+    ax.plot(forward, 2 * model.h2 * forward, label="law (2)", **law)
+    ax.plot(backward, 2 * model.h1 * backward, **law)
     ax.plot(
-        v, force, color=LINE_COLOR, marker="o", markersize=1.6, linewidth=0.5, label="computed"
+        v,
+        force,
+        color=LINE_COLOR,
+        marker="o",
+        markersize=1.5,
+        linewidth=0.45,
+        label="computed",
+        zorder=2,
     )
     if crossing.any():
         ax.plot(
@@ -188,16 +277,243 @@ def _draw_force(ax, v, force, crossing, model: ModelParams, v_min: float, v_max:
             force[crossing],
             linestyle="none",
             marker="o",
-            markersize=2.8,
+            markersize=3.2,
             markerfacecolor="none",
             markeredgecolor=CROSSING_COLOR,
             markeredgewidth=0.6,
             label="zero-velocity points",
+            zorder=3,
         )
-    backward, forward = np.array([min(v_min, 0.0), 0.0]), np.array([0.0, max(v_max, 0.0)])
-    law = {"color": LAW_COLOR, "linestyle": "--", "linewidth": 0.6}
-    ax.plot(forward, 2 * model.h2 * forward, label="law (2)", **law)
-    ax.plot(backward, 2 * model.h1 * backward, **law)
+    if off.any():
+        ax.plot(
+            v[off],
+            force[off],
+            linestyle="none",
+            marker="x",
+            markersize=3.2,
+            markeredgewidth=0.7,
+            color=OFF_LAW_COLOR,
+            label="off the law",
+            zorder=4,
+        )
+
+
+def error_figure(
+    runs: Mapping[str, tuple[pd.DataFrame, pd.DataFrame]], switch_times: np.ndarray, title: str
+) -> Figure:
+    """Errors against the exact solution in time: a) x - x_exact, b) v - v_exact.
+
+    Parameters
+    ----------
+    runs : dict of str to (samples, errors)
+        Per method: its samples and a frame with columns ``t``, ``x_error``,
+        ``v_error``.
+    switch_times : ndarray
+        Exact switch times, marked by thin vertical lines.
+    title : str
+        What the runs share (e.g. the time step), above the panels.
+    """
+    with mpl.rc_context(STYLE):
+        fig, axes = _panels(
+            TEXT_WIDTH,
+            0.5 * TEXT_WIDTH,
+            2,
+            1,
+            dict(left=0.1, right=0.985, bottom=0.1, top=0.9, hspace=0.35),
+        )
+        for ax, column, label in zip(
+            axes,
+            ("x_error", "v_error"),
+            (r"$x - x_\mathrm{exact}$", r"$\dot{x} - \dot{x}_\mathrm{exact}$"),
+            strict=True,
+        ):
+            for t_switch in switch_times:
+                ax.axvline(t_switch, color="0.85", linewidth=0.5, zorder=0)
+            for method, (_, errors) in runs.items():
+                ax.plot(
+                    errors["t"].to_numpy(),
+                    errors[column].to_numpy(),
+                    color=METHOD_COLORS.get(method, "k"),
+                    label=method,
+                    zorder=2,
+                )
+            ax.axhline(0.0, color="0.5", linewidth=0.4, zorder=1)
+            ax.set_ylabel(label)
+            t_end = max(float(errors["t"].iloc[-1]) for _, errors in runs.values())
+            ax.set_xlim(0.0, t_end)
+        axes[-1].set_xlabel("$t$", labelpad=1)
+        axes[0].legend(loc="lower left", ncols=len(runs))
+        fig.suptitle(title + "; vertical lines: exact switch times", y=0.985)
+    return fig
+
+
+def residual_figure(runs: Mapping[str, tuple[np.ndarray, np.ndarray]], floor: float) -> Figure:
+    """Force-law residual of every sample against time, on a log axis.
+
+    Parameters
+    ----------
+    runs : dict of str to (t, residual)
+        Per case id: the sample times and |P - 2h v| at them.
+    floor : float
+        Residuals at or below it count as on the law; those samples are
+        drawn as grey ticks on the dashed line at ``floor``.
+    """
+    markers = ["o", "s", "^", "v", "D", "P", "X", "<", ">"]
+    colors = ["#d95f02", "#1f3b73", "#e6ab02", "#1b9e77", "#7570b3", "#e7298a", "#666666"]
+    with mpl.rc_context(STYLE):
+        fig, (ax,) = _panels(
+            TEXT_WIDTH, 0.42 * TEXT_WIDTH, 1, 1, dict(left=0.1, right=0.985, bottom=0.13, top=0.83)
+        )
+        ax.set_yscale("log")
+        ax.axhline(floor, color="0.5", linewidth=0.6, linestyle="--", zorder=0)
+        t_end = 0.0
+        for k, (label, (t, residual)) in enumerate(runs.items()):
+            on = residual <= floor
+            ax.plot(
+                t[~on],
+                residual[~on],
+                linestyle="none",
+                marker=markers[k % len(markers)],
+                markersize=2.6,
+                markerfacecolor="none",
+                markeredgewidth=0.6,
+                color=colors[k % len(colors)],
+                label=label,
+            )
+            ax.plot(
+                t[on],
+                np.full(on.sum(), floor),
+                linestyle="none",
+                marker="|",
+                markersize=3.0,
+                markeredgewidth=0.3,
+                color="0.6",
+                zorder=1,
+            )
+            t_end = max(t_end, float(t[-1]))
+        ax.set_xlim(-0.01 * t_end, 1.01 * t_end)
+        ax.set_ylim(floor / 4, None)
+        ax.set_xlabel("$t$", labelpad=1)
+        ax.set_ylabel(r"$|P - 2h\dot{x}|$")
+        ax.legend(
+            loc="lower center",
+            bbox_to_anchor=(0.5, 1.0),
+            ncols=min(len(runs), 4),
+            handletextpad=0.3,
+        )
+        ax.annotate(
+            "on the law (at most $10^{-9}$ of the largest $|P|$): grey ticks on the dashed line",
+            xy=(0.99, floor),
+            xycoords=("axes fraction", "data"),
+            xytext=(0, 3),
+            textcoords="offset points",
+            ha="right",
+            va="bottom",
+            fontsize=6.0,
+            color="0.35",
+        )
+    return fig
+
+
+def convergence_figure(errors: pd.DataFrame, metrics: Sequence[tuple[str, str]]) -> Figure:
+    """Errors against the time step, log-log, both methods, reference slopes 1 and 2.
+
+    Parameters
+    ----------
+    errors : pandas.DataFrame
+        One row per (steps_per_period, method): columns ``T``, ``method`` and
+        the metrics.
+    metrics : sequence of (column, label)
+        The metrics to draw, one panel each.
+    """
+    cols = 2
+    rows = -(-len(metrics) // cols)
+    with mpl.rc_context(STYLE):
+        fig, axes = _panels(
+            TEXT_WIDTH,
+            0.36 * TEXT_WIDTH * rows,
+            rows,
+            cols,
+            dict(
+                left=0.1,
+                right=0.985,
+                bottom=0.1 / rows,
+                top=1 - 0.06 / rows,
+                wspace=0.3,
+                hspace=0.45,
+            ),
+        )
+        for ax, (column, label) in zip(axes, metrics, strict=False):
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            for method, group in errors.groupby("method", sort=False):
+                group = group.sort_values("T")
+                y = group[column].abs().to_numpy()
+                keep = y > 0
+                ax.plot(
+                    group["T"].to_numpy()[keep],
+                    y[keep],
+                    marker="o",
+                    markersize=2.6,
+                    color=METHOD_COLORS.get(method, "k"),
+                    label=method,
+                )
+            T = np.sort(errors["T"].unique())
+            anchor = errors[column].abs()
+            anchor = (
+                float(np.exp(np.mean(np.log(anchor[anchor > 0])))) if (anchor > 0).any() else 1.0
+            )
+            middle = float(np.exp(np.mean(np.log(T))))
+            for order, style in ((1, ":"), (2, "--")):
+                ax.plot(
+                    T,
+                    anchor * (T / middle) ** order,
+                    color="0.45",
+                    linewidth=0.6,
+                    linestyle=style,
+                    label=f"slope {order}",
+                )
+            ax.set_xlabel("$T$", labelpad=1)
+            ax.set_title(label)
+        for ax in axes[len(metrics) :]:
+            ax.set_visible(False)
+        axes[0].legend(loc="lower right", fontsize=6.0)
+    return fig
+
+
+def case_figures(samples: pd.DataFrame, case: Case) -> dict[str, Figure]:
+    """Draw the three figures of a case, the exact solution drawn under the computed one."""
+    exact = exact_samples(solve_exact(case.model, case.t_end), EXACT_POINTS_PER_PERIOD)
+    residual = force_law_residual(case.model, samples)
+    return {
+        "dynamics": dynamics_figure(samples, exact),
+        "phase": phase_figure(samples, exact),
+        "force": force_figure(samples, case.model, residual),
+    }
+
+
+def errors_figure(runs: Sequence[tuple[pd.DataFrame, Case]]) -> Figure:
+    """:func:`error_figure` of runs that share their model and time step."""
+    cases = [case for _, case in runs]
+    exact = solve_exact(cases[0].model, max(c.t_end for c in cases))
+    by_method = {case.method: (s, errors_in_time(s, exact)) for s, case in runs}
+    T = cases[0].time_step
+    step = (
+        rf"$T = 2\pi/{cases[0].steps_per_period}$" if cases[0].steps_per_period else f"$T = {T:g}$"
+    )
+    return error_figure(
+        by_method, exact.switch_times, f"Errors against the exact solution, {step}"
+    )
+
+
+def residuals_figure(runs: Mapping[str, tuple[pd.DataFrame, Case]]) -> Figure:
+    """:func:`residual_figure` of several cases, with the floor of :data:`ON_LAW_RTOL`."""
+    residuals = {
+        case_id: (s["t"].to_numpy(), force_law_residual(case.model, s))
+        for case_id, (s, case) in runs.items()
+    }
+    scale = max(float(np.max(np.abs(s["P"].to_numpy()))) for s, _ in runs.values())
+    return residual_figure(residuals, ON_LAW_RTOL * (scale or 1.0))
 
 
 def save_figure(fig: Figure, pdf_path: str | Path, png_path: str | Path) -> None:

@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import ModelParams
+from piperobot.model import forcing
 
 #: Stored columns, in order (spec section 4).
 COLUMNS = ("t", "x", "v", "a", "va", "P", "coef", "crossing")
@@ -38,7 +39,7 @@ def samples_frame(p: ModelParams, t, x, v, a, coef, crossing) -> pd.DataFrame:
             "v": v,
             "a": a,
             "va": v * a,
-            "P": p.f * np.sin(p.omega * t) - a,
+            "P": forcing(p, t) - a,
             "coef": np.asarray(coef, dtype=np.float64),
             "crossing": np.asarray(crossing, dtype=bool),
         },

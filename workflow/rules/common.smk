@@ -1,7 +1,6 @@
-# Everything that is not a rule: config validation, the case list and the
-# package files each stage depends on.
+# Everything that is not a rule: config validation, the case list, the
+# package files each stage depends on, and the targets of `rule all`.
 import os
-import re
 import shutil
 import sys
 from pathlib import Path
@@ -13,39 +12,92 @@ sys.path.insert(0, str(SRC))
 os.environ["PYTHONPATH"] = str(SRC)
 
 from piperobot.config import ConfigError, load_pipeline_config  # noqa: E402
+from piperobot.configfile import read_config_file  # noqa: E402
 
-try:
-    SETTINGS = load_pipeline_config(config)
-except ConfigError as error:
-    sys.exit("\n".join(f"config error: {line}" for line in str(error).splitlines()))
 
+def _load_settings():
+    """Validate the config Snakemake assembled, after reading its files strictly.
+
+    Snakemake has already parsed the files (keeping the last of two equal
+    keys); reading them again finds what its parser lets pass.
+    """
+    try:
+        for path in dict.fromkeys(workflow.configfiles):
+            try:
+                read_config_file(path)
+            except ConfigError as error:
+                raise ConfigError(f"{path}: {error}") from None
+        settings = load_pipeline_config(config)
+    except ConfigError as error:
+        sys.exit("\n".join(f"config error: {line}" for line in str(error).splitlines()))
+    if problem := settings.paper_problem():
+        sys.exit(f"config error: {problem}")
+    return settings
+
+
+SETTINGS = _load_settings()
 CASES = SETTINGS.case_list()
 CASE_IDS = list(CASES)
+DRAWN = SETTINGS.cases.with_figures()
+GRID_STEPS = list(dict.fromkeys(SETTINGS.cases.grid.steps_per_period))
+GRID_CASES = CASE_IDS[: len(GRID_STEPS) * len(SETTINGS.cases.grid.method)]
 
 
 wildcard_constraints:
-    case="|".join(map(re.escape, CASE_IDS)),
+    case=r"[A-Za-z0-9][A-Za-z0-9_.-]*",
+    steps=r"\d+",
 
 
 def package_files(*modules):
-    """Source files of the package modules a rule runs, as rule inputs."""
-    return [str(SRC / "piperobot" / f"{name}.py") for name in ("__init__", *modules)]
+    """Source files of the package modules a rule runs, as rule inputs.
+
+    The paths are relative to the working folder where they can be, so that
+    a finished copy of the checkout is up to date in its new place.
+    """
+    here = Path.cwd()
+    files = [SRC / "piperobot" / f"{name}.py" for name in ("__init__", "jobs", *modules)]
+    return [os.path.relpath(p, here) if p.is_relative_to(here) else str(p) for p in files]
 
 
-CORE = ("config", "model", "integrators", "methods", "samples", "io")
+CORE = ("config", "model", "integrators", "methods", "samples", "io", "exact", "metrics")
 SIMULATE_CODE = package_files(*CORE)
-METRICS_CODE = package_files(*CORE, "exact", "metrics")
+METRICS_CODE = package_files(*CORE)
 PLOT_CODE = package_files(*CORE, "plotting")
-TABLE_CODE = package_files(*CORE, "exact", "metrics", "latex")
+TABLE_CODE = package_files(*CORE, "latex")
+STUDY_CODE = package_files(*CORE, "latex", "studies")
 
 
 def case_json(wildcards):
     return CASES[wildcards.case].model_dump_json()
 
 
+def figure_label(case_id, kind):
+    """The paper's number of a case figure, for the HTML report."""
+    from piperobot.latex import figure_number
+
+    return f"Fig. {figure_number(CASE_IDS.index(case_id), kind)}"
+
+
+def case_figure(kind, ext):
+    """One figure file of a case; the PNGs go into the HTML report."""
+    path = f"results/figures/{{case}}/{kind}.{ext}"
+    if ext == "pdf":
+        return path
+    return report(
+        path,
+        caption=f"../report/{kind}.rst",
+        category="Figures",
+        subcategory="{case}",
+        labels=lambda wildcards: {
+            "case": wildcards.case,
+            "figure": figure_label(wildcards.case, kind),
+        },
+    )
+
+
 TEX_HINT = (
     "install TeX with `bash scripts/setup.sh` or `apt-get install latexmk texlive-latex-base "
-    "texlive-latex-recommended texlive-fonts-recommended`"
+    "texlive-latex-recommended texlive-fonts-recommended lmodern`"
 )
 
 
@@ -61,18 +113,10 @@ def paper_pdf():
 
 
 PAPER_PDF = paper_pdf()
-
-
-def _figure_numbers():
-    from piperobot.latex import figure_numbers
-
-    return {case_id: figure_numbers(i) for i, case_id in enumerate(CASE_IDS)}
-
-
-FIGURE_NUMBERS = _figure_numbers()
-ALL_FIGURES = [
-    f"results/figures/fig{n}.{ext}"
-    for numbers in FIGURE_NUMBERS.values()
-    for n in numbers.values()
-    for ext in ("pdf", "png")
+FIGURE_KINDS = ("dynamics", "phase", "force")
+STUDY_FIGURES = [
+    *[f"results/figures/studies/errors-n{n}" for n in GRID_STEPS],
+    *(["results/figures/studies/force-residuals"] if GRID_CASES else []),
+    "results/figures/studies/convergence",
 ]
+STUDY_FIGURES_PDF = [f"{name}.pdf" for name in STUDY_FIGURES]

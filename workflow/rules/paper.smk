@@ -7,11 +7,15 @@ rule make_tables:
         code=TABLE_CODE,
     output:
         csv=report("results/metrics.csv", caption="../report/metrics.rst", category="Tables"),
-        table="results/tables/metrics.tex",
+        tables="results/tables/tables.tex",
         macros="results/tables/macros.tex",
         figures="results/tables/figures.tex",
+        appendix="results/tables/appendix.tex",
+        studyfigures="results/tables/studyfigures.tex",
     params:
         cases={case_id: case.model_dump_json() for case_id, case in CASES.items()},
+        drawn=DRAWN,
+        grid_steps=GRID_STEPS,
         model=SETTINGS.model.model_dump_json(),
     log:
         "results/logs/make_tables.log",
@@ -23,7 +27,11 @@ rule build_paper:
     input:
         tex="paper/main.tex",
         tables=rules.make_tables.output,
-        figures=ALL_FIGURES,
+        convergence=rules.compute_convergence.output,
+        figures=expand(
+            "results/figures/{case}/{kind}.pdf", case=DRAWN, kind=FIGURE_KINDS
+        ),
+        study_figures=STUDY_FIGURES_PDF,
     output:
         pdf=report("results/paper/main.pdf", caption="../report/paper.rst", category="Paper"),
     log:

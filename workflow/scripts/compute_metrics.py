@@ -1,16 +1,13 @@
 """Score one case against the exact solution; write its metrics as JSON."""
 
-import json
-import logging
+from pathlib import Path
 
-from piperobot import compute_metrics, read_samples
+from piperobot import compute_metrics
+from piperobot.jobs import job_log, read_input_samples
+from piperobot.metrics import metrics_json
 
-logging.basicConfig(
-    filename=snakemake.log[0], filemode="w", level=logging.INFO, format="%(message)s"
-)
-samples, case = read_samples(snakemake.input.samples)
-metrics = compute_metrics(samples, case)
-with open(snakemake.output.metrics, "w") as handle:
-    json.dump(metrics, handle, indent=1)
-    handle.write("\n")
-logging.info("%s: %s", snakemake.wildcards.get("case", ""), metrics)
+with job_log(snakemake.log[0], f"compute_metrics {snakemake.wildcards.case}") as log:
+    samples, case = read_input_samples(snakemake.input.samples)
+    metrics = compute_metrics(samples, case)
+    Path(snakemake.output.metrics).write_text(metrics_json(metrics))
+    log.info("%s: %s", snakemake.wildcards.case, metrics)

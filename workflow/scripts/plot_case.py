@@ -1,19 +1,11 @@
 """Draw the three figures of one case: dynamics, phase trajectories, force."""
 
-import logging
+from piperobot.jobs import job_log, read_input_samples
+from piperobot.plotting import case_figures, save_figure
 
-from piperobot import read_samples
-from piperobot.plotting import dynamics_figure, force_figure, phase_figure, save_figure
-
-logging.basicConfig(
-    filename=snakemake.log[0], filemode="w", level=logging.INFO, format="%(message)s"
-)
-samples, case = read_samples(snakemake.input.samples)
-out = snakemake.output
-for kind, figure in [
-    ("dynamics", dynamics_figure(samples)),
-    ("phase", phase_figure(samples)),
-    ("force", force_figure(samples, case.model)),
-]:
-    save_figure(figure, out[f"{kind}_pdf"], out[f"{kind}_png"])
-    logging.info("%s figure: %s", kind, out[f"{kind}_pdf"])
+with job_log(snakemake.log[0], f"plot_case {snakemake.wildcards.case}") as log:
+    samples, case = read_input_samples(snakemake.input.samples)
+    out = snakemake.output
+    for kind, figure in case_figures(samples, case).items():
+        save_figure(figure, out[f"{kind}_pdf"], out[f"{kind}_png"])
+        log.info("%s figure: %s", kind, out[f"{kind}_pdf"])

@@ -1,0 +1,127 @@
+"""Reading config files strictly, and merging them the way Snakemake does.
+
+PyYAML on its own keeps the last of two equal keys, expands aliases without
+limit when the result is copied, and recurses once per nesting level. A
+config file here is read as UTF-8 text, composed into YAML nodes, and walked
+once before anything is built from it: a repeated key is an error naming its
+key path, aliases may not expand to more than :data:`MAX_NODES` nodes, and
+nesting stops at :data:`MAX_DEPTH` levels.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Iterable
+from pathlib import Path
+
+import yaml
+
+from piperobot.config import ConfigError, PipelineConfig, load_pipeline_config
+
+#: Nodes a file may expand to, aliases counted at every use. The paper's
+#: config has about 40; a case list of thousands stays far below.
+MAX_NODES = 200_000
+#: Nesting levels a file may have (the config's own depth is 4).
+MAX_DEPTH = 32
+#: Largest config file read, in bytes.
+MAX_BYTES = 10_000_000
+
+
+def read_config_file(path: str | Path) -> dict:
+    """Read one YAML (or JSON) config file into a dict.
+
+    Raises
+    ------
+    ConfigError
+        One line without the file name (the caller names the file): not
+        readable, not UTF-8, not YAML, a repeated key (with its key path),
+        too many nodes or levels, or a top level that is not a mapping of
+        keys (an empty file included: Snakemake refuses it too).
+    """
+    path = Path(path)
+    try:
+        if path.is_dir():
+            raise ConfigError("is a folder, not a config file")
+        if path.stat().st_size > MAX_BYTES:
+            raise ConfigError(f"larger than {MAX_BYTES} bytes")
+        raw = path.read_bytes()
+    except OSError as error:
+        raise ConfigError(f"cannot read: {error.strerror or error}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise ConfigError(
+            f"not UTF-8 text (byte 0x{raw[error.start]:02x} at offset {error.start})"
+        ) from None
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError as error:
+        raise ConfigError("not valid YAML: " + " ".join(str(error).split())) from None
+    except RecursionError:
+        raise ConfigError(f"nested deeper than {MAX_DEPTH} levels") from None
+    if node is None or not isinstance(node, yaml.MappingNode):
+        raise ConfigError("the top level must be a mapping of keys (this file has none)")
+    _check_nodes(node)
+    try:
+        return yaml.load(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError as error:
+        raise ConfigError("not valid YAML: " + " ".join(str(error).split())) from None
+
+
+def _check_nodes(root: yaml.Node) -> None:
+    """Walk the node tree: repeated keys, expanded size and depth."""
+    budget = MAX_NODES
+    todo: list[tuple[yaml.Node, str, int]] = [(root, "", 0)]
+    while todo:
+        node, path, depth = todo.pop()
+        budget -= 1
+        if budget < 0:
+            raise ConfigError(
+                f"expands to more than {MAX_NODES} values (aliases counted at every use)"
+            )
+        if depth > MAX_DEPTH:
+            raise ConfigError(f"{path}: nested deeper than {MAX_DEPTH} levels")
+        if isinstance(node, yaml.MappingNode):
+            seen = set()
+            for key_node, value_node in node.value:
+                key = key_node.value if isinstance(key_node, yaml.ScalarNode) else "?"
+                where = f"{path}.{key}" if path else key
+                if key in seen:
+                    raise ConfigError(f"{where}: repeated key; give each key once")
+                seen.add(key)
+                todo.append((value_node, where, depth + 1))
+        elif isinstance(node, yaml.SequenceNode):
+            todo += [(item, f"{path}[{i}]", depth + 1) for i, item in enumerate(node.value)]
+
+
+def merge_config(base: dict, override: dict) -> dict:
+    """Merge ``override`` into a copy of ``base`` as Snakemake merges ``--configfile``.
+
+    Mappings merge key by key, recursively; any other value (a list
+    included) replaces the one before it.
+    """
+    merged = copy.deepcopy(base)
+    for key, value in override.items():
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = merge_config(merged[key], value)
+        else:
+            merged[key] = copy.deepcopy(value)
+    return merged
+
+
+def load_config_files(paths: Iterable[str | Path]) -> PipelineConfig:
+    """Read, merge in order and validate config files.
+
+    Raises
+    ------
+    ConfigError
+        Lines that start with the file name where a file is at fault, or
+        with the key path where the merged values are.
+    """
+    merged: dict = {}
+    for path in paths:
+        try:
+            merged = merge_config(merged, read_config_file(path))
+        except ConfigError as error:
+            raise ConfigError(f"{path}: {error}") from None
+    return load_pipeline_config(merged)

@@ -1,0 +1,77 @@
+# Studies beyond the paper: errors in time at each grid step size, the
+# force-law residual of every grid sample, and the convergence study.
+
+
+rule plot_errors:
+    input:
+        samples=lambda wildcards: expand(
+            rules.simulate_case.output.samples,
+            case=[i for i in GRID_CASES if CASES[i].steps_per_period == int(wildcards.steps)],
+        ),
+        code=PLOT_CODE,
+    output:
+        pdf="results/figures/studies/errors-n{steps}.pdf",
+        png=report(
+            "results/figures/studies/errors-n{steps}.png",
+            caption="../report/errors.rst",
+            category="Studies",
+            subcategory="Errors in time",
+            labels={"step": "2 pi / {steps}"},
+        ),
+    log:
+        "results/logs/plot_errors/n{steps}.log",
+    script:
+        "../scripts/plot_errors.py"
+
+
+rule plot_force_residuals:
+    input:
+        samples=expand(rules.simulate_case.output.samples, case=GRID_CASES),
+        code=PLOT_CODE,
+    output:
+        pdf="results/figures/studies/force-residuals.pdf",
+        png=report(
+            "results/figures/studies/force-residuals.png",
+            caption="../report/residuals.rst",
+            category="Studies",
+            subcategory="Force-law residual",
+        ),
+    log:
+        "results/logs/plot_force_residuals.log",
+    script:
+        "../scripts/plot_force_residuals.py"
+
+
+rule compute_convergence:
+    input:
+        code=STUDY_CODE,
+    output:
+        errors="results/studies/convergence/errors.csv",
+        orders="results/studies/convergence/orders.csv",
+        table="results/studies/convergence/orders.tex",
+        macros="results/studies/convergence/macros.tex",
+    params:
+        study=SETTINGS.studies.convergence.model_dump_json(),
+        model=SETTINGS.model.model_dump_json(),
+    log:
+        "results/logs/compute_convergence.log",
+    script:
+        "../scripts/compute_convergence.py"
+
+
+rule plot_convergence:
+    input:
+        errors=rules.compute_convergence.output.errors,
+        code=PLOT_CODE,
+    output:
+        pdf="results/figures/studies/convergence.pdf",
+        png=report(
+            "results/figures/studies/convergence.png",
+            caption="../report/convergence.rst",
+            category="Studies",
+            subcategory="Convergence",
+        ),
+    log:
+        "results/logs/plot_convergence.log",
+    script:
+        "../scripts/plot_convergence.py"
