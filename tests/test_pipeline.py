@@ -167,6 +167,20 @@ def test_every_documented_output_is_a_target(two_builds, tmp_path):
     assert jobs["compute_metrics"] == 1 and "simulate_case" not in jobs
 
 
+def test_the_latex_build_of_a_killed_run_is_cleaned(tmp_path, two_builds):
+    root = checkout(tmp_path / "piperobot")
+    shutil.copytree(two_builds[0] / "results", root / "results")
+    shutil.copytree(two_builds[0] / ".snakemake", root / ".snakemake")
+    (root / "always.yaml").write_text(ALWAYS)
+    stale = root / "results" / "paper" / ".build"
+    stale.mkdir()
+    (stale / "main.aux").write_text("left by a build that was killed")
+    pdf = (root / "results" / "paper" / "main.pdf").read_bytes()
+    snakemake(root, "--forcerun", "build_paper", "--configfile", "always.yaml")
+    assert not stale.exists()
+    assert (root / "results" / "paper" / "main.pdf").read_bytes() == pdf
+
+
 def test_a_new_case_is_a_config_edit(two_builds):
     root = two_builds[0]
     (root / "extra.yaml").write_text(NO_PDF + EXTRA_CASE)

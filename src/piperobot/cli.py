@@ -142,9 +142,7 @@ def build_parser() -> argparse.ArgumentParser:
         "Print (or write) the JSON Schema of config.yaml, generated from the models that "
         "validate it.",
     )
-    schema_cmd.add_argument(
-        "--out", type=Path, metavar="FILE.json", help="write it here instead of stdout"
-    )
+    schema_cmd.add_argument("--out", metavar="FILE.json", help="write it here instead of stdout")
     return parser
 
 
@@ -160,9 +158,8 @@ def _add_run_options(parser: argparse.ArgumentParser) -> None:
         parser.add_argument(
             f"--{name}", type=float, default=field.default, help=f"{field.default} by default"
         )
-    parser.add_argument(
-        "--out", type=Path, required=True, metavar="FILE.parquet", help="where to write"
-    )
+    # a str, not a Path: Path("dir/") drops the slash that marks a folder
+    parser.add_argument("--out", required=True, metavar="FILE.parquet", help="where to write")
 
 
 def _validate(model: type[BaseModel], values: dict, command: str) -> BaseModel:

@@ -106,9 +106,13 @@ def _check_one_time_step(item: BaseModel) -> None:
         )
 
 
-def full_steps(t_end: float, T: float) -> int:
-    """Count the steps of length T (the last one shortened) that reach ``t_end``."""
-    return max(1, math.ceil(t_end / T))
+def full_steps(t_end: float, T: float) -> float:
+    """Count the steps of length T (the last one shortened) that reach ``t_end``.
+
+    Infinite where t_end / T overflows.
+    """
+    ratio = t_end / T
+    return max(1, math.ceil(ratio)) if math.isfinite(ratio) else math.inf
 
 
 class Case(StrictModel):
@@ -131,7 +135,7 @@ class Case(StrictModel):
         steps = full_steps(self.t_end, self.time_step)
         if steps > MAX_STEPS:
             raise ValueError(
-                f"{steps} time steps exceed the limit of {MAX_STEPS} per case; "
+                f"{steps:.3g} time steps exceed the limit of {MAX_STEPS} per case; "
                 "use a larger time step or fewer periods"
             )
         return self
@@ -510,7 +514,9 @@ def error_message(item: dict) -> str:
     if item["type"] in _BOUNDS:
         key, words = _BOUNDS[item["type"]]
         bound = item.get("ctx", {}).get(key)
-        if isinstance(bound, int | float):
+        if isinstance(bound, int):
+            return f"Input should be {words} {bound}"
+        if isinstance(bound, float):
             return f"Input should be {words} {bound:g}"
     return item["msg"].removeprefix("Value error, ")
 
