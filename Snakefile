@@ -27,5 +27,6 @@ rule all:
         expand("{name}.{ext}", name=STUDY_FIGURES, ext=("pdf", "png")),
         rules.make_tables.output,
         rules.compute_convergence.output,
+        rules.gather_design.output,
         PAPER_PDF,
     default_target: True

@@ -1,4 +1,4 @@
-"""The ``piperobot`` command: simulate, exact, metrics, check-config, compare-metrics, schema.
+"""The ``piperobot`` command line: simulate, exact, metrics, design, and the config checks.
 
 Every input is validated before anything is computed or written; a bad one
 ends the program with exit status 2 and one line on stderr that names the
@@ -12,6 +12,7 @@ import math
 import os
 import shutil
 import sys
+import time
 from collections.abc import Sequence
 from importlib.metadata import version
 from pathlib import Path
@@ -22,6 +23,7 @@ from pydantic import BaseModel, ValidationError
 from piperobot.config import (
     Case,
     ConfigError,
+    DesignStudy,
     ExactRun,
     ModelParams,
     config_schema,
@@ -47,6 +49,7 @@ OPTION_NAMES = {
 RUN_OPTIONS = {
     "simulate": "--steps-per-period/--time-step/--periods",
     "exact": "--points-per-period/--periods",
+    "design": "--f/--h1/--x0/--v0",
 }
 #: Columns of a metrics table that must hold numbers (others compare as text).
 NUMERIC_COLUMNS = (*METRIC_NAMES, "steps_per_period", "T")
@@ -135,6 +138,80 @@ def build_parser() -> argparse.ArgumentParser:
     )
     compare_cmd.add_argument("--rtol", type=float, default=1e-9, help="default 1e-9")
     compare_cmd.add_argument("--atol", type=float, default=1e-12, help="default 1e-12")
+
+    design_cmd = command(
+        "design",
+        "compute a design map to a Parquet file",
+        "Compute the design map of spec section 9 outside Snakemake: at every (omega, "
+        "h_ratio) point the exact steady drift and mean velocity, and for each method and "
+        "step size the drift over the last period with its relative error. Defaults are "
+        "those of studies.design. A progress bar goes to stderr when the work takes more "
+        "than a second and stderr is a terminal.",
+    )
+    defaults = DesignStudy()
+    design_cmd.add_argument(
+        "--omega-start",
+        type=float,
+        default=defaults.omega.start,
+        metavar="W",
+        help=f"lowest omega (default {defaults.omega.start})",
+    )
+    design_cmd.add_argument(
+        "--omega-stop",
+        type=float,
+        default=defaults.omega.stop,
+        metavar="W",
+        help=f"highest omega (default {defaults.omega.stop})",
+    )
+    design_cmd.add_argument(
+        "--omega-num",
+        type=int,
+        default=defaults.omega.num,
+        metavar="N",
+        help=f"frequencies, evenly spaced (default {defaults.omega.num})",
+    )
+    design_cmd.add_argument(
+        "--h-ratio",
+        type=float,
+        nargs="+",
+        default=defaults.h_ratio,
+        metavar="R",
+        help="h2/h1 values in [0, 1) (default "
+        + " ".join(f"{r:g}" for r in defaults.h_ratio)
+        + ")",
+    )
+    design_cmd.add_argument(
+        "--steps-per-period",
+        type=int,
+        nargs="+",
+        default=defaults.steps_per_period,
+        metavar="N",
+        help="step sizes (default 40 80)",
+    )
+    design_cmd.add_argument(
+        "--method",
+        nargs="+",
+        choices=["conventional", "improved"],
+        default=defaults.method,
+        help="methods (default both)",
+    )
+    design_cmd.add_argument(
+        "--periods",
+        type=int,
+        default=defaults.periods,
+        metavar="K",
+        help=f"periods of each numerical run (default {defaults.periods})",
+    )
+    for name in ("f", "h1", "x0", "v0"):
+        design_cmd.add_argument(
+            f"--{name}",
+            type=float,
+            default=ModelParams.model_fields[name].default,
+            help=f"{ModelParams.model_fields[name].default} by default",
+        )
+    design_cmd.add_argument(
+        "--out", required=True, metavar="FILE.parquet", help="where to write the table"
+    )
 
     schema_cmd = command(
         "schema",
@@ -294,6 +371,75 @@ def _run_compare_metrics(args: argparse.Namespace) -> int:
     return 1
 
 
+DESIGN_OPTIONS = {
+    "start": "--omega-start",
+    "stop": "--omega-stop",
+    "num": "--omega-num",
+    "h_ratio": "--h-ratio",
+    "steps_per_period": "--steps-per-period",
+    "method": "--method",
+    "periods": "--periods",
+}
+
+
+def _run_design(args: argparse.Namespace) -> None:
+    from piperobot.design import design_points, design_table
+    from piperobot.io import write_table
+
+    values = {
+        "omega": {"start": args.omega_start, "stop": args.omega_stop, "num": args.omega_num},
+        "h_ratio": args.h_ratio,
+        "steps_per_period": args.steps_per_period,
+        "method": args.method,
+        "periods": args.periods,
+    }
+    try:
+        study = DesignStudy.model_validate(values)
+    except ValidationError as error:
+        item = error.errors(include_url=False)[0]
+        field = next((str(p) for p in reversed(item["loc"]) if isinstance(p, str)), "")
+        option = DESIGN_OPTIONS.get(field, "--periods/--steps-per-period/--omega-num")
+        message = error_message(item).replace("Input should be", "must be")
+        got = f" (got {short_repr(item['input'])})" if field else ""
+        raise UsageError(f"{option}: {message}{got}") from None
+    base = {"omega": 1.0, "h2": 0.0, **{n: getattr(args, n) for n in ("f", "h1", "x0", "v0")}}
+    model = _validate(ModelParams, base, "design")
+    progress = ProgressBar("design", "points")
+    try:
+        table = design_table(study, model, design_points(study), progress)
+    finally:
+        progress.close()
+    _write(lambda: write_table(table, study.model_dump_json(), args.out))
+
+
+class ProgressBar:
+    """A one-line progress bar on stderr, shown only on a terminal and after ``delay`` s."""
+
+    def __init__(self, label: str, unit: str, delay: float = 1.0, stream=None) -> None:
+        self.label, self.unit, self.delay = label, unit, delay
+        self.stream = stream or sys.stderr
+        self.start = time.monotonic()
+        self.shown = False
+
+    def __call__(self, done: int, total: int) -> None:
+        """Show that ``done`` of ``total`` units are finished."""
+        elapsed = time.monotonic() - self.start
+        if not self.stream.isatty() or (not self.shown and elapsed < self.delay):
+            return
+        width = 30
+        filled = round(width * done / total) if total else width
+        bar = "#" * filled + "-" * (width - filled)
+        self.stream.write(f"\r{self.label} [{bar}] {done}/{total} {self.unit}, {elapsed:.0f} s")
+        self.stream.flush()
+        self.shown = True
+
+    def close(self) -> None:
+        """End the bar's line, if one was drawn."""
+        if self.shown:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
 def _run_schema(args: argparse.Namespace) -> None:
     import json
 
@@ -311,6 +457,7 @@ COMMANDS = {
     "check-config": _run_check_config,
     "compare-metrics": _run_compare_metrics,
     "schema": _run_schema,
+    "design": _run_design,
 }
 
 

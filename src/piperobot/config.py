@@ -428,6 +428,13 @@ class PipelineConfig(StrictModel):
                     f"paper.pdf: the paper's text shows the figures of case {case_id}; "
                     "set figures: true for it or paper: {pdf: never}"
                 )
+        for name in ("convergence", "design"):
+            methods = getattr(self.studies, name).method
+            if set(methods) != {"conventional", "improved"}:
+                return (
+                    f"paper.pdf: the paper's text compares both methods in studies.{name}; "
+                    f"set studies.{name}.method: [conventional, improved] or paper: {{pdf: never}}"
+                )
         return None
 
 

@@ -267,6 +267,55 @@ def _check_values(samples: pd.DataFrame, run: Case | ExactRun) -> None:
         )
 
 
+def write_table(frame: pd.DataFrame, description: str, path: str | Path) -> None:
+    """Write a study table (e.g. the design map) to Parquet, by the rules of :func:`write_output`.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The table; its column types are kept.
+    description : str
+        JSON of what produced it (the study's settings), stored in the
+        metadata with the library versions and nothing that varies.
+    path : str or Path
+        Destination.
+    """
+    table = pa.Table.from_pandas(frame, preserve_index=False)
+    metadata = {
+        "piperobot.kind": "table",
+        "piperobot.run": description,
+        "piperobot.versions": json.dumps(library_versions(), sort_keys=True),
+    }
+    sink = pa.BufferOutputStream()
+    pq.write_table(
+        table.replace_schema_metadata(metadata),
+        sink,
+        compression="zstd",
+        write_page_checksum=True,
+    )
+    write_output(sink.getvalue().to_pybytes(), path)
+
+
+def read_table(path: str | Path) -> pd.DataFrame:
+    """Read a table written by :func:`write_table`, verifying its checksums.
+
+    Raises
+    ------
+    SamplesError
+        One line, when the file is missing, corrupt or not such a table.
+    """
+    if not os.path.isfile(path):
+        raise SamplesError("no such file")
+    try:
+        table = pq.read_table(path, page_checksum_verification=True)
+    except (OSError, pa.ArrowException) as error:
+        reason = " ".join(str(error).split())[:200]
+        raise SamplesError(f"not a readable Parquet file or corrupt ({reason})") from None
+    if (table.schema.metadata or {}).get(b"piperobot.kind") != b"table":
+        raise SamplesError("not a piperobot table")
+    return table.replace_schema_metadata(None).to_pandas()
+
+
 def read_metadata(path: str | Path) -> dict[str, str]:
     """Return the piperobot key-value metadata of a samples file."""
     raw = pq.read_schema(path).metadata or {}

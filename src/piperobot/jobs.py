@@ -88,6 +88,18 @@ def read_input_samples(path: str | Path):
         ) from None
 
 
+def read_input_table(path: str | Path):
+    """Read a study table that an earlier job wrote, or say which file to delete."""
+    from piperobot.io import SamplesError, read_table
+
+    try:
+        return read_table(path)
+    except SamplesError as error:
+        raise InputError(
+            f"{path} cannot be used ({error}); delete it and run again to recompute it"
+        ) from None
+
+
 #: Scratch folder of the LaTeX build, below the PDF's folder. Snakemake's lock
 #: on the working folder means one build at a time, so a leftover is stale.
 BUILD_FOLDER = ".build"

@@ -6,6 +6,8 @@ build on these definitions.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from piperobot.config import ModelParams
@@ -31,3 +33,19 @@ def friction_coefficients(p: ModelParams, v: np.ndarray, a: np.ndarray) -> np.nd
     """Vectorised :func:`friction_coefficient` over arrays of states."""
     forward = (v > 0.0) | ((v == 0.0) & (a > 0.0))
     return np.where(forward, 2.0 * p.h2, 2.0 * p.h1)
+
+
+def quasi_static_velocity(f: float, h1: float, h2: float) -> float:
+    """Mean velocity of the robot as omega -> 0: (|f|/pi) (1/(2 h2) - 1/(2 h1)).
+
+    At very slow forcing the velocity follows the force, v = f sin(wt) / 2h,
+    with 2h = 2 h2 while it is positive and 2 h1 while it is negative; its
+    mean over a period is the expression above (spec section 9 writes it for
+    f > 0; the sign of f only shifts the phase). Infinite for h2 = 0, minus
+    infinity for h1 = 0 < h2.
+    """
+    forward = math.inf if h2 == 0.0 else 1.0 / (2.0 * h2)
+    backward = math.inf if h1 == 0.0 else 1.0 / (2.0 * h1)
+    if math.isinf(forward) and math.isinf(backward):
+        return math.nan
+    return abs(f) / math.pi * (forward - backward)

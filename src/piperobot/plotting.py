@@ -8,6 +8,7 @@ with no date or version that would change from run to run.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -21,6 +22,7 @@ from matplotlib.figure import Figure
 from piperobot.config import Case, ModelParams
 from piperobot.exact import exact_samples, solve_exact
 from piperobot.metrics import errors_in_time, force_law_residual
+from piperobot.model import quasi_static_velocity
 
 #: Shared look: serif text at the size of a journal's captions, thin lines,
 #: inward ticks on all sides, no chart junk.
@@ -478,6 +480,110 @@ def convergence_figure(errors: pd.DataFrame, metrics: Sequence[tuple[str, str]])
         for ax in axes[len(metrics) :]:
             ax.set_visible(False)
         axes[0].legend(loc="lower right", fontsize=6.0)
+    return fig
+
+
+def design_velocity_figure(table: pd.DataFrame) -> Figure:
+    """Exact mean velocity against omega, one curve per h_ratio, quasi-static limits drawn.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The design table (:data:`piperobot.design.DESIGN_COLUMNS`).
+    """
+    points = table.drop_duplicates(["omega", "h_ratio"])
+    colors = ["#1f3b73", "#d95f02", "#1b9e77", "#7570b3", "#e7298a", "#666666"]
+    with mpl.rc_context(STYLE):
+        fig, (ax,) = _panels(
+            0.62 * TEXT_WIDTH,
+            0.45 * TEXT_WIDTH,
+            1,
+            1,
+            dict(left=0.14, right=0.97, bottom=0.13, top=0.97),
+        )
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        for k, (ratio, group) in enumerate(points.groupby("h_ratio", sort=True)):
+            color = colors[k % len(colors)]
+            ax.plot(
+                group["omega"],
+                group["mean_velocity_exact"],
+                color=color,
+                marker="o",
+                markersize=1.6,
+                label=rf"$h_2/h_1 = {ratio:g}$",
+            )
+            first = group.iloc[0]
+            limit = quasi_static_velocity(first.f, first.h1, first.h2)
+            if math.isfinite(limit) and limit > 0:
+                ax.axhline(limit, color=color, linewidth=0.6, linestyle="--", alpha=0.8)
+        ax.set_xlabel(r"$\omega$", labelpad=1)
+        ax.set_ylabel(r"mean velocity $\bar{v} = \omega\,\Delta x / 2\pi$")
+        ax.legend(loc="lower left", handlelength=1.6)
+        ax.annotate(
+            "dashed: quasi-static limits as $\\omega \\to 0$",
+            xy=(0.98, 0.98),
+            xycoords="axes fraction",
+            ha="right",
+            va="top",
+            fontsize=6.0,
+            color="0.35",
+        )
+    return fig
+
+
+def design_error_figure(table: pd.DataFrame) -> Figure:
+    """Relative error of the drift over the last period against omega, a panel per h_ratio."""
+    ratios = sorted(table["h_ratio"].unique())
+    cols = 2 if len(ratios) > 1 else 1
+    rows = -(-len(ratios) // cols)
+    height = 2.0 * rows + 0.55
+    styles = {"conventional": "-", "improved": "--"}
+    shades = ["#1f3b73", "#d95f02", "#1b9e77", "#7570b3"]
+    with mpl.rc_context(STYLE):
+        fig, axes = _panels(
+            TEXT_WIDTH,
+            height,
+            rows,
+            cols,
+            dict(
+                left=0.1,
+                right=0.985,
+                bottom=0.4 / height,
+                top=1 - 0.42 / height,
+                wspace=0.25,
+                hspace=0.45,
+            ),
+        )
+        steps = sorted(table["steps_per_period"].unique())
+        for ax, ratio in zip(axes, ratios, strict=False):
+            part = table[table["h_ratio"] == ratio]
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            for (method, n), group in part.groupby(["method", "steps_per_period"], sort=False):
+                color = METHOD_COLORS.get(method, "k")
+                shade = shades[steps.index(n) % len(shades)] if len(steps) > 1 else color
+                ax.plot(
+                    group["omega"],
+                    group["drift_rel_error"].abs(),
+                    color=color if len(steps) == 1 else shade,
+                    linestyle=styles.get(method, "-"),
+                    label=f"{method}, $N = {n}$",
+                )
+            ax.set_title(rf"$h_2/h_1 = {ratio:g}$")
+            ax.set_xlabel(r"$\omega$", labelpad=1)
+            ax.set_ylabel("|relative drift error|")
+        for ax in axes[len(ratios) :]:
+            ax.set_visible(False)
+        handles, labels = axes[0].get_legend_handles_labels()
+        fig.legend(
+            handles,
+            labels,
+            loc="upper center",
+            ncols=min(len(labels), 4),
+            bbox_to_anchor=(0.5, 1.0),
+            handlelength=2.4,
+        )
     return fig
 
 

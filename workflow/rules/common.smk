@@ -46,6 +46,7 @@ GRID_CASES = CASE_IDS[: len(GRID_STEPS) * len(SETTINGS.cases.grid.method)]
 wildcard_constraints:
     case=r"[A-Za-z0-9][A-Za-z0-9_.-]*",
     steps=r"\d+",
+    chunk=r"\d+",
 
 
 def package_files(*modules):
@@ -64,7 +65,8 @@ SIMULATE_CODE = package_files(*CORE)
 METRICS_CODE = package_files(*CORE)
 PLOT_CODE = package_files(*CORE, "plotting")
 TABLE_CODE = package_files(*CORE, "latex")
-STUDY_CODE = package_files(*CORE, "latex", "studies")
+STUDY_CODE = package_files(*CORE, "latex", "studies", "batch")
+DESIGN_CODE = package_files(*CORE, "latex", "batch", "steady", "design")
 
 
 def case_json(wildcards):
@@ -118,5 +120,7 @@ STUDY_FIGURES = [
     *[f"results/figures/studies/errors-n{n}" for n in GRID_STEPS],
     *(["results/figures/studies/force-residuals"] if GRID_CASES else []),
     "results/figures/studies/convergence",
+    "results/figures/studies/design-velocity",
+    "results/figures/studies/design-errors",
 ]
 STUDY_FIGURES_PDF = [f"{name}.pdf" for name in STUDY_FIGURES]

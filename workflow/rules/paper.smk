@@ -28,6 +28,7 @@ rule build_paper:
         tex="paper/main.tex",
         tables=rules.make_tables.output,
         convergence=rules.compute_convergence.output,
+        design=rules.gather_design.output,
         figures=expand(
             "results/figures/{case}/{kind}.pdf", case=DRAWN, kind=FIGURE_KINDS
         ),

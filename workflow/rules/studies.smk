@@ -75,3 +75,61 @@ rule plot_convergence:
         "results/logs/plot_convergence.log",
     script:
         "../scripts/plot_convergence.py"
+
+
+rule compute_design_chunk:
+    input:
+        code=DESIGN_CODE,
+    output:
+        chunk="results/studies/design/chunks/{chunk}.parquet",
+    params:
+        study=SETTINGS.studies.design.model_dump_json(),
+        model=SETTINGS.model.model_dump_json(),
+    log:
+        "results/logs/compute_design_chunk/{chunk}.log",
+    script:
+        "../scripts/compute_design_chunk.py"
+
+
+rule gather_design:
+    input:
+        chunks=expand(
+            rules.compute_design_chunk.output.chunk,
+            chunk=range(SETTINGS.studies.design.n_chunks),
+        ),
+        code=DESIGN_CODE,
+    output:
+        table="results/studies/design/design.parquet",
+        largest="results/studies/design/largest-errors.csv",
+        macros="results/studies/design/macros.tex",
+    params:
+        study=SETTINGS.studies.design.model_dump_json(),
+    log:
+        "results/logs/gather_design.log",
+    script:
+        "../scripts/gather_design.py"
+
+
+rule plot_design:
+    input:
+        table=rules.gather_design.output.table,
+        code=PLOT_CODE,
+    output:
+        velocity_pdf="results/figures/studies/design-velocity.pdf",
+        velocity_png=report(
+            "results/figures/studies/design-velocity.png",
+            caption="../report/design-velocity.rst",
+            category="Studies",
+            subcategory="Design map",
+        ),
+        errors_pdf="results/figures/studies/design-errors.pdf",
+        errors_png=report(
+            "results/figures/studies/design-errors.png",
+            caption="../report/design-errors.rst",
+            category="Studies",
+            subcategory="Design map",
+        ),
+    log:
+        "results/logs/plot_design.log",
+    script:
+        "../scripts/plot_design.py"

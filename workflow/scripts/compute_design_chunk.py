@@ -1,0 +1,14 @@
+"""Compute one chunk of the design map: exact and numerical drifts at its points."""
+
+from piperobot.config import DesignStudy, ModelParams
+from piperobot.design import chunk_points, design_table
+from piperobot.io import write_table
+from piperobot.jobs import job_log
+
+with job_log(snakemake.log[0], f"compute_design_chunk {snakemake.wildcards.chunk}") as log:
+    study = DesignStudy.model_validate_json(snakemake.params.study)
+    model = ModelParams.model_validate_json(snakemake.params.model)
+    points = chunk_points(study, int(snakemake.wildcards.chunk))
+    table = design_table(study, model, points)
+    write_table(table, snakemake.params.study, snakemake.output.chunk)
+    log.info("%d points, %d rows", len(points), len(table))
