@@ -18,6 +18,19 @@ include: "workflow/rules/paper.smk"
 report: "workflow/report/workflow.rst"
 
 
+# On a cluster these run where Snakemake runs (the login node): they are
+# light, read many files, and the PDF needs TeX.
+localrules:
+    all,
+    make_tables,
+    build_paper,
+    gather_design,
+    plot_design,
+    plot_errors,
+    plot_force_residuals,
+    plot_convergence,
+
+
 rule all:
     input:
         expand(rules.simulate_case.output.samples, case=CASE_IDS),

@@ -2,6 +2,8 @@
 
 
 rule simulate_case:
+    group:
+        "cases"
     input:
         code=SIMULATE_CODE,
     output:
@@ -15,6 +17,8 @@ rule simulate_case:
 
 
 rule compute_metrics:
+    group:
+        "cases"
     input:
         samples=rules.simulate_case.output.samples,
         code=METRICS_CODE,
@@ -27,6 +31,8 @@ rule compute_metrics:
 
 
 rule plot_case:
+    group:
+        "cases"
     input:
         samples=rules.simulate_case.output.samples,
         code=PLOT_CODE,

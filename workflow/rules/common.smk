@@ -104,8 +104,14 @@ TEX_HINT = (
 
 
 def paper_pdf():
-    """The PDF target, or nothing when paper.pdf says not to build it."""
+    """The PDF target, or nothing when paper.pdf says not to build it.
+
+    A job on a cluster node parses this file too, but never builds the PDF
+    (a local rule): TeX is looked for only where Snakemake was started.
+    """
     mode = SETTINGS.paper.pdf
+    if workflow.remote_exec or workflow.subprocess_exec:
+        return []
     has_tex = shutil.which("latexmk") is not None
     if mode == "always" and not has_tex:
         sys.exit(f"config error: paper.pdf is 'always' but latexmk is not installed; {TEX_HINT}")

@@ -78,6 +78,8 @@ rule plot_convergence:
 
 
 rule compute_design_chunk:
+    group:
+        "design"
     input:
         code=DESIGN_CODE,
     output:
