@@ -2,14 +2,16 @@
 
 1. Improved Newmark stepping over 1e6 steps against a plain Python loop of
    the same step (``newmark_step`` called in a loop, four lists appended),
-   and against the same loop with the step's arithmetic written inline.
+   and against the same loop with the step's arithmetic written inline. The
+   ratio of ``step_loop`` to the inline loop is the cost of keeping the
+   formula in one function (target: at most 1.3).
 2. The exact solution over 200 periods against scipy's ``solve_ivp``
    (DOP853, terminal events at v = 0, rtol 1e-12), with their agreement.
 
 Every timing is the median of ``--repeats`` runs; the candidates alternate
 within each round so that a slow moment of the machine hits all of them.
 
-    python benchmarks/bench_core.py [--repeats 5]
+    python benchmarks/bench_core.py [--repeats 9]
 """
 
 from __future__ import annotations
@@ -39,8 +41,10 @@ def plain_loop(n: int, T: float, c: float, f: float, omega: float) -> list:
     """Reference: the Newmark step called n times, results kept in lists."""
     t = x = v = a = 0.0
     ts, xs, vs, as_ = [t], [x], [v], [a]
+    sin = math.sin
     for _ in range(n):
-        t, x, v, a = newmark_step(t, x, v, a, T, c, f, omega)
+        t = t + T
+        x, v, a = newmark_step(x, v, a, T, c, f * sin(omega * t))
         ts.append(t)
         xs.append(x)
         vs.append(v)
@@ -96,6 +100,16 @@ def bench_stepping(repeats: int) -> None:
         steps = n_steps if name.startswith("piperobot") else N_STEPS
         ratio = (steps / median) / (N_STEPS / medians["plain loop"])
         print(f"{name:24s} {median:9.3f} {steps / median:12.0f} {ratio:13.2f}x")
+    # time per step (the extra steps of the crossings do not count against
+    # step_loop), paired within each round so a slow moment hits both sides
+    per_round = [
+        (ours / n_steps) / (inline / N_STEPS)
+        for ours, inline in zip(times["piperobot step_loop"], times["inline loop"], strict=True)
+    ]
+    print(
+        f"step_loop time per step / inline loop: median {statistics.median(per_round):.2f}, "
+        f"range {min(per_round):.2f}-{max(per_round):.2f} (target <= 1.3)"
+    )
 
 
 def bench_exact(repeats: int) -> None:
@@ -123,7 +137,7 @@ def bench_exact(repeats: int) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--repeats", type=int, default=9)
     args = parser.parse_args()
     bench_stepping(args.repeats)
     bench_exact(args.repeats)

@@ -16,8 +16,8 @@ PERIOD = 2 * math.pi
 
 def test_newmark_step_follows_the_spec_formulas():
     t0, x0, v0, a0, s, c, f, w = 0.3, 0.1, -0.2, 0.4, 0.05, 1.7, 1.2, 0.9
-    t1, x1, v1, a1 = newmark_step(t0, x0, v0, a0, s, c, f, w)
-    assert t1 == t0 + s
+    t1 = t0 + s
+    x1, v1, a1 = newmark_step(x0, v0, a0, s, c, f * math.sin(w * t1))
     assert a1 == pytest.approx(
         (f * math.sin(w * t1) - c * (v0 + 0.5 * s * a0)) / (1 + 0.5 * s * c), rel=1e-15
     )
@@ -25,6 +25,18 @@ def test_newmark_step_follows_the_spec_formulas():
     assert x1 == pytest.approx(x0 + s * v0 + s * s * 0.25 * (a0 + a1), rel=1e-15)
     # average acceleration satisfies eq (1) at the end of the step
     assert a1 + c * v1 == pytest.approx(f * math.sin(w * t1), abs=1e-15)
+
+
+def test_newmark_step_on_arrays_equals_the_scalar_step():
+    rng = np.random.default_rng(3)
+    x0, v0, a0, force1 = rng.normal(size=(4, 50))
+    s, c = rng.uniform(0.01, 0.5, 50), rng.uniform(0.0, 3.0, 50)
+    arrays = newmark_step(x0, v0, a0, s, c, force1)
+    scalars = [
+        newmark_step(*map(float, args)) for args in zip(x0, v0, a0, s, c, force1, strict=True)
+    ]
+    # the same operations in the same order: equal to the last bit
+    assert np.array_equal(np.array(arrays), np.array(scalars).T)
 
 
 @pytest.mark.parametrize("method", ["conventional", "improved"])
@@ -46,7 +58,8 @@ def test_improved_reduced_steps_follow_eqs_9_to_12():
     for i in rows:
         prev, here = samples.iloc[i - 1], samples.iloc[i]
         c = here.coef
-        _, x1, v1, a1 = newmark_step(prev.t, prev.x, prev.v, prev.a, T, c, p.f, p.omega)
+        force1 = p.f * math.sin(p.omega * (prev.t + T))
+        x1, v1, a1 = newmark_step(prev.x, prev.v, prev.a, T, c, force1)
         assert prev.v * v1 < 0
         Tr = -prev.v / (v1 - prev.v) * T
         assert here.t == prev.t + Tr
@@ -149,7 +162,8 @@ def reference_samples(case):
         c = friction_coefficient(p, v, a)
         final = t > t_end - T - MERGE_FRACTION * T
         s = t_end - t if final else T
-        t1, x1, v1, a1 = newmark_step(t, x, v, a, s, c, p.f, p.omega)
+        t1 = t + s
+        x1, v1, a1 = newmark_step(x, v, a, s, c, p.f * math.sin(p.omega * t1))
         crossed = case.method == "improved" and (v < 0 < v1 or v > 0 > v1)
         if crossed:
             Tr = -v / (v1 - v) * s
@@ -172,7 +186,7 @@ def reference_samples(case):
         {"T": 0.05, "model": {"h1": 0.0, "h2": 0.0, "omega": 2.5}},
     ],
 )
-def test_inlined_loop_matches_newmark_step_bit_for_bit(method, overrides):
+def test_step_loop_matches_the_spec_loop_bit_for_bit(method, overrides):
     case = Case(method=method, **overrides)
     assert simulate(case).equals(reference_samples(case))
 

@@ -1,45 +1,88 @@
 """One time step of x'' + c x' = f sin(w t) with c held constant.
 
-The step is a pure function of plain floats,
-``step(t0, x0, v0, a0, s, c, f, omega) -> (t1, x1, v1, a1)``. It is the
-definition of spec section 2; the stepping loop in :mod:`piperobot.methods`
-writes the same arithmetic out for speed and is tested against it.
-Another integrator would add its step here, a value of
-:data:`piperobot.config.Integrator` and its branch in the loop.
+The Newmark step of spec section 2 is written once, in
+:func:`newmark_stepper`; :func:`newmark_step` is the same step as one call.
+The caller supplies the forcing at the end of the step, so the same code
+advances one case on Python floats (forcing from ``math.sin``) or many
+cases at once on numpy arrays (forcing from ``np.sin``). Another integrator
+would add its step here, a value of :data:`piperobot.config.Integrator` and
+its branch in the loops.
 """
 
 from __future__ import annotations
 
-import math
+from collections.abc import Callable
+from typing import TypeVar
+
+import numpy as np
 
 # Newmark's average-acceleration parameters (spec section 2).
 BETA = 0.25
 GAMMA = 0.5
 
+Value = TypeVar("Value", float, np.ndarray)
+
+
+def newmark_stepper(s: Value, c: Value) -> Callable[..., tuple[Value, Value, Value]]:
+    """Return the Newmark step (beta = 1/4, gamma = 1/2) of length ``s`` with coefficient ``c``.
+
+    The factors that depend on ``s`` and ``c`` alone are computed here once,
+    so a loop of equal steps pays only for the update itself. They are the
+    spec's subexpressions, evaluated in the same order as the formulas of
+    section 2, so the results equal those formulas to the last bit.
+
+    Parameters
+    ----------
+    s : float or ndarray
+        Step length.
+    c : float or ndarray
+        Friction coefficient 2h, held over the step.
+
+    Returns
+    -------
+    callable
+        ``step(x0, v0, a0, force1) -> (x1, v1, a1)``: the state at the end
+        of a step that starts from displacement, velocity and acceleration
+        ``(x0, v0, a0)``, where ``force1`` is the forcing f sin(w t1) at the
+        step's end t1 = t0 + s. Floats and arrays (one entry per case) mix
+        by numpy broadcasting.
+    """
+    predictor_factor = (1.0 - GAMMA) * s
+    denominator = 1.0 + GAMMA * s * c
+    s_squared = s * s
+
+    def step(x0: Value, v0: Value, a0: Value, force1: Value) -> tuple[Value, Value, Value]:
+        a1 = (force1 - c * (v0 + predictor_factor * a0)) / denominator
+        v1 = v0 + s * ((1.0 - GAMMA) * a0 + GAMMA * a1)
+        x1 = x0 + s * v0 + s_squared * ((0.5 - BETA) * a0 + BETA * a1)
+        return x1, v1, a1
+
+    return step
+
 
 def newmark_step(
-    t0: float, x0: float, v0: float, a0: float, s: float, c: float, f: float, omega: float
-) -> tuple[float, float, float, float]:
+    x0: Value, v0: Value, a0: Value, s: Value, c: Value, force1: Value
+) -> tuple[Value, Value, Value]:
     """Advance one Newmark step (beta = 1/4, gamma = 1/2), spec section 2.
 
     Parameters
     ----------
-    t0, x0, v0, a0 : float
-        Time, displacement, velocity and acceleration at the start.
-    s : float
+    x0, v0, a0 : float or ndarray
+        Displacement, velocity and acceleration at the start of the step.
+    s : float or ndarray
         Step length.
-    c : float
+    c : float or ndarray
         Friction coefficient 2h, held over the step.
-    f, omega : float
-        Amplitude and frequency of the forcing f sin(omega t).
+    force1 : float or ndarray
+        Forcing f sin(w t1) at the end of the step, t1 = t0 + s.
 
     Returns
     -------
-    tuple of float
-        ``(t1, x1, v1, a1)`` at the end of the step.
+    tuple
+        ``(x1, v1, a1)`` at the end of the step: with t1 = t0 + s,
+
+        a1 = (force1 - c (v0 + (1 - gamma) s a0)) / (1 + gamma s c),
+        v1 = v0 + s ((1 - gamma) a0 + gamma a1),
+        x1 = x0 + s v0 + s^2 ((1/2 - beta) a0 + beta a1).
     """
-    t1 = t0 + s
-    a1 = (f * math.sin(omega * t1) - c * (v0 + (1.0 - GAMMA) * s * a0)) / (1.0 + GAMMA * s * c)
-    v1 = v0 + s * ((1.0 - GAMMA) * a0 + GAMMA * a1)
-    x1 = x0 + s * v0 + s * s * ((0.5 - BETA) * a0 + BETA * a1)
-    return t1, x1, v1, a1
+    return newmark_stepper(s, c)(x0, v0, a0, force1)

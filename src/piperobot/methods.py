@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import Case
-from piperobot.integrators import BETA, GAMMA
+from piperobot.integrators import newmark_stepper
 from piperobot.model import friction_coefficient, friction_coefficients
 from piperobot.samples import samples_frame
 
@@ -55,13 +55,13 @@ def simulate(case: Case) -> pd.DataFrame:
 def step_loop(case: Case) -> tuple[list, list, list, list, list]:
     """Run the stepping loop of ``case.method`` on plain floats.
 
-    The Newmark update of :func:`piperobot.integrators.newmark_step` is
-    written out here, and the full steps that keep the sign of v (so the
-    coefficient of law (4) cannot change) run in a tight inner loop: a
-    function call and the switching tests on every step would cost about a
-    third of the throughput. The step that changes sign, and the last step,
-    go through the general path. ``tests/test_methods.py`` checks the result
-    bit for bit against the spec's loop written on top of ``newmark_step``.
+    Every step goes through :func:`piperobot.integrators.newmark_stepper`,
+    whose two full-length steps (one per coefficient) are built once. The
+    full steps that keep the sign of v (so the coefficient of law (4) cannot
+    change) run in a tight inner loop without the switching tests; the step
+    that leaves the sign, and the last step, go through the general path.
+    ``tests/test_methods.py`` checks the result bit for bit against the
+    spec's loop written plainly on top of ``newmark_step``.
 
     Returns
     -------
@@ -74,8 +74,7 @@ def step_loop(case: Case) -> tuple[list, list, list, list, list]:
     T, t_end = case.time_step, case.t_end
     f, omega, sin = p.f, p.omega, math.sin
     c_forward, c_backward = 2.0 * p.h2, 2.0 * p.h1
-    gamma, beta, one_minus_gamma, half_minus_beta = GAMMA, BETA, 1.0 - GAMMA, 0.5 - BETA
-    T_one_minus_gamma, T_squared = one_minus_gamma * T, T * T
+    full_forward, full_backward = newmark_stepper(T, c_forward), newmark_stepper(T, c_backward)
     last_full_start = t_end - T - MERGE_FRACTION * T
 
     t, x, v = 0.0, p.x0, p.v0
@@ -86,17 +85,17 @@ def step_loop(case: Case) -> tuple[list, list, list, list, list]:
         # eq (4), from the state at the start of the step
         forward = v > 0.0 or (v == 0.0 and a > 0.0)
         c = c_forward if forward else c_backward
+        full_step = full_forward if forward else full_backward
 
         # fast path: full steps whose end keeps the sign that chose c
-        denominator = 1.0 + gamma * T * c
+        s, final = T, False
         while t <= last_full_start:
             t1 = t + T
-            a1 = (f * sin(omega * t1) - c * (v + T_one_minus_gamma * a)) / denominator
-            v1 = v + T * (one_minus_gamma * a + gamma * a1)
+            x1, v1, a1 = full_step(x, v, a, f * sin(omega * t1))
             if (v1 <= 0.0) if forward else (v1 >= 0.0):
-                break
-            x = x + T * v + T_squared * (half_minus_beta * a + beta * a1)
-            t, v, a = t1, v1, a1
+                break  # this step is the general path's full step: keep it
+            t = t1
+            x, v, a = x1, v1, a1  # (three names swap without building a tuple)
             ts.append(t)
             xs.append(x)
             vs.append(v)
@@ -104,14 +103,12 @@ def step_loop(case: Case) -> tuple[list, list, list, list, list]:
         else:
             if t >= t_end:
                 break
+            # the last step, shortened to end at t_end
+            s, final = t_end - t, True
+            t1 = t + s
+            x1, v1, a1 = newmark_stepper(s, c)(x, v, a, f * sin(omega * t1))
 
         # general path: the step that leaves the sign, or the last step
-        final = t > last_full_start
-        s = t_end - t if final else T
-        t1 = t + s
-        a1 = (f * sin(omega * t1) - c * (v + one_minus_gamma * s * a)) / (1.0 + gamma * s * c)
-        v1 = v + s * (one_minus_gamma * a + gamma * a1)
-        x1 = x + s * v + s * s * (half_minus_beta * a + beta * a1)
         if improved and ((v < 0.0 < v1) or (v > 0.0 > v1)):
             Tr = -v / (v1 - v) * s  # eq (9)
             t1 = t + Tr
