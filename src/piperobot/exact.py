@@ -13,6 +13,7 @@ with ``searchsorted``.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -45,10 +46,10 @@ class Phase:
     c: float
 
 
-def _expm1_ratio(c, tau):
+def _expm1_ratio(c, tau, lib=np):
     """(1 - exp(-c tau)) / c, with its limit tau at c = 0."""
     if np.ndim(c) == 0:
-        return tau if c == 0.0 else -np.expm1(-c * tau) / c
+        return tau if c == 0.0 else -lib.expm1(-c * tau) / c
     safe = np.where(c == 0.0, 1.0, c)
     return np.where(c == 0.0, tau, -np.expm1(-safe * tau) / safe)
 
@@ -67,7 +68,7 @@ def phase_velocity(p: ModelParams, t0, v0, c, t, lib=np):
     return v0 * decay + (vp_t - vp_0 * decay)
 
 
-def phase_state(p: ModelParams, t0, x0, v0, c, t):
+def phase_state(p: ModelParams, t0, x0, v0, c, t, lib=np):
     """Displacement and velocity at times ``t`` of phases (vectorised).
 
     Parameters
@@ -78,21 +79,24 @@ def phase_state(p: ModelParams, t0, x0, v0, c, t):
         Start time, start state and coefficient of the phase of each time.
     t : float or ndarray
         Evaluation times (broadcast against the phase arrays).
+    lib : module, optional
+        ``numpy`` (default) or, for scalars only, ``math``, which is several
+        times faster there and gives the same values.
 
     Returns
     -------
-    x, v : ndarray
+    x, v : ndarray or float
         State at ``t``.
     """
     w = p.omega
     k = p.f / (c * c + w * w)
-    vp_0 = k * (c * np.sin(w * t0) - w * np.cos(w * t0))
+    vp_0 = k * (c * lib.sin(w * t0) - w * lib.cos(w * t0))
     x = (
         x0
-        + (v0 - vp_0) * _expm1_ratio(c, t - t0)
-        - k * ((c / w) * (np.cos(w * t) - np.cos(w * t0)) + (np.sin(w * t) - np.sin(w * t0)))
+        + (v0 - vp_0) * _expm1_ratio(c, t - t0, lib)
+        - k * ((c / w) * (lib.cos(w * t) - lib.cos(w * t0)) + (lib.sin(w * t) - lib.sin(w * t0)))
     )
-    return x, phase_velocity(p, t0, v0, c, t)
+    return x, phase_velocity(p, t0, v0, c, t, lib)
 
 
 @dataclass(frozen=True)
@@ -167,15 +171,7 @@ def solve_exact(p: ModelParams, t_end: float) -> ExactSolution:
     ExactSolution
         Phases with switches located to machine precision.
     """
-    coefficient = {1: 2.0 * p.h2, -1: 2.0 * p.h1}
-    sign = 1 if _starts_forward(p, 0.0, p.v0) else -1
-    phases = [Phase(0.0, p.x0, p.v0, sign, coefficient[sign])]
-    while (t_switch := _next_switch(p, phases[-1], t_end)) is not None:
-        last = phases[-1]
-        if not t_switch > last.t0:
-            raise RuntimeError(f"exact solution: no progress past t = {last.t0!r} ({p})")
-        x_switch, _ = phase_state(p, last.t0, last.x0, last.v0, last.c, t_switch)
-        phases.append(Phase(t_switch, float(x_switch), 0.0, -last.sign, coefficient[-last.sign]))
+    phases = list(iter_phases(p, t_end, p.x0, p.v0))
     return ExactSolution(
         params=p,
         t_end=t_end,
@@ -184,6 +180,36 @@ def solve_exact(p: ModelParams, t_end: float) -> ExactSolution:
         v_starts=np.array([ph.v0 for ph in phases]),
         coefs=np.array([ph.c for ph in phases]),
     )
+
+
+def iter_phases(p: ModelParams, t_end: float, x0: float, v0: float) -> Iterator[Phase]:
+    """Yield the phases of the motion from ``(x0, v0)`` at t = 0, in order, up to ``t_end``.
+
+    Parameters
+    ----------
+    p : ModelParams
+        Model (its own x0 and v0 are not used).
+    t_end : float
+        End time (> 0).
+    x0, v0 : float
+        State at t = 0.
+
+    Yields
+    ------
+    Phase
+        Each stretch of constant coefficient, switches located to machine
+        precision.
+    """
+    coefficient = {1: 2.0 * p.h2, -1: 2.0 * p.h1}
+    sign = 1 if _starts_forward(p, 0.0, v0) else -1
+    phase = Phase(0.0, x0, v0, sign, coefficient[sign])
+    yield phase
+    while (t_switch := _next_switch(p, phase, t_end)) is not None:
+        if not t_switch > phase.t0:
+            raise RuntimeError(f"exact solution: no progress past t = {phase.t0!r} ({p})")
+        x_switch, _ = phase_state(p, phase.t0, phase.x0, phase.v0, phase.c, t_switch, lib=math)
+        phase = Phase(t_switch, float(x_switch), 0.0, -phase.sign, coefficient[-phase.sign])
+        yield phase
 
 
 def exact_samples(solution: ExactSolution, points_per_period: int) -> pd.DataFrame:

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from piperobot.config import Case
+from piperobot.config import Case, ModelParams
 from piperobot.integrators import newmark_stepper
 from piperobot.model import friction_coefficient, friction_coefficients
 from piperobot.samples import samples_frame
@@ -39,16 +39,37 @@ def simulate(case: Case) -> pd.DataFrame:
         for the improved method, every zero-velocity point), columns
         :data:`piperobot.samples.COLUMNS`.
     """
-    p = case.model
     *state, crossing_rows = step_loop(case)
     t, x, v, a = (_to_array(values) for values in state)
+    crossing = np.zeros(len(t), dtype=bool)
+    crossing[crossing_rows] = True
+    return loop_samples(case.model, t, x, v, a, crossing)
+
+
+def loop_samples(
+    p: ModelParams, t: np.ndarray, x: np.ndarray, v: np.ndarray, a: np.ndarray, crossing
+) -> pd.DataFrame:
+    """Build the samples frame of a stepping loop's states, with each step's coefficient.
+
+    Parameters
+    ----------
+    p : ModelParams
+        The model that was integrated.
+    t, x, v, a : ndarray, shape (n,)
+        States at the samples, in time order, starting with the initial one.
+    crossing : ndarray of bool, shape (n,)
+        Flags of the zero-velocity points inserted by the improved method.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`piperobot.samples.COLUMNS`.
+    """
     # the coefficient of each step was chosen from the state at its start,
     # which is the previous sample (at t = 0: the first step's own)
     coef = np.empty_like(t)
     coef[0] = friction_coefficient(p, v[0], a[0])
     coef[1:] = friction_coefficients(p, v[:-1], a[:-1])
-    crossing = np.zeros(len(t), dtype=bool)
-    crossing[crossing_rows] = True
     return samples_frame(p, t, x, v, a, coef, crossing)
 
 
@@ -77,9 +98,7 @@ def step_loop(case: Case) -> tuple[list, list, list, list, list]:
     full_forward, full_backward = newmark_stepper(T, c_forward), newmark_stepper(T, c_backward)
     last_full_start = t_end - T - MERGE_FRACTION * T
 
-    t, x, v = 0.0, p.x0, p.v0
-    force0 = f * sin(0.0)
-    a = force0 - friction_coefficient(p, v, force0) * v
+    t, x, v, a = 0.0, p.x0, p.v0, initial_acceleration(p)
     ts, xs, vs, as_, crossing_rows = [t], [x], [v], [a], []
     while t < t_end:
         # eq (4), from the state at the start of the step
@@ -124,6 +143,12 @@ def step_loop(case: Case) -> tuple[list, list, list, list, list]:
         as_.append(a1)
         t, x, v, a = t1, x1, v1, a1
     return ts, xs, vs, as_, crossing_rows
+
+
+def initial_acceleration(p: ModelParams) -> float:
+    """Acceleration at t = 0 from eq (1), with the coefficient law (4) picks there."""
+    force0 = p.f * math.sin(0.0)
+    return force0 - friction_coefficient(p, p.v0, force0) * p.v0
 
 
 def _to_array(values: list) -> np.ndarray:
