@@ -140,6 +140,11 @@ def test_cases_of_different_lengths_and_methods_in_one_batch():
     np.testing.assert_allclose(drifts, expected, rtol=1e-12)
 
 
+def test_an_empty_batch():
+    assert simulate_batch([]) == []
+    assert drift_last_period_batch([]).shape == (0,)
+
+
 # ---------------------------------------------------------------------------
 # exact drift from the period map
 

@@ -42,16 +42,23 @@ def simulate_batch(cases: Sequence[Case]) -> list[pd.DataFrame]:
         For each case, in order, the frame :func:`piperobot.methods.simulate`
         returns for it.
     """
+    if not cases:
+        return []
     history: list[tuple[np.ndarray, ...]] = []
     _run(cases, history)
-    case, t, x, v, a, crossing = (np.concatenate(column) for column in zip(*history, strict=True))
-    # a stable sort keeps each case's samples in the order they were taken
-    order = np.argsort(case, kind="stable")
-    bounds = np.cumsum(np.bincount(case, minlength=len(cases)))[:-1]
-    per_case = [np.split(values[order], bounds) for values in (t, x, v, a, crossing)]
+    case, *columns = (np.concatenate(column) for column in zip(*history, strict=True))
+    counts = np.bincount(case, minlength=len(cases))
+    ends = np.cumsum(counts)
+    # every running case takes one sample per iteration, so sample j of a
+    # case comes from iteration j: it goes to row start + j of the output
+    starts = ends - counts
+    rows = np.concatenate([starts[record[0]] + j for j, record in enumerate(history)])
+    t, x, v, a, crossing = (np.empty_like(values) for values in columns)
+    for out, values in zip((t, x, v, a, crossing), columns, strict=True):
+        out[rows] = values
     return [
-        loop_samples(item.model, *columns)
-        for item, columns in zip(cases, zip(*per_case, strict=True), strict=True)
+        loop_samples(item.model, t[i:j], x[i:j], v[i:j], a[i:j], crossing[i:j])
+        for item, i, j in zip(cases, starts.tolist(), ends.tolist(), strict=True)
     ]
 
 

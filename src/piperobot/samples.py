@@ -31,17 +31,19 @@ def samples_frame(p: ModelParams, t, x, v, a, coef, crossing) -> pd.DataFrame:
     t = np.asarray(t, dtype=np.float64)
     a = np.asarray(a, dtype=np.float64)
     v = np.asarray(v, dtype=np.float64)
+    values = (
+        t,
+        np.asarray(x, dtype=np.float64),
+        v,
+        a,
+        v * a,
+        p.f * np.sin(p.omega * t) - a,
+        np.asarray(coef, dtype=np.float64),
+        np.asarray(crossing, dtype=bool),
+    )
+    # the dict sets the column order; a columns= argument would make pandas
+    # reindex, which doubles the cost of a frame
     return pd.DataFrame(
-        {
-            "t": t,
-            "x": np.asarray(x, dtype=np.float64),
-            "v": v,
-            "a": a,
-            "va": v * a,
-            "P": p.f * np.sin(p.omega * t) - a,
-            "coef": np.asarray(coef, dtype=np.float64),
-            "crossing": np.asarray(crossing, dtype=bool),
-        },
-        columns=list(COLUMNS),
+        dict(zip(COLUMNS, values, strict=True)),
         copy=False,  # no block consolidation: the frame shares the arrays given
     )
