@@ -218,6 +218,23 @@ def test_steady_drift_without_forward_friction_is_the_touching_orbit(f, omega):
     )
 
 
+@pytest.mark.parametrize(
+    "p",
+    [
+        ModelParams(omega=1.12, h2=0.0, v0=-0.8),
+        ModelParams(omega=0.1, h2=0.0, f=-1.0),
+        ModelParams(omega=4.0, h2=0.0, f=-1.0, v0=0.3),
+    ],
+)
+def test_steady_drift_without_forward_friction_from_other_starts(p):
+    # from behind or with f < 0 the motion creeps onto the touching orbit
+    # (like 1/k^2 over k periods); the search stops where F moves v by no
+    # more than its rounding, about 1e-10 short of it (measured <= 3e-10)
+    touching = 2 * math.pi * abs(p.f) / p.omega**2
+    assert drift_steady_exact(p) == pytest.approx(touching, rel=2e-9)
+    assert exact_drifts(p, 100.0)[1] == pytest.approx(touching, rel=2e-9)
+
+
 @pytest.mark.parametrize("h2", [0.2, 0.5])
 @pytest.mark.parametrize("f", [1.0, -1.0])
 def test_mean_velocity_approaches_the_quasi_static_limit(h2, f):

@@ -23,12 +23,15 @@ from piperobot.config import ModelParams
 from piperobot.exact import iter_phases, phase_state, solve_exact
 
 #: The fixed point is accepted once the Newton correction is below this
-#: fraction of the velocity scale: rounding in F is about 1e-16 of it, and
-#: the correction divides that by 1 - slope.
+#: fraction of the velocity scale (rounding in F is about 1e-16 of it, and
+#: the correction divides that by 1 - slope), or once F moves v by no more
+#: than its own rounding, ROUNDING_ULPS units of the scale: near an
+#: undamped phase the slope tends to 1 and the correction is all noise.
 FIXED_POINT_RTOL = 1e-13
+ROUNDING_ULPS = 4
 #: Bracketed Newton converges in a handful of steps where F contracts; near
-#: an undamped phase (h1 or h2 = 0) the slope tends to 1 and it slows down
-#: to a linear rate of about 1/3 per step.
+#: an undamped phase (h1 or h2 = 0) it slows down to a linear rate of about
+#: 1/3 per step.
 MAX_ITERATIONS = 200
 EPS = np.finfo(np.float64).eps
 
@@ -99,12 +102,18 @@ def drift_steady_exact(p: ModelParams, v_start: float | None = None) -> float:
     scale = _velocity_scale(p)
     lo, hi = -math.inf, math.inf
     v = p.v0 if v_start is None else v_start
+    moved = None  # the last velocity that F still moved
     for _ in range(MAX_ITERATIONS):
         v_end, dx, slope = period_map(p, v)
         gap = v_end - v
         correction = gap / (1.0 - slope) if slope < 1.0 else gap
-        if abs(correction) <= FIXED_POINT_RTOL * scale:
+        if abs(correction) <= FIXED_POINT_RTOL * scale or _unmoved(gap, scale):
+            if slope == 1.0 and moved is not None:
+                # a period without friction: Newton may have jumped into a
+                # range of fixed points, past the end the iterates stop at
+                return _near_end_of_fixed_range(p, moved, v, dx, scale)
             return dx
+        moved = v
         if gap > 0.0:
             lo = v
         else:
@@ -114,6 +123,25 @@ def drift_steady_exact(p: ModelParams, v_start: float | None = None) -> float:
         # is a safe step whenever Newton's leaves the bracket
         v = newton if lo < newton < hi else v_end
     raise RuntimeError(f"period map: no fixed point within {MAX_ITERATIONS} periods ({p})")
+
+
+def _unmoved(gap: float, scale: float) -> bool:
+    """Whether F moved v by no more than its own rounding."""
+    return abs(gap) <= ROUNDING_ULPS * EPS * scale
+
+
+def _near_end_of_fixed_range(
+    p: ModelParams, moved: float, fixed: float, dx: float, scale: float
+) -> float:
+    """Drift at the fixed point nearest ``moved`` between it and ``fixed``, by bisection."""
+    while abs(fixed - moved) > FIXED_POINT_RTOL * scale:
+        middle = moved + 0.5 * (fixed - moved)
+        v_end, dx_middle, _ = period_map(p, middle)
+        if _unmoved(v_end - middle, scale):
+            fixed, dx = middle, dx_middle
+        else:
+            moved = middle
+    return dx
 
 
 def drift_exact_last_period(p: ModelParams, periods: float) -> float:
@@ -174,16 +202,22 @@ def exact_drifts(p: ModelParams, periods: float, steady: bool = True) -> tuple[f
 def _iterate(p: ModelParams, v: float, count: int) -> tuple[float, bool]:
     """F applied ``count`` times to ``v``, stopping early once the iterates have settled.
 
-    Returns the last iterate and whether it has settled: once the distance
-    left to the fixed point, estimated from the step and the slope, is
-    below one rounding unit of the velocity scale, the remaining iterates
-    repeat it.
+    Returns the last iterate and whether it has settled: once a step is
+    down to rounding and the distance left to the fixed point, estimated
+    from the step and the slope, is below one rounding unit of the velocity
+    scale, the remaining iterates repeat it. (The step alone would not do
+    where the slope is near 1, the estimate alone not where the slope
+    changes from one period to the next, as it does from rest.)
     """
     scale = _velocity_scale(p)
     for _ in range(count):
         v_end, _, slope = period_map(p, v)
         step, v = v_end - v, v_end
-        if slope < 1.0 and abs(step) * slope / (1.0 - slope) <= EPS * scale:
+        if (
+            _unmoved(step, scale)
+            and slope < 1.0
+            and abs(step) * slope / (1.0 - slope) <= EPS * scale
+        ):
             return v, True
     return v, False
 
