@@ -13,10 +13,10 @@ import math
 import numpy as np
 import pandas as pd
 
+from piperobot.batch import simulate_batch
 from piperobot.config import Case, ConvergenceStudy, ModelParams
 from piperobot.exact import solve_exact
 from piperobot.latex import format_number
-from piperobot.methods import simulate
 from piperobot.metrics import compute_metrics, metrics_frame
 
 #: Metrics whose order is fitted, with their labels in tables and figures.
@@ -53,7 +53,7 @@ def convergence_errors(study: ConvergenceStudy, model: ModelParams) -> pd.DataFr
     """
     cases = convergence_cases(study, model)
     exact = solve_exact(model, study.periods * model.period)
-    runs = [simulate(case) for case in cases.values()]
+    runs = simulate_batch(list(cases.values()))
     rows = {
         case_id: compute_metrics(samples, case, exact)
         for (case_id, case), samples in zip(cases.items(), runs, strict=True)
