@@ -519,16 +519,10 @@ def design_velocity_figure(table: pd.DataFrame) -> Figure:
                 ax.axhline(limit, color=color, linewidth=0.6, linestyle="--", alpha=0.8)
         ax.set_xlabel(r"$\omega$", labelpad=1)
         ax.set_ylabel(r"mean velocity $\bar{v} = \omega\,\Delta x / 2\pi$")
-        ax.legend(loc="lower left", handlelength=1.6)
-        ax.annotate(
-            "dashed: quasi-static limits as $\\omega \\to 0$",
-            xy=(0.98, 0.98),
-            xycoords="axes fraction",
-            ha="right",
-            va="top",
-            fontsize=6.0,
-            color="0.35",
-        )
+        handles, labels = ax.get_legend_handles_labels()
+        handles.append(mpl.lines.Line2D([], [], color="0.4", linewidth=0.6, linestyle="--"))
+        labels.append(r"quasi-static limit, $\omega \to 0$")
+        ax.legend(handles, labels, loc="lower left", handlelength=1.8)
     return fig
 
 
@@ -550,7 +544,7 @@ def design_error_figure(table: pd.DataFrame) -> Figure:
                 left=0.1,
                 right=0.985,
                 bottom=0.4 / height,
-                top=1 - 0.42 / height,
+                top=1 - 0.5 / height,
                 wspace=0.25,
                 hspace=0.45,
             ),
