@@ -1,8 +1,13 @@
-"""Wall time of the pipeline: a cold build of everything but the PDF, and a no-op run.
+"""Wall time of the pipeline against Snakemake's own floor, measured side by side.
 
-Each repeat copies the checkout to a fresh folder, runs ``snakemake -c2``
-there from nothing, then runs it again with nothing to do. Reported as
-medians of ``--repeats`` runs, with the job count of the cold build.
+The pipeline: a cold ``snakemake -c2`` of everything but the PDF (studies
+included) in a fresh copy of the checkout, then a no-op run. The floor: a
+generated workflow with the same jobs and the same dependencies (read from
+``snakemake --d3dag``), where each job is a ``script:`` that imports what the
+real job's script imports (the same library stack) and writes one file, run
+with the same workflow profile. The difference is the work of the pipeline
+itself. Every round runs the four timings in turn; reported are medians over
+``--repeats`` rounds and the ratios of the medians.
 
     python benchmarks/bench_pipeline.py [--repeats 5] [--cores 2]
 """
@@ -10,7 +15,9 @@ medians of ``--repeats`` runs, with the job count of the cold build.
 from __future__ import annotations
 
 import argparse
-import re
+import ast
+import json
+import shutil
 import statistics
 import subprocess
 import sys
@@ -19,19 +26,61 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from checkout import checkout  # noqa: E402
+from checkout import REPO, checkout  # noqa: E402
+
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+NO_PDF = "paper: {pdf: never}\n"
 
 
-def timed_snakemake(cwd: Path, cores: int) -> tuple[float, str]:
+def timed(cwd: Path, *args: str) -> float:
     start = time.perf_counter()
-    result = subprocess.run(
-        ["snakemake", f"-c{cores}", "--configfile", "nopdf.yaml"],
-        cwd=cwd,
+    subprocess.run([*SNAKEMAKE, *args], cwd=cwd, capture_output=True, text=True, check=True)
+    return time.perf_counter() - start
+
+
+def script_imports(script: Path) -> list[str]:
+    """The import statements of a workflow script, as source lines."""
+    tree = ast.parse(script.read_text())
+    return [
+        ast.unparse(node) for node in tree.body if isinstance(node, ast.Import | ast.ImportFrom)
+    ]
+
+
+def floor_workflow(root: Path, dest: Path, cores: int) -> int:
+    """Write the floor workflow of the pipeline in ``root`` to ``dest``; return its job count."""
+    dag = subprocess.run(
+        [*SNAKEMAKE, f"-c{cores}", "--d3dag", "--configfile", "nopdf.yaml"],
+        cwd=root,
         capture_output=True,
         text=True,
         check=True,
+    ).stdout
+    graph = json.loads(dag[dag.index("{") :])
+    rules = {node["id"]: node["value"]["rule"] for node in graph["nodes"]}
+    parents: dict[int, list[int]] = {job: [] for job in rules}
+    for link in graph["edges"]:
+        parents[link["v"]].append(link["u"])
+    dest.mkdir(parents=True)
+    shutil.copytree(REPO / "profiles" / "default", dest / "profiles" / "default")
+    scripts = dest / "scripts"
+    scripts.mkdir()
+    lines = []
+    for rule in sorted(set(rules.values()) - {"all"}):
+        imports = script_imports(REPO / "workflow" / "scripts" / f"{rule}.py")
+        body = "\n".join([*imports, "open(snakemake.output[0], 'w').write('done')", ""])
+        (scripts / f"{rule}.py").write_text(body)
+    for job, rule in rules.items():
+        inputs = [f'"out/{p}.txt"' for p in parents[job]]
+        if rule == "all":
+            lines += [f"rule all:\n    input: {', '.join(inputs)}\n    default_target: True\n"]
+            continue
+        lines += [f"rule job_{job}:"]
+        lines += [f"    input: {', '.join(inputs)}"] if inputs else []
+        lines += [f'    output: "out/{job}.txt"', f'    script: "scripts/{rule}.py"', ""]
+    (dest / "Snakefile").write_text(
+        f'import os\nos.environ["PYTHONPATH"] = "{REPO / "src"}"\n\n' + "\n".join(lines)
     )
-    return time.perf_counter() - start, result.stderr
+    return len(rules)
 
 
 def main() -> None:
@@ -39,24 +88,32 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--cores", type=int, default=2)
     args = parser.parse_args()
-    cold, noop, jobs = [], [], None
+    cores = f"-c{args.cores}"
+    times: dict[str, list[float]] = {"cold": [], "floor_cold": [], "noop": [], "floor_noop": []}
+    jobs = None
     for _ in range(args.repeats):
         with tempfile.TemporaryDirectory() as tmp:
             root = checkout(Path(tmp) / "piperobot")
-            (root / "nopdf.yaml").write_text("paper: {pdf: never}\n")
-            seconds, log = timed_snakemake(root, args.cores)
-            cold.append(seconds)
-            jobs = re.search(r"^total\s+(\d+)", log, re.MULTILINE).group(1)
-            noop.append(timed_snakemake(root, args.cores)[0])
-    print(f"## snakemake -c{args.cores}, everything but the PDF (median of {args.repeats})")
+            (root / "nopdf.yaml").write_text(NO_PDF)
+            floor = Path(tmp) / "floor"
+            jobs = floor_workflow(root, floor, args.cores)
+            times["cold"].append(timed(root, cores, "--configfile", "nopdf.yaml"))
+            times["floor_cold"].append(timed(floor, cores))
+            times["noop"].append(timed(root, cores, "--configfile", "nopdf.yaml"))
+            times["floor_noop"].append(timed(floor, cores))
+    median = {name: statistics.median(values) for name, values in times.items()}
     print(
-        f"cold build   {statistics.median(cold):6.2f} s   "
-        f"(min {min(cold):.2f}, max {max(cold):.2f}; {jobs} jobs)"
+        f"## snakemake {cores}, everything but the PDF, {jobs} jobs "
+        f"(medians of {args.repeats} rounds)"
     )
-    print(
-        f"no-op run    {statistics.median(noop):6.2f} s   "
-        f"(min {min(noop):.2f}, max {max(noop):.2f})"
-    )
+    for kind in ("cold", "noop"):
+        ours, floor = times[kind], times[f"floor_{kind}"]
+        print(
+            f"{kind:5s} pipeline {statistics.median(ours):6.2f} s "
+            f"(min {min(ours):.2f}, max {max(ours):.2f})   "
+            f"floor {statistics.median(floor):6.2f} s (min {min(floor):.2f}, max {max(floor):.2f})"
+            f"   ratio {median[kind] / median['floor_' + kind]:.2f}"
+        )
 
 
 if __name__ == "__main__":

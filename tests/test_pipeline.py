@@ -284,7 +284,7 @@ def test_a_failing_job_logs_its_traceback_and_says_where(tmp_path):
     # a plot log holds our lines only, not every font fontTools subsets
     snakemake(root, "results/figures/n80-improved/force.pdf", "--configfile", "nopdf.yaml")
     plot_log = (root / "results" / "logs" / "plot_case" / "n80-improved.log").read_text()
-    assert len(plot_log.splitlines()) == 3, plot_log
+    assert len(plot_log.splitlines()) == 4 and "done in" in plot_log, plot_log
 
 
 def test_another_grid_is_refused_before_any_job_unless_the_pdf_is_off(tmp_path):

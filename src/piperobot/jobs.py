@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import logging
 import sys
+import time
 import traceback
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -48,8 +49,10 @@ def job_log(path: str | Path, job: str) -> Iterator[logging.Logger]:
         logging.captureWarnings(True)
         logger = logging.getLogger("piperobot")
         logger.setLevel(logging.INFO)
+        start = time.perf_counter()
         try:
             yield logger
+            logger.info("done in %.2f s", time.perf_counter() - start)
         except BaseException as error:  # Ctrl-C and SystemExit too: the log says why
             traceback.print_exc(file=log)
             summary = " ".join(str(error).split()) or type(error).__name__

@@ -52,7 +52,7 @@ STYLE = {
     "axes.formatter.use_mathtext": False,  # plain tick labels: a third faster to draw
     "axes.formatter.limits": (-3, 4),
     "legend.frameon": False,
-    "savefig.dpi": 300,
+    "savefig.dpi": 200,  # the PNGs are for screens (the HTML report); the PDFs are vector
     "pdf.fonttype": 42,
     "svg.hashsalt": "piperobot",
 }
@@ -90,6 +90,29 @@ def _caption(ax, caption: str, offset: float = -24) -> None:
         ha="center",
         va="top",
     )
+
+
+def _title(ax, text: str, size: float | None = None) -> None:
+    """Write a title above an axis (cheaper to draw than ``set_title``, which lays out ticks)."""
+    ax.annotate(
+        text,
+        xy=(0.5, 1.0),
+        xycoords="axes fraction",
+        xytext=(0, 3),
+        textcoords="offset points",
+        ha="center",
+        va="bottom",
+        fontsize=size,
+    )
+
+
+def _log_axes(ax, x: bool = True, y: bool = True) -> None:
+    """Log scales without minor ticks (they would take most of the drawing time)."""
+    if x:
+        ax.set_xscale("log")
+    if y:
+        ax.set_yscale("log")
+    ax.minorticks_off()
 
 
 def _exact_under(ax, x: np.ndarray, y: np.ndarray) -> None:
@@ -238,7 +261,7 @@ def force_figure(samples: pd.DataFrame, model: ModelParams, residual: np.ndarray
         inset.set_xlim(v_lo, v_hi)
         inset.set_ylim(p_lo, p_hi)
         inset.tick_params(labelsize=5.5)
-        inset.set_title("near the origin", fontsize=6.0, pad=2)
+        _title(inset, "near the origin", 6.0)
         ax.indicate_inset_zoom(inset, edgecolor="0.4", linewidth=0.5)
     return fig
 
@@ -366,7 +389,7 @@ def residual_figure(runs: Mapping[str, tuple[np.ndarray, np.ndarray]], floor: fl
         fig, (ax,) = _panels(
             TEXT_WIDTH, 0.42 * TEXT_WIDTH, 1, 1, dict(left=0.1, right=0.985, bottom=0.13, top=0.83)
         )
-        ax.set_yscale("log")
+        _log_axes(ax, x=False)
         ax.axhline(floor, color="0.5", linewidth=0.6, linestyle="--", zorder=0)
         t_end = 0.0
         for k, (label, (t, residual)) in enumerate(runs.items()):
@@ -446,8 +469,7 @@ def convergence_figure(errors: pd.DataFrame, metrics: Sequence[tuple[str, str]])
             ),
         )
         for ax, (column, label) in zip(axes, metrics, strict=False):
-            ax.set_xscale("log")
-            ax.set_yscale("log")
+            _log_axes(ax)
             for method, group in errors.groupby("method", sort=False):
                 group = group.sort_values("T")
                 y = group[column].abs().to_numpy()
@@ -476,7 +498,7 @@ def convergence_figure(errors: pd.DataFrame, metrics: Sequence[tuple[str, str]])
                     label=f"slope {order}",
                 )
             ax.set_xlabel("$T$", labelpad=1)
-            ax.set_title(label)
+            _title(ax, label)
         for ax in axes[len(metrics) :]:
             ax.set_visible(False)
         axes[0].legend(loc="lower right", fontsize=6.0)
@@ -501,8 +523,7 @@ def design_velocity_figure(table: pd.DataFrame) -> Figure:
             1,
             dict(left=0.14, right=0.97, bottom=0.13, top=0.97),
         )
-        ax.set_xscale("log")
-        ax.set_yscale("log")
+        _log_axes(ax)
         for k, (ratio, group) in enumerate(points.groupby("h_ratio", sort=True)):
             color = colors[k % len(colors)]
             ax.plot(
@@ -552,8 +573,7 @@ def design_error_figure(table: pd.DataFrame) -> Figure:
         steps = sorted(table["steps_per_period"].unique())
         for ax, ratio in zip(axes, ratios, strict=False):
             part = table[table["h_ratio"] == ratio]
-            ax.set_xscale("log")
-            ax.set_yscale("log")
+            _log_axes(ax)
             for (method, n), group in part.groupby(["method", "steps_per_period"], sort=False):
                 color = METHOD_COLORS.get(method, "k")
                 shade = shades[steps.index(n) % len(shades)] if len(steps) > 1 else color
@@ -564,7 +584,7 @@ def design_error_figure(table: pd.DataFrame) -> Figure:
                     linestyle=styles.get(method, "-"),
                     label=f"{method}, $N = {n}$",
                 )
-            ax.set_title(rf"$h_2/h_1 = {ratio:g}$")
+            _title(ax, rf"$h_2/h_1 = {ratio:g}$")
             ax.set_xlabel(r"$\omega$", labelpad=1)
             ax.set_ylabel("|relative drift error|")
         for ax in axes[len(ratios) :]:

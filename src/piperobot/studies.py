@@ -13,10 +13,10 @@ import math
 import numpy as np
 import pandas as pd
 
-from piperobot.batch import simulate_batch
 from piperobot.config import Case, ConvergenceStudy, ModelParams
 from piperobot.exact import solve_exact
 from piperobot.latex import format_number
+from piperobot.methods import simulate
 from piperobot.metrics import compute_metrics, metrics_frame
 
 #: Metrics whose order is fitted, with their labels in tables and figures.
@@ -53,7 +53,11 @@ def convergence_errors(study: ConvergenceStudy, model: ModelParams) -> pd.DataFr
     """
     cases = convergence_cases(study, model)
     exact = solve_exact(model, study.periods * model.period)
-    runs = simulate_batch(list(cases.values()))
+    # the ladder's cases differ 256-fold in length: advanced in lock step, the
+    # batch solver would spend 15 times longer on numpy calls over two or three
+    # cases than the single-case loop needs (1.2 s against 0.08 s); the samples
+    # are the same (tests/test_batch.py)
+    runs = [simulate(case) for case in cases.values()]
     rows = {
         case_id: compute_metrics(samples, case, exact)
         for (case_id, case), samples in zip(cases.items(), runs, strict=True)

@@ -65,7 +65,7 @@ SIMULATE_CODE = package_files(*CORE)
 METRICS_CODE = package_files(*CORE)
 PLOT_CODE = package_files(*CORE, "plotting")
 TABLE_CODE = package_files(*CORE, "latex")
-STUDY_CODE = package_files(*CORE, "latex", "studies", "batch")
+STUDY_CODE = package_files(*CORE, "latex", "studies")
 DESIGN_CODE = package_files(*CORE, "latex", "batch", "steady", "design")
 
 
