@@ -408,10 +408,17 @@ def test_html_report_holds_every_figure_with_its_label(two_builds):
 
 
 def _without_tex(root: Path, *args: str) -> subprocess.CompletedProcess:
-    """A dry run with a PATH that holds Python and snakemake but no latexmk."""
-    python_bin = str(Path(sys.executable).parent)
-    env = dict(os.environ, PATH=python_bin)
-    assert shutil.which("latexmk", path=python_bin) is None
+    """A dry run with a PATH that holds Python, snakemake and `which`, but no latexmk.
+
+    (The Slurm executor plugin, when installed, runs `which` as it loads.)
+    """
+    tools = root.parent / "tools"
+    if not tools.exists():
+        tools.mkdir()
+        (tools / "which").symlink_to(shutil.which("which"))
+    path = os.pathsep.join([str(Path(sys.executable).parent), str(tools)])
+    env = dict(os.environ, PATH=path)
+    assert shutil.which("latexmk", path=path) is None
     return subprocess.run(
         [*SNAKEMAKE, "-n", "--quiet", "rules", *args],
         cwd=root,

@@ -142,52 +142,31 @@ def build_parser() -> argparse.ArgumentParser:
     design_cmd = command(
         "design",
         "compute a design map to a Parquet file",
-        "Compute the design map of spec section 9 outside Snakemake: at every (omega, "
+        "Compute the design map outside Snakemake, as the pipeline does: at every (omega, "
         "h_ratio) point the exact steady drift and mean velocity, and for each method and "
         "step size the drift over the last period with its relative error. Defaults are "
         "those of studies.design. A progress bar goes to stderr when the work takes more "
         "than a second and stderr is a terminal.",
     )
     defaults = DesignStudy()
-    design_cmd.add_argument(
-        "--omega-start",
-        type=float,
-        default=defaults.omega.start,
-        metavar="W",
-        help=f"lowest omega (default {defaults.omega.start})",
-    )
-    design_cmd.add_argument(
-        "--omega-stop",
-        type=float,
-        default=defaults.omega.stop,
-        metavar="W",
-        help=f"highest omega (default {defaults.omega.stop})",
-    )
-    design_cmd.add_argument(
-        "--omega-num",
-        type=int,
-        default=defaults.omega.num,
-        metavar="N",
-        help=f"frequencies, evenly spaced (default {defaults.omega.num})",
-    )
-    design_cmd.add_argument(
-        "--h-ratio",
-        type=float,
-        nargs="+",
-        default=defaults.h_ratio,
-        metavar="R",
-        help="h2/h1 values in [0, 1) (default "
-        + " ".join(f"{r:g}" for r in defaults.h_ratio)
-        + ")",
-    )
-    design_cmd.add_argument(
-        "--steps-per-period",
-        type=int,
-        nargs="+",
-        default=defaults.steps_per_period,
-        metavar="N",
-        help="step sizes (default 40 80)",
-    )
+    shown = " ".join
+    for flag, kind, many, default, metavar, what in (
+        ("--omega-start", float, False, defaults.omega.start, "W", "lowest omega"),
+        ("--omega-stop", float, False, defaults.omega.stop, "W", "highest omega"),
+        ("--omega-num", int, False, defaults.omega.num, "N", "frequencies, evenly spaced"),
+        ("--h-ratio", float, True, defaults.h_ratio, "R", "h2/h1 values in [0, 1)"),
+        ("--steps-per-period", int, True, defaults.steps_per_period, "N", "step sizes"),
+        ("--periods", int, False, defaults.periods, "K", "periods of each numerical run"),
+    ):
+        text = shown(f"{v:g}" for v in default) if many else f"{default:g}"
+        design_cmd.add_argument(
+            flag,
+            type=kind,
+            nargs="+" if many else None,
+            default=default,
+            metavar=metavar,
+            help=f"{what} (default {text})",
+        )
     design_cmd.add_argument(
         "--method",
         nargs="+",
@@ -195,19 +174,10 @@ def build_parser() -> argparse.ArgumentParser:
         default=defaults.method,
         help="methods (default both)",
     )
-    design_cmd.add_argument(
-        "--periods",
-        type=int,
-        default=defaults.periods,
-        metavar="K",
-        help=f"periods of each numerical run (default {defaults.periods})",
-    )
     for name in ("f", "h1", "x0", "v0"):
+        default = ModelParams.model_fields[name].default
         design_cmd.add_argument(
-            f"--{name}",
-            type=float,
-            default=ModelParams.model_fields[name].default,
-            help=f"{ModelParams.model_fields[name].default} by default",
+            f"--{name}", type=float, default=default, help=f"{default} by default"
         )
     design_cmd.add_argument(
         "--out", required=True, metavar="FILE.parquet", help="where to write the table"

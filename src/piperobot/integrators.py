@@ -4,9 +4,9 @@ The Newmark step of spec section 2 is written once, in
 :func:`newmark_stepper`; :func:`newmark_step` is the same step as one call.
 The caller supplies the forcing at the end of the step, so the same code
 advances one case on Python floats (forcing from ``math.sin``) or many
-cases at once on numpy arrays (forcing from ``np.sin``). Another integrator
-would add its step here, a value of :data:`piperobot.config.Integrator` and
-its branch in the loops.
+cases at once on numpy arrays (forcing from ``np.sin``). Newmark is the only
+integrator, and no option names one; another would add its step here, an
+option to choose it, and its tests.
 """
 
 from __future__ import annotations

@@ -72,9 +72,14 @@ def library_versions() -> dict[str, str]:
 def samples_bytes(samples: pd.DataFrame, run: Case | ExactRun) -> bytes:
     """Serialize ``samples`` and their run description to Parquet bytes."""
     table = pa.Table.from_pandas(samples, schema=SCHEMA, preserve_index=False)
+    return _parquet_bytes(table, _KIND[type(run)], run.model_dump_json())
+
+
+def _parquet_bytes(table: pa.Table, kind: str, description: str) -> bytes:
+    """Parquet bytes with page checksums and the metadata that does not vary."""
     metadata = {
-        "piperobot.kind": _KIND[type(run)],
-        "piperobot.run": run.model_dump_json(),
+        "piperobot.kind": kind,
+        "piperobot.run": description,
         "piperobot.versions": json.dumps(library_versions(), sort_keys=True),
     }
     sink = pa.BufferOutputStream()
@@ -225,15 +230,7 @@ def read_samples(path: str | Path) -> tuple[pd.DataFrame, Case | ExactRun]:
     SamplesError
         One line saying what is wrong with the file.
     """
-    if not os.path.exists(path):
-        raise SamplesError("no such file")
-    if os.path.isdir(path):
-        raise SamplesError("is a folder, not a samples file")
-    try:
-        table = pq.read_table(path, page_checksum_verification=True)
-    except (OSError, pa.ArrowException) as error:
-        reason = " ".join(str(error).split())[:200]
-        raise SamplesError(f"not a readable Parquet file or corrupt ({reason})") from None
+    table = _read_checked(path)
     raw = table.schema.metadata or {}
     metadata = {k.decode(): v.decode() for k, v in raw.items() if k.startswith(b"piperobot.")}
     if "piperobot.run" not in metadata:
@@ -248,6 +245,19 @@ def read_samples(path: str | Path) -> tuple[pd.DataFrame, Case | ExactRun]:
     samples = table.replace_schema_metadata(None).to_pandas()
     _check_values(samples, run)
     return samples, run
+
+
+def _read_checked(path: str | Path) -> pa.Table:
+    """Read a Parquet file, verifying its page checksums; refuse in one line."""
+    if not os.path.exists(path):
+        raise SamplesError("no such file")
+    if os.path.isdir(path):
+        raise SamplesError("is a folder, not a samples file")
+    try:
+        return pq.read_table(path, page_checksum_verification=True)
+    except (OSError, pa.ArrowException) as error:
+        reason = " ".join(str(error).split())[:200]
+        raise SamplesError(f"not a readable Parquet file or corrupt ({reason})") from None
 
 
 def _check_values(samples: pd.DataFrame, run: Case | ExactRun) -> None:
@@ -281,19 +291,7 @@ def write_table(frame: pd.DataFrame, description: str, path: str | Path) -> None
         Destination.
     """
     table = pa.Table.from_pandas(frame, preserve_index=False)
-    metadata = {
-        "piperobot.kind": "table",
-        "piperobot.run": description,
-        "piperobot.versions": json.dumps(library_versions(), sort_keys=True),
-    }
-    sink = pa.BufferOutputStream()
-    pq.write_table(
-        table.replace_schema_metadata(metadata),
-        sink,
-        compression="zstd",
-        write_page_checksum=True,
-    )
-    write_output(sink.getvalue().to_pybytes(), path)
+    write_output(_parquet_bytes(table, "table", description), path)
 
 
 def read_table(path: str | Path) -> pd.DataFrame:
@@ -304,13 +302,7 @@ def read_table(path: str | Path) -> pd.DataFrame:
     SamplesError
         One line, when the file is missing, corrupt or not such a table.
     """
-    if not os.path.isfile(path):
-        raise SamplesError("no such file")
-    try:
-        table = pq.read_table(path, page_checksum_verification=True)
-    except (OSError, pa.ArrowException) as error:
-        reason = " ".join(str(error).split())[:200]
-        raise SamplesError(f"not a readable Parquet file or corrupt ({reason})") from None
+    table = _read_checked(path)
     if (table.schema.metadata or {}).get(b"piperobot.kind") != b"table":
         raise SamplesError("not a piperobot table")
     return table.replace_schema_metadata(None).to_pandas()

@@ -4,6 +4,7 @@
 # sweep run locally.
 #
 #   tests/slurm/run_sweep.sh [CONFIG]     (default tests/slurm/sweep.yaml)
+#   SWEEP_TIMEOUT=3600 tests/slurm/run_sweep.sh configs/design-large.yaml
 #
 # Needs root (cluster.sh installs and starts Slurm) and the checkout's .venv
 # with the cluster extra: .venv/bin/pip install -e '.[cluster]'. Every step
@@ -12,6 +13,7 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
 config="${1:-tests/slurm/sweep.yaml}"
+limit="${SWEEP_TIMEOUT:-600}"   # seconds for each of the two runs
 venv="$repo/.venv"
 [[ -x $venv/bin/python ]] || { echo "run_sweep.sh: no $venv; run scripts/setup.sh" >&2; exit 2; }
 "$venv/bin/python" -c 'import snakemake_executor_plugin_slurm' 2> /dev/null \
@@ -28,13 +30,13 @@ done
 
 echo "run_sweep.sh: local run of $config"
 start=$(date +%s)
-(cd "$work/local" && timeout 600 "$venv/bin/snakemake" -c2 --configfile "$config")
+(cd "$work/local" && timeout "$limit" "$venv/bin/snakemake" -c2 --configfile "$config")
 local_seconds=$(($(date +%s) - start))
 
 echo "run_sweep.sh: the same sweep through Slurm"
 start=$(date +%s)
 # the plugin hangs without an error on a bad account: a time limit stops it
-bash "$here/cluster.sh" run -- timeout 600 bash -c '
+bash "$here/cluster.sh" run -- timeout "$limit" bash -c '
   set -euo pipefail
   cd "$1"
   PATH="$2/bin:$PATH" "$2/bin/snakemake" --profile profiles/slurm \
