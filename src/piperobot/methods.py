@@ -126,25 +126,28 @@ def step_loop(case: Case) -> tuple[list, list, list, list, list]:
 
     t, x, v, a = 0.0, p.x0, p.v0, initial_acceleration(p)
     ts, xs, vs, as_, crossing_rows = [t], [x], [v], [a], []
+    # bound once: a method lookup per append would cost a tenth of the loop
+    t_append, x_append, v_append, a_append = ts.append, xs.append, vs.append, as_.append
     while t < t_end:
         # eq (4), from the state at the start of the step
         forward = v > 0.0 or (v == 0.0 and a > 0.0)
         c = c_forward if forward else c_backward
         full_step = full_forward if forward else full_backward
+        sign = 1.0 if forward else -1.0
 
         # fast path: full steps whose end keeps the sign that chose c
         s, final = T, False
         while t <= last_full_start:
             t1 = t + T
             x1, v1, a1 = full_step(x, v, a, f * sin(omega * t1))
-            if (v1 <= 0.0) if forward else (v1 >= 0.0):
+            if sign * v1 <= 0.0:  # forward: v1 <= 0; backward: v1 >= 0
                 break  # this step is the general path's full step: keep it
             t = t1
             x, v, a = x1, v1, a1  # (three names swap without building a tuple)
-            ts.append(t)
-            xs.append(x)
-            vs.append(v)
-            as_.append(a)
+            t_append(t)
+            x_append(x)
+            v_append(v)
+            a_append(a)
         else:
             if t >= t_end:
                 break
