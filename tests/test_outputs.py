@@ -49,15 +49,15 @@ def test_case_figures_have_the_papers_panels_and_stable_bytes(tmp_path):
     dynamics, phase, force = figures["dynamics"], figures["phase"], figures["force"]
     captions = [t.get_text() for ax in dynamics.axes for t in ax.texts]
     assert captions == [
-        "a) Displacement as function of time",
-        "b) Velocity as function of time",
-        "c) Acceleration as function of time",
-        "d) Velocity multiplied by acceleration as function of time",
+        "a) displacement",
+        "b) velocity",
+        "c) acceleration",
+        "d) velocity times acceleration",
     ]
     assert [t.get_text().split("\n")[0] for ax in phase.axes for t in ax.texts] == [
-        "a) Velocity as function of displacement",
-        "b) Acceleration as function of velocity",
-        "c) Velocity multiplied by acceleration",
+        "a) velocity against displacement",
+        "b) acceleration against velocity",
+        "c) velocity times acceleration",
     ]
     # each panel draws the exact curve under the computed one
     assert all(len(ax.lines) == 2 for ax in dynamics.axes)
@@ -114,7 +114,7 @@ def test_tables_have_one_row_per_case_in_long_tables(paper_metrics):
         assert text.count(rf"\texttt{{{case_id}}}") == 2
     # grouped headers over the error columns
     assert r"\multicolumn{5}{c}{Errors against the exact solution}" in text
-    assert r"\multicolumn{2}{c}{Force-law residual}" in text
+    assert r"\multicolumn{3}{c}{Force-law residual}" in text
     exact_row = next(line for line in text.splitlines() if line.startswith("exact solution"))
     assert f"{metrics.drift_per_period_exact.iloc[0]:.3g}" in exact_row
 
@@ -143,8 +143,15 @@ def test_macros_give_the_switch_ratio_not_the_start_up(paper_metrics):
             table.at[f"n{n}-conventional", "force_error_origin"]
             / table.at[f"n{n}-improved", "force_error_origin"]
         )
-        assert 140 < ratio < 170  # about 150: the paper's claim, at the switches
+        assert 140 < ratio < 170  # about 150: the paper's claim, at the first switch
         assert values[f"n{n}", "force_ratio"] == f"{ratio:.0f}"
+        later = (
+            table.at[f"n{n}-conventional", "force_error_later"]
+            / table.at[f"n{n}-improved", "force_error_later"]
+        )
+        assert 20 < later < 70  # the switches of the settled motion: 26 and 57
+        assert values[f"n{n}", "force_ratio_later"] == f"{later:.0f}"
+    assert values["cost", "n40_improved_vs_n80_conventional"] == "larger"
     assert values["exact", "switch1"] == "4.89247"
     assert values["study", "cases"] == "4" and values["study", "extra"] == "0"
     assert values["model", "drift"] == "forward"
@@ -175,7 +182,7 @@ def test_improved_force_residual_falls_as_t_squared_conventional_as_t(convergenc
 def test_orders_table_says_about_two_for_improved_displacement(convergence):
     _, orders = convergence
     text = orders_table_tex(orders)
-    row = next(line for line in text.splitlines() if line.startswith("largest $|x"))
+    row = next(line for line in text.splitlines() if line.startswith("largest displacement"))
     cells = row.removesuffix(r" \\").split("&")[1:]
     conventional, improved = (float(cell) for cell in cells)
     assert abs(improved - 2.0) < 0.1

@@ -399,9 +399,9 @@ def test_html_report_holds_every_figure_with_its_label(two_builds):
     for n in range(1, 13):
         assert f"Fig. {n}" in html
     for caption in (
-        "Dynamics of the pipe robot",
-        "Phase trajectories of the pipe robot",
-        "Force of viscous friction P",
+        "Time histories of one case",
+        "Phase-plane curves of one case",
+        "Friction force P = f sin(wt) - a",
         "Convergence study",
     ):
         assert caption in html

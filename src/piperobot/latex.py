@@ -16,16 +16,31 @@ import pandas as pd
 
 from piperobot.config import PAPER_CASES, Case, ModelParams
 
-#: Same rule as :data:`piperobot.plotting.ON_LAW_RTOL` (not imported: no matplotlib here).
-ON_LAW_RTOL = 1e-9
-
 FIGURE_KINDS = (
-    ("dynamics", "Dynamics of the pipe robot"),
-    ("phase", "Phase trajectories of the pipe robot"),
-    ("force", "Force of viscous friction as function of velocity"),
+    (
+        "dynamics",
+        "Time histories of displacement, velocity, acceleration and the product of the last "
+        "two; wide light curves: the exact solution",
+    ),
+    (
+        "phase",
+        "Phase-plane curves: velocity against displacement, acceleration against velocity, "
+        "and velocity times acceleration against displacement; wide light curves: exact",
+    ),
+    (
+        "force",
+        r"Friction force $P = f\sin\omega t - \ddot{x}$ applied by the integrator against "
+        r"the velocity; wide light lines: the law~\eqref{eq:law}; crosses: samples off the "
+        "law; circles: zero-velocity points; the inset spans every off-law sample",
+    ),
 )
 #: Ratios conventional / improved given for each step size with both methods.
-RATIOS = (("x_ratio", "max_abs_x_error"), ("force_ratio", "force_error_origin"))
+RATIOS = (
+    ("x_ratio", "max_abs_x_error"),
+    ("force_ratio", "force_error_origin"),
+    ("force_ratio_later", "force_error_later"),
+    ("force_ratio_max", "force_error_max"),
+)
 
 #: Columns of the state table: metric, exact counterpart, header, format.
 STATE_COLUMNS = (
@@ -51,6 +66,7 @@ ERROR_GROUPS = (
         "Force-law residual",
         (
             ("force_error_origin", "switches"),
+            ("force_error_later", "settled"),
             ("force_error_startup", "start-up"),
         ),
     ),
@@ -90,7 +106,10 @@ def format_number(value: float | int, kind: str = "num") -> str:
     if kind == "int":
         return str(int(value))
     if kind in ("num", "num3"):
-        text = f"{value:.{6 if kind == 'num' else 3}g}"
+        # '#' keeps trailing zeros (0.0110, 3.00): three digits are three digits
+        text = f"{value:#.{6 if kind == 'num' else 3}g}".rstrip(".")
+        if kind == "num":
+            text = f"{value:.6g}"
         if "e" in text:
             return format_number(value, "sci")
         return rf"\ensuremath{{{text}}}" if value < 0 else text
@@ -176,7 +195,7 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
     )
 
     metrics_order = [name for _, group in ERROR_GROUPS for name, _ in group]
-    group_head, rules, column = ["", "", ""], [], 4
+    group_head, rules, column = [""], [], 2
     for title, group in ERROR_GROUPS:
         group_head.append(rf"\multicolumn{{{len(group)}}}{{c}}{{{title}}}")
         rules.append(rf"\cmidrule(lr){{{column}-{column + len(group) - 1}}}")
@@ -184,24 +203,25 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
     error_head = [
         " & ".join(group_head) + r" \\",
         "".join(rules),
-        " & ".join(["case", "method", "$T$", *[h for _, g in ERROR_GROUPS for _, h in g]])
-        + r" \\",
+        " & ".join(["case", *[h for _, g in ERROR_GROUPS for _, h in g]]) + r" \\",
     ]
     rows = [
         " & ".join(
-            case_cells(case_id)
+            case_cells(case_id)[:1]
             + [format_number(table.at[case_id, name], "sci") for name in metrics_order]
         )
         + r" \\"
         for case_id in cases
     ]
     error_caption = (
-        "Errors of each case, numerical minus exact for the end value and the drift, largest "
-        r"absolute differences over the samples, and the force-law residual $|P - 2h\dot{x}|$ "
-        "at the switches (after the first step) and at the end of the first step."
+        "Errors of each case (its method and step are in Table~\\ref{tab:state}): numerical "
+        "minus exact for the end value and the drift, largest absolute differences over the "
+        r"samples, and the force-law residual $|P - 2h\dot{x}|$ at the switches (after the "
+        "first step), at the switches of the settled motion (after the first period) and at "
+        "the end of the first step."
     )
     errors = _longtable(
-        "lll" + "r" * len(metrics_order), error_caption, "tab:errors", error_head, rows
+        "l" + "r" * len(metrics_order), error_caption, "tab:errors", error_head, rows
     )
     return state + "\n" + errors
 
@@ -253,7 +273,10 @@ def case_macros(
     the error ratio between its first two step sizes; ``study`` with
     ``cases``, ``extra`` (cases beyond the paper's) and ``periods``;
     ``model`` with the config's parameters and ``drift`` (the direction of
-    drift its asymmetry gives).
+    drift its asymmetry gives); ``cost`` with
+    ``n40_improved_vs_n80_conventional``, whether the improved calculation
+    at 40 steps per period has a larger or smaller displacement error than
+    the conventional one at 80.
     """
     values: dict[tuple[str, str], str] = {}
     table = metrics.set_index("case")
@@ -278,8 +301,13 @@ def case_macros(
         if len(by_steps) >= 2:
             coarse, fine = (by_steps[n] for n in sorted(by_steps)[:2])
             values[method, "x_ratio"] = _ratio(
-                table.at[coarse, "max_abs_x_error"], table.at[fine, "max_abs_x_error"], 2
+                table.at[coarse, "max_abs_x_error"], table.at[fine, "max_abs_x_error"]
             )
+    if {"n40-improved", "n80-conventional"} <= set(cases):
+        finer = table.at["n80-conventional", "max_abs_x_error"]
+        values["cost", "n40_improved_vs_n80_conventional"] = (
+            "larger" if table.at["n40-improved", "max_abs_x_error"] > finer else "smaller"
+        )
     first = next(iter(cases.values()))
     values["study", "cases"] = str(len(cases))
     values["study", "extra"] = str(len([c for c in cases if c not in PAPER_CASES]))
@@ -355,9 +383,22 @@ def appendix_tex(cases: Mapping[str, Case], drawn: list[str]) -> str:
     return "\n".join(lines) + "\n"
 
 
+RESIDUALS_FLOAT = (
+    r"\begin{studyfigure}\centering"
+    r"\includegraphics[width=\textwidth]{figures/studies/force-residuals.pdf}"
+    r"\caption{Force-law residual $|P - 2h\dot{x}|$ of every sample of the grid cases, "
+    r"with $P = f\sin\omega t - \ddot{x}$ the force the integrator applied and $2h$ "
+    r"from~\eqref{eq:improved-law}. Residuals at or below the dashed line "
+    r"($10^{-9}$ of the largest $|P|$) count as on the law and are drawn on "
+    r"it.}\label{fig:residuals}\end{studyfigure}"
+)
+
+
 def study_figures_tex(grid_steps: list[int], has_grid: bool) -> str:
     """Figure floats of the errors in time (one per grid step size) and of the residuals."""
     blocks = []
+    if has_grid:  # discussed first, so numbered first
+        blocks.append(RESIDUALS_FLOAT)
     for n in grid_steps:
         blocks.append(
             r"\begin{studyfigure}\centering"
@@ -366,16 +407,6 @@ def study_figures_tex(grid_steps: list[int], has_grid: bool) -> str:
             r"displacement (top) and velocity (bottom), for each method of the grid; "
             r"thin vertical lines mark the exact switch times.}"
             rf"\label{{fig:errors-n{n}}}\end{{studyfigure}}"
-        )
-    if has_grid:
-        blocks.append(
-            r"\begin{studyfigure}\centering"
-            r"\includegraphics[width=\textwidth]{figures/studies/force-residuals.pdf}"
-            r"\caption{Force-law residual $|P - 2h\dot{x}|$ of every sample of the grid cases, "
-            r"with $P = f\sin\omega t - \ddot{x}$ the force the integrator applied and $2h$ "
-            r"from~\eqref{eq:improved-law}. Residuals at or below the dashed line "
-            rf"(${ON_LAW_RTOL:.0e}$ of the largest $|P|$) count as on the law and are drawn on "
-            r"it.}\label{fig:residuals}\end{studyfigure}"
         )
     return (
         "% The study figures of the grid; written by piperobot, do not edit.\n"
@@ -428,11 +459,12 @@ def paper_tex(
     return metrics, texts
 
 
-def _ratio(numerator: float, denominator: float, digits: int = 0) -> str:
+def _ratio(numerator: float, denominator: float) -> str:
+    """Format a ratio to about three digits: 155, 26 (for 25.8), 1.73."""
     if not denominator or math.isnan(numerator) or math.isnan(denominator):
         return "---"
     ratio = numerator / denominator
-    return f"{ratio:.{digits}f}" if ratio >= 10 or digits else f"{ratio:.1f}"
+    return f"{ratio:.0f}" if ratio >= 10 else f"{ratio:.2f}"
 
 
 def _is_error(name: str) -> bool:

@@ -31,6 +31,7 @@ METRIC_NAMES = (
     "force_error_origin",
     "force_error_startup",
     "force_error_max",
+    "force_error_later",
 )
 
 
@@ -83,17 +84,21 @@ def compute_metrics(
         "max_abs_x_error": float(np.max(np.abs(x - x_exact))),
         "max_abs_v_error": float(np.max(np.abs(v - v_exact))),
         "crossing_time_error": _nearest_distance(crossings, switches),
-        **force_errors(force_law_residual(p, samples)),
+        **force_errors(force_law_residual(p, samples), t, period),
     }
 
 
-def force_errors(residual: np.ndarray) -> dict[str, float]:
-    """Split the force-law residual of the samples into its two sources (spec section 6).
+def force_errors(residual: np.ndarray, t: np.ndarray, period: float) -> dict[str, float]:
+    """Split the force-law residual of the samples by where it arises (spec section 6).
 
     Parameters
     ----------
     residual : ndarray, shape (n,)
         |P - 2h(v, a) v| per sample, from :func:`force_law_residual`.
+    t : ndarray, shape (n,)
+        Sample times.
+    period : float
+        Excitation period 2 pi / w.
 
     Returns
     -------
@@ -101,15 +106,21 @@ def force_errors(residual: np.ndarray) -> dict[str, float]:
         ``force_error_origin``: the largest residual after the first step
         (the switches, next to the origin of the force-velocity plot; NaN
         for a run of one step); ``force_error_startup``: the residual at the
-        end of the first step, where (4) picks 2 h1 at rest; and
-        ``force_error_max``: the larger of the two.
+        end of the first step, where (4) picks 2 h1 at rest;
+        ``force_error_max``: the larger of the two; and
+        ``force_error_later``: the largest residual after the first
+        excitation period, at the switches of the settled motion (NaN for a
+        run of one period or less). The largest switch residual is often the
+        first switch's, where the motion has not settled; this one says what
+        the switches give once it has.
     """
     origin = float(np.max(residual[2:])) if len(residual) > 2 else math.nan
-    startup = float(residual[1])
+    later = residual[t > period]
     return {
         "force_error_origin": origin,
-        "force_error_startup": startup,
+        "force_error_startup": float(residual[1]),
         "force_error_max": float(np.max(residual)),
+        "force_error_later": float(np.max(later)) if later.size else math.nan,
     }
 
 

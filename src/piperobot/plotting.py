@@ -131,12 +131,12 @@ def dynamics_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) ->
         Exact samples on a fine grid, drawn wide and light underneath.
     """
     panels = [
-        ("x", "a) Displacement as function of time", "$x$"),
-        ("v", "b) Velocity as function of time", r"$\dot{x}$"),
-        ("a", "c) Acceleration as function of time", r"$\ddot{x}$"),
+        ("x", "a) displacement", "$x$"),
+        ("v", "b) velocity", r"$\dot{x}$"),
+        ("a", "c) acceleration", r"$\ddot{x}$"),
         (
             "va",
-            "d) Velocity multiplied by acceleration as function of time",
+            "d) velocity times acceleration",
             r"$\dot{x}\,\ddot{x}$",
         ),
     ]
@@ -180,12 +180,12 @@ def _exact_legend(fig: Figure) -> None:
 def phase_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) -> Figure:
     """Three phase trajectories: a) v(x), b) a(v), c) v*a(x); exact ones underneath."""
     panels = [
-        ("x", "v", "a) Velocity as function of displacement", "$x$", r"$\dot{x}$"),
-        ("v", "a", "b) Acceleration as function of velocity", r"$\dot{x}$", r"$\ddot{x}$"),
+        ("x", "v", "a) velocity against displacement", "$x$", r"$\dot{x}$"),
+        ("v", "a", "b) acceleration against velocity", r"$\dot{x}$", r"$\ddot{x}$"),
         (
             "x",
             "va",
-            "c) Velocity multiplied by acceleration\nas function of displacement",
+            "c) velocity times acceleration\nagainst displacement",
             "$x$",
             r"$\dot{x}\,\ddot{x}$",
         ),
@@ -336,15 +336,15 @@ def error_figure(
     switch_times : ndarray
         Exact switch times, marked by thin vertical lines.
     title : str
-        What the runs share (e.g. the time step), above the panels.
+        What the runs share (e.g. the time step), in a corner of the top panel.
     """
     with mpl.rc_context(STYLE):
         fig, axes = _panels(
             TEXT_WIDTH,
-            0.5 * TEXT_WIDTH,
+            0.47 * TEXT_WIDTH,
             2,
             1,
-            dict(left=0.1, right=0.985, bottom=0.1, top=0.9, hspace=0.35),
+            dict(left=0.1, right=0.985, bottom=0.11, top=0.97, hspace=0.25),
         )
         for ax, column, label in zip(
             axes,
@@ -368,7 +368,10 @@ def error_figure(
             ax.set_xlim(0.0, t_end)
         axes[-1].set_xlabel("$t$", labelpad=1)
         axes[0].legend(loc="lower left", ncols=len(runs))
-        fig.suptitle(title + "; vertical lines: exact switch times", y=0.985)
+        axes[0].annotate(
+            title, xy=(0.99, 0.95), xycoords="axes fraction", ha="right", va="top", fontsize=7.0
+        )
+
     return fig
 
 
@@ -383,36 +386,39 @@ def residual_figure(runs: Mapping[str, tuple[np.ndarray, np.ndarray]], floor: fl
         Residuals at or below it count as on the law; those samples are
         drawn as grey ticks on the dashed line at ``floor``.
     """
-    markers = ["o", "s", "^", "v", "D", "P", "X", "<", ">"]
-    colors = ["#d95f02", "#1f3b73", "#e6ab02", "#1b9e77", "#7570b3", "#e7298a", "#666666"]
+    markers = ["o", "o", "s", "s", "^", "^", "D", "D", "v", "v"]
+    colors = ["#d95f02", "#1f3b73", "#a6761d", "#1b9e77", "#7570b3", "#e7298a", "#666666"]
     with mpl.rc_context(STYLE):
         fig, (ax,) = _panels(
             TEXT_WIDTH, 0.42 * TEXT_WIDTH, 1, 1, dict(left=0.1, right=0.985, bottom=0.13, top=0.83)
         )
         _log_axes(ax, x=False)
-        ax.axhline(floor, color="0.5", linewidth=0.6, linestyle="--", zorder=0)
+        ax.axhline(floor, color="0.3", linewidth=0.6, linestyle="--", zorder=2)
         t_end = 0.0
         for k, (label, (t, residual)) in enumerate(runs.items()):
             on = residual <= floor
+            color = colors[k % len(colors)]
             ax.plot(
                 t[~on],
                 residual[~on],
                 linestyle="none",
                 marker=markers[k % len(markers)],
-                markersize=2.6,
-                markerfacecolor="none",
+                markersize=2.8,
+                # every other case filled, so that neighbours in colour still differ
+                markerfacecolor=color if k % 2 else "none",
                 markeredgewidth=0.6,
-                color=colors[k % len(colors)],
+                color=color,
                 label=label,
+                zorder=3,
             )
             ax.plot(
                 t[on],
                 np.full(on.sum(), floor),
                 linestyle="none",
                 marker="|",
-                markersize=3.0,
-                markeredgewidth=0.3,
-                color="0.6",
+                markersize=2.5,
+                markeredgewidth=0.25,
+                color="0.75",
                 zorder=1,
             )
             t_end = max(t_end, float(t[-1]))
@@ -539,11 +545,11 @@ def design_velocity_figure(table: pd.DataFrame) -> Figure:
             if math.isfinite(limit) and limit > 0:
                 ax.axhline(limit, color=color, linewidth=0.6, linestyle="--", alpha=0.8)
         ax.set_xlabel(r"$\omega$", labelpad=1)
-        ax.set_ylabel(r"mean velocity $\bar{v} = \omega\,\Delta x / 2\pi$")
+        ax.set_ylabel(r"mean velocity (drift per period $\times\,\omega/2\pi$)")
         handles, labels = ax.get_legend_handles_labels()
         handles.append(mpl.lines.Line2D([], [], color="0.4", linewidth=0.6, linestyle="--"))
         labels.append(r"quasi-static limit, $\omega \to 0$")
-        ax.legend(handles, labels, loc="lower left", handlelength=1.8)
+        ax.legend(handles, labels, loc="upper right", handlelength=1.8)
     return fig
 
 
@@ -553,8 +559,8 @@ def design_error_figure(table: pd.DataFrame) -> Figure:
     cols = 2 if len(ratios) > 1 else 1
     rows = -(-len(ratios) // cols)
     height = 2.0 * rows + 0.55
-    styles = {"conventional": "-", "improved": "--"}
-    shades = ["#1f3b73", "#d95f02", "#1b9e77", "#7570b3"]
+    styles = ["-", "--", ":", "-."]
+    markers = {"conventional": "s", "improved": "o"}
     with mpl.rc_context(STYLE):
         fig, axes = _panels(
             TEXT_WIDTH,
@@ -574,19 +580,21 @@ def design_error_figure(table: pd.DataFrame) -> Figure:
         for ax, ratio in zip(axes, ratios, strict=False):
             part = table[table["h_ratio"] == ratio]
             _log_axes(ax)
+            # colour: the method, as in the other figures; line style: the step
             for (method, n), group in part.groupby(["method", "steps_per_period"], sort=False):
-                color = METHOD_COLORS.get(method, "k")
-                shade = shades[steps.index(n) % len(shades)] if len(steps) > 1 else color
                 ax.plot(
                     group["omega"],
-                    group["drift_rel_error"].abs(),
-                    color=color if len(steps) == 1 else shade,
-                    linestyle=styles.get(method, "-"),
+                    100.0 * group["drift_rel_error"].abs(),
+                    color=METHOD_COLORS.get(method, "k"),
+                    linestyle=styles[steps.index(n) % len(styles)],
+                    marker=markers.get(method, "o"),
+                    markersize=1.6,
+                    linewidth=0.6,
                     label=f"{method}, $N = {n}$",
                 )
             _title(ax, rf"$h_2/h_1 = {ratio:g}$")
             ax.set_xlabel(r"$\omega$", labelpad=1)
-            ax.set_ylabel("|relative drift error|")
+            ax.set_ylabel(r"$|$drift error$|$ (%)")
         for ax in axes[len(ratios) :]:
             ax.set_visible(False)
         handles, labels = axes[0].get_legend_handles_labels()
@@ -621,9 +629,7 @@ def errors_figure(runs: Sequence[tuple[pd.DataFrame, Case]]) -> Figure:
     step = (
         rf"$T = 2\pi/{cases[0].steps_per_period}$" if cases[0].steps_per_period else f"$T = {T:g}$"
     )
-    return error_figure(
-        by_method, exact.switch_times, f"Errors against the exact solution, {step}"
-    )
+    return error_figure(by_method, exact.switch_times, step)
 
 
 def residuals_figure(runs: Mapping[str, tuple[pd.DataFrame, Case]]) -> Figure:

@@ -21,8 +21,8 @@ from piperobot.metrics import compute_metrics, metrics_frame
 
 #: Metrics whose order is fitted, with their labels in tables and figures.
 ORDER_METRICS = (
-    ("max_abs_x_error", r"largest $|x - x_\mathrm{exact}|$"),
-    ("max_abs_v_error", r"largest $|\dot{x} - \dot{x}_\mathrm{exact}|$"),
+    ("max_abs_x_error", "largest displacement error"),
+    ("max_abs_v_error", "largest velocity error"),
     ("x_end_error", r"$|x(t_\mathrm{end})$ error$|$"),
     ("drift_per_period_error", "$|$drift error$|$"),
     ("crossing_time_error", "switch time error"),
@@ -128,10 +128,13 @@ def convergence_macros(
     for row in orders.itertuples():
         values["conv", f"{row.method}_{row.metric}"] = _order(row.order)
     for method, group in errors.groupby("method", sort=False):
-        group = group[group["steps_per_period"] >= study.fit_from].sort_values("T")
+        # coarsest first: each ratio is the error at T over the error at T/2
+        group = group[group["steps_per_period"] >= study.fit_from].sort_values(
+            "T", ascending=False
+        )
         for metric, _ in ORDER_METRICS:
             y = np.abs(group[metric].to_numpy(dtype=float))
-            ratios = y[1:] / y[:-1]
+            ratios = y[:-1] / y[1:]
             values["conv", f"{method}_{metric}_ratios"] = ", ".join(
                 format_number(r, "num3") for r in ratios
             )
