@@ -180,8 +180,8 @@ def design_macros(table: pd.DataFrame, study: DesignStudy) -> dict[tuple[str, st
         f"{method}: " + ", ".join(items) for method, items in phrases.items()
     )
     ratios = quasi_static_ratios(table)
-    values["design", "qs_lowest"] = format_number(float(np.min(ratios)), "num")
-    values["design", "qs_highest"] = format_number(float(np.max(ratios)), "num")
+    values["design", "qs_lowest"] = format_number(float(np.min(ratios)), "num3")
+    values["design", "qs_highest"] = format_number(float(np.max(ratios)), "num3")
     return values
 
 
