@@ -50,6 +50,7 @@ RUN_OPTIONS = {
     "simulate": "--steps-per-period/--time-step/--periods",
     "exact": "--points-per-period/--periods",
     "design": "--f/--h1/--x0/--v0",
+    "design-study": "--periods/--steps-per-period/--omega-num",
 }
 #: Columns of a metrics table that must hold numbers (others compare as text).
 NUMERIC_COLUMNS = (*METRIC_NAMES, "steps_per_period", "T")
@@ -209,13 +210,20 @@ def _add_run_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, metavar="FILE.parquet", help="where to write")
 
 
-def _validate(model: type[BaseModel], values: dict, command: str) -> BaseModel:
+def _validate(
+    model: type[BaseModel], values: dict, command: str, options: dict | None = None
+) -> BaseModel:
+    """Validate ``values``; a bad one becomes a one-line error naming its option.
+
+    ``options`` maps field names to options (default :data:`OPTION_NAMES`);
+    a check of the whole run is reported under :data:`RUN_OPTIONS`.
+    """
     try:
         return model.model_validate(values)
     except ValidationError as error:
         item = error.errors(include_url=False)[0]
         field = next((str(p) for p in reversed(item["loc"]) if isinstance(p, str)), "")
-        option = OPTION_NAMES.get(field) or RUN_OPTIONS[command]
+        option = (options or OPTION_NAMES).get(field) or RUN_OPTIONS[command]
         message = error_message(item).replace("Input should be", "must be")
         got = f" (got {short_repr(item['input'])})" if field else ""
         raise UsageError(f"{option}: {message}{got}") from None
@@ -363,15 +371,7 @@ def _run_design(args: argparse.Namespace) -> None:
         "method": args.method,
         "periods": args.periods,
     }
-    try:
-        study = DesignStudy.model_validate(values)
-    except ValidationError as error:
-        item = error.errors(include_url=False)[0]
-        field = next((str(p) for p in reversed(item["loc"]) if isinstance(p, str)), "")
-        option = DESIGN_OPTIONS.get(field, "--periods/--steps-per-period/--omega-num")
-        message = error_message(item).replace("Input should be", "must be")
-        got = f" (got {short_repr(item['input'])})" if field else ""
-        raise UsageError(f"{option}: {message}{got}") from None
+    study = _validate(DesignStudy, values, "design-study", DESIGN_OPTIONS)
     base = {"omega": 1.0, "h2": 0.0, **{n: getattr(args, n) for n in ("f", "h1", "x0", "v0")}}
     model = _validate(ModelParams, base, "design")
     progress = ProgressBar("design", "points")
