@@ -109,6 +109,23 @@ def merge_config(base: dict, override: dict) -> dict:
     return merged
 
 
+def read_config_files(paths: Iterable[str | Path]) -> dict:
+    """Read config files strictly and merge them in order.
+
+    Raises
+    ------
+    ConfigError
+        One line that starts with the name of the file at fault.
+    """
+    merged: dict = {}
+    for path in paths:
+        try:
+            merged = merge_config(merged, read_config_file(path))
+        except ConfigError as error:
+            raise ConfigError(f"{path}: {error}") from None
+    return merged
+
+
 def load_config_files(paths: Iterable[str | Path]) -> PipelineConfig:
     """Read, merge in order and validate config files.
 
@@ -118,10 +135,4 @@ def load_config_files(paths: Iterable[str | Path]) -> PipelineConfig:
         Lines that start with the file name where a file is at fault, or
         with the key path where the merged values are.
     """
-    merged: dict = {}
-    for path in paths:
-        try:
-            merged = merge_config(merged, read_config_file(path))
-        except ConfigError as error:
-            raise ConfigError(f"{path}: {error}") from None
-    return load_pipeline_config(merged)
+    return load_pipeline_config(read_config_files(paths))

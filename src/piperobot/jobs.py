@@ -81,22 +81,23 @@ def read_input_samples(path: str | Path):
         When the file is corrupt: its message names the file and asks for
         it to be deleted, so that the next run simulates it again.
     """
-    from piperobot.io import SamplesError, read_samples
+    from piperobot.io import read_samples
 
-    try:
-        return read_samples(path)
-    except SamplesError as error:
-        raise InputError(
-            f"{path} cannot be used ({error}); delete it and run again to recompute it"
-        ) from None
+    return _read_input(read_samples, path)
 
 
 def read_input_table(path: str | Path):
     """Read a study table that an earlier job wrote, or say which file to delete."""
-    from piperobot.io import SamplesError, read_table
+    from piperobot.io import read_table
+
+    return _read_input(read_table, path)
+
+
+def _read_input(read, path: str | Path):
+    from piperobot.io import SamplesError
 
     try:
-        return read_table(path)
+        return read(path)
     except SamplesError as error:
         raise InputError(
             f"{path} cannot be used ({error}); delete it and run again to recompute it"

@@ -94,6 +94,11 @@ def latex_escape(text: str) -> str:
     return text.replace("\0", r"\textbackslash{}")
 
 
+def case_tex(case_id: str) -> str:
+    r"""Write a case id as LaTeX: ``\texttt{n40\_x}``."""
+    return rf"\texttt{{{latex_escape(case_id)}}}"
+
+
 def format_number(value: float | int, kind: str = "num") -> str:
     r"""Format a number for LaTeX text.
 
@@ -160,7 +165,7 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
 
     def case_cells(case_id: str) -> list[str]:
         case = cases[case_id]
-        return [rf"\texttt{{{latex_escape(case_id)}}}", case.method, step_label(case)]
+        return [case_tex(case_id), case.method, step_label(case)]
 
     state_head = ["case", "method", "$T$", *[head for _, _, head, _ in STATE_COLUMNS]]
     rows = []
@@ -207,7 +212,7 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
     ]
     rows = [
         " & ".join(
-            case_cells(case_id)[:1]
+            [case_tex(case_id)]
             + [format_number(table.at[case_id, name], "sci") for name in metrics_order]
         )
         + r" \\"
@@ -346,7 +351,7 @@ def figures_tex(cases: Mapping[str, Case], drawn: list[str]) -> str:
             continue
         where = (
             rf"$T = {step_label(case).strip('$')}$, {case.method} calculation of viscous "
-            rf"friction; case \texttt{{{latex_escape(case_id)}}}"
+            rf"friction; case {case_tex(case_id)}"
         )
         blocks = []
         for kind, caption in FIGURE_KINDS:

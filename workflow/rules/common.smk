@@ -12,7 +12,7 @@ sys.path.insert(0, str(SRC))
 os.environ["PYTHONPATH"] = str(SRC)
 
 from piperobot.config import ConfigError, load_pipeline_config  # noqa: E402
-from piperobot.configfile import read_config_file  # noqa: E402
+from piperobot.configfile import read_config_files  # noqa: E402
 
 
 def _load_settings():
@@ -22,11 +22,7 @@ def _load_settings():
     keys); reading them again finds what its parser lets pass.
     """
     try:
-        for path in dict.fromkeys(workflow.configfiles):
-            try:
-                read_config_file(path)
-            except ConfigError as error:
-                raise ConfigError(f"{path}: {error}") from None
+        read_config_files(dict.fromkeys(workflow.configfiles))
         settings = load_pipeline_config(config)
     except ConfigError as error:
         sys.exit("\n".join(f"config error: {line}" for line in str(error).splitlines()))
