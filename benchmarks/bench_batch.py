@@ -33,15 +33,15 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from reference_ivp import solve_ivp_reference  # noqa: E402
 
-from piperobot.batch import drift_last_period_batch, simulate_batch  # noqa: E402
 from piperobot.config import Case, ModelParams  # noqa: E402
-from piperobot.methods import (  # noqa: E402
+from piperobot.numerics.batch import drift_last_period_batch, simulate_batch  # noqa: E402
+from piperobot.numerics.methods import (  # noqa: E402
     MERGE_FRACTION,
     initial_acceleration,
     simulate,
     step_loop,
 )
-from piperobot.steady import drift_steady_exact, exact_drifts  # noqa: E402
+from piperobot.numerics.steady import drift_steady_exact, exact_drifts  # noqa: E402
 
 N_CASES = 10_000
 STEPS = 1_000

@@ -29,9 +29,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from reference_ivp import solve_ivp_reference  # noqa: E402
 
 from piperobot.config import Case, ModelParams  # noqa: E402
-from piperobot.exact import solve_exact  # noqa: E402
-from piperobot.integrators import newmark_step  # noqa: E402
-from piperobot.methods import simulate, step_loop  # noqa: E402
+from piperobot.numerics.exact import solve_exact  # noqa: E402
+from piperobot.numerics.integrators import newmark_step  # noqa: E402
+from piperobot.numerics.methods import simulate, step_loop  # noqa: E402
 
 N_STEPS = 1_000_000
 STEP_CASE = Case(steps_per_period=100_000, periods=N_STEPS / 100_000, method="improved")

@@ -5,12 +5,12 @@ import pytest
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
-from piperobot.batch import drift_last_period_batch, simulate_batch
 from piperobot.config import Case, ModelParams
-from piperobot.exact import solve_exact
-from piperobot.methods import simulate
 from piperobot.metrics import hermite_displacement
-from piperobot.steady import (
+from piperobot.numerics.batch import drift_last_period_batch, simulate_batch
+from piperobot.numerics.exact import solve_exact
+from piperobot.numerics.methods import simulate
+from piperobot.numerics.steady import (
     drift_exact_last_period,
     drift_steady_exact,
     exact_drifts,

@@ -12,7 +12,11 @@ import pytest
 from pydantic import ValidationError
 
 from piperobot.config import Case, DesignStudy, ModelParams, PipelineConfig
-from piperobot.design import (
+from piperobot.io import read_table
+from piperobot.metrics import hermite_displacement
+from piperobot.numerics.methods import simulate
+from piperobot.numerics.model import quasi_static_velocity
+from piperobot.studies.design import (
     DESIGN_COLUMNS,
     chunk_points,
     design_macros,
@@ -21,10 +25,6 @@ from piperobot.design import (
     largest_errors,
     point_model,
 )
-from piperobot.io import read_table
-from piperobot.methods import simulate
-from piperobot.metrics import hermite_displacement
-from piperobot.model import quasi_static_velocity
 
 SMALL = DesignStudy(
     omega={"start": 0.3, "stop": 4.0, "num": 5},

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from reference_ivp import solve_ivp_reference
 
 from piperobot.config import ModelParams
-from piperobot.exact import exact_samples, solve_exact
+from piperobot.numerics.exact import exact_samples, solve_exact
 
 PERIOD = 2 * math.pi
 

@@ -76,7 +76,7 @@ def test_a_run_that_overflows_stops_with_one_line():
     # the validated ranges keep every admissible run finite; past them (here
     # by skipping validation) the loop's own check stops the run
     from piperobot import Case, ModelParams, simulate
-    from piperobot.methods import SimulationError
+    from piperobot.numerics.methods import SimulationError
 
     model = ModelParams.model_construct(omega=1.0, f=1e308, h1=1.0, h2=0.1, x0=0.0, v0=0.0)
     case = Case.model_construct(

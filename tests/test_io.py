@@ -9,7 +9,6 @@ import pandas as pd
 import pytest
 
 from piperobot.config import Case, ExactRun
-from piperobot.exact import exact_samples, solve_exact
 from piperobot.io import (
     STOP_AT_ENV,
     OutputError,
@@ -22,7 +21,8 @@ from piperobot.io import (
     write_output,
     write_samples,
 )
-from piperobot.methods import simulate
+from piperobot.numerics.exact import exact_samples, solve_exact
+from piperobot.numerics.methods import simulate
 
 CASE = Case(steps_per_period=40, method="improved")
 

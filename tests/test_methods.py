@@ -4,12 +4,12 @@ import numpy as np
 import pytest
 
 from piperobot.config import Case, ModelParams
-from piperobot.exact import solve_exact
-from piperobot.integrators import newmark_step
-from piperobot.methods import MERGE_FRACTION, simulate
 from piperobot.metrics import compute_metrics
-from piperobot.model import friction_coefficient
-from piperobot.samples import samples_frame
+from piperobot.numerics.exact import solve_exact
+from piperobot.numerics.integrators import newmark_step
+from piperobot.numerics.methods import MERGE_FRACTION, simulate
+from piperobot.numerics.model import friction_coefficient
+from piperobot.numerics.samples import samples_frame
 
 PERIOD = 2 * math.pi
 

@@ -5,14 +5,14 @@ import pandas as pd
 import pytest
 
 from piperobot.config import Case, ExactRun
-from piperobot.exact import exact_samples, solve_exact
-from piperobot.methods import simulate
 from piperobot.metrics import (
     METRIC_NAMES,
     compute_metrics,
     crossing_times,
     hermite_displacement,
 )
+from piperobot.numerics.exact import exact_samples, solve_exact
+from piperobot.numerics.methods import simulate
 
 PERIOD = 2 * math.pi
 

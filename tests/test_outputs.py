@@ -8,7 +8,7 @@ import pytest
 
 from piperobot.cli import main
 from piperobot.config import Case, ConvergenceStudy, ModelParams, PipelineConfig
-from piperobot.latex import (
+from piperobot.latex.cases import (
     appendix_tex,
     case_macros,
     figure_number,
@@ -18,15 +18,15 @@ from piperobot.latex import (
     macros_tex,
     tables_tex,
 )
-from piperobot.methods import simulate
 from piperobot.metrics import compute_metrics, force_law_residual, metrics_frame
-from piperobot.plotting import (
+from piperobot.numerics.methods import simulate
+from piperobot.plotting.figures import (
     case_figures,
     force_figure,
     off_law,
     save_figure,
 )
-from piperobot.studies import convergence_errors, observed_orders, orders_table_tex
+from piperobot.studies.convergence import convergence_errors, observed_orders, orders_table_tex
 
 
 @pytest.fixture(scope="module")

@@ -2,33 +2,43 @@
 
 The model is x'' + 2h x' = f sin(w t) with 2h = 2 h2 for x' > 0 and 2 h1
 otherwise (Ragulskis et al., BALTRIB'2022, doi 10.15544/baltrib.2022.8).
+
+The names below load their module on first use, so that ``import piperobot``
+(and the ``piperobot`` command, which installs its Ctrl-C handler first)
+costs nothing until numpy and pandas are needed.
 """
 
-from piperobot.batch import drift_last_period_batch, simulate_batch
-from piperobot.config import Case, ExactRun, ModelParams
-from piperobot.exact import ExactSolution, exact_samples, solve_exact
-from piperobot.io import read_samples, write_samples
-from piperobot.methods import simulate
-from piperobot.metrics import METRIC_NAMES, compute_metrics
-from piperobot.samples import COLUMNS
-from piperobot.steady import drift_exact_last_period, drift_steady_exact, exact_drifts
+from __future__ import annotations
 
-__all__ = [
-    "COLUMNS",
-    "METRIC_NAMES",
-    "Case",
-    "ExactRun",
-    "ExactSolution",
-    "ModelParams",
-    "compute_metrics",
-    "drift_exact_last_period",
-    "drift_last_period_batch",
-    "drift_steady_exact",
-    "exact_drifts",
-    "exact_samples",
-    "read_samples",
-    "simulate",
-    "simulate_batch",
-    "solve_exact",
-    "write_samples",
-]
+import importlib
+from typing import Any
+
+#: The public API: module -> names it defines (read by :mod:`piperobot.imports` too).
+EXPORTS = {
+    "piperobot.config": ("Case", "ExactRun", "ModelParams"),
+    "piperobot.io": ("read_samples", "write_samples"),
+    "piperobot.metrics": ("METRIC_NAMES", "compute_metrics"),
+    "piperobot.numerics.batch": ("drift_last_period_batch", "simulate_batch"),
+    "piperobot.numerics.exact": ("ExactSolution", "exact_samples", "solve_exact"),
+    "piperobot.numerics.methods": ("simulate",),
+    "piperobot.numerics.samples": ("COLUMNS",),
+    "piperobot.numerics.steady": (
+        "drift_exact_last_period",
+        "drift_steady_exact",
+        "exact_drifts",
+    ),
+}
+_HOME = {name: module for module, names in EXPORTS.items() for name in names}
+__all__ = sorted(_HOME)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _HOME:
+        raise AttributeError(f"module 'piperobot' has no attribute {name!r}")
+    value = getattr(importlib.import_module(_HOME[name]), name)
+    globals()[name] = value  # later lookups skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *__all__])

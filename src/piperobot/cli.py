@@ -31,10 +31,10 @@ from piperobot.config import (
     short_repr,
 )
 from piperobot.configfile import load_config_files
-from piperobot.exact import exact_samples, solve_exact
 from piperobot.io import OutputError, SamplesError, read_samples, write_output, write_samples
-from piperobot.methods import SimulationError, simulate
 from piperobot.metrics import METRIC_NAMES, compare_metrics, compute_metrics, metrics_json
+from piperobot.numerics.exact import exact_samples, solve_exact
+from piperobot.numerics.methods import SimulationError, simulate
 
 #: Command-line spelling of each validated field.
 OPTION_NAMES = {
@@ -361,8 +361,8 @@ DESIGN_OPTIONS = {
 
 
 def _run_design(args: argparse.Namespace) -> None:
-    from piperobot.design import design_points, design_table
     from piperobot.io import write_table
+    from piperobot.studies.design import design_points, design_table
 
     values = {
         "omega": {"start": args.omega_start, "stop": args.omega_stop, "num": args.omega_num},

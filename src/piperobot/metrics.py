@@ -9,8 +9,8 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import Case, ExactRun, ModelParams
-from piperobot.exact import ExactSolution, solve_exact
-from piperobot.model import friction_coefficients
+from piperobot.numerics.exact import ExactSolution, solve_exact
+from piperobot.numerics.model import friction_coefficients
 
 #: Names of the metrics, in the order they are reported.
 METRIC_NAMES = (

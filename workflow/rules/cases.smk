@@ -5,7 +5,7 @@ rule simulate_case:
     group:
         "cases"
     input:
-        code=SIMULATE_CODE,
+        code=script_code("simulate_case"),
     output:
         samples="results/simulations/{case}.parquet",
     params:
@@ -21,7 +21,7 @@ rule compute_metrics:
         "cases"
     input:
         samples=rules.simulate_case.output.samples,
-        code=METRICS_CODE,
+        code=script_code("compute_metrics"),
     output:
         metrics="results/metrics/{case}.json",
     log:
@@ -35,7 +35,7 @@ rule plot_case:
         "cases"
     input:
         samples=rules.simulate_case.output.samples,
-        code=PLOT_CODE,
+        code=script_code("plot_case"),
     output:
         dynamics_pdf=case_figure("dynamics", "pdf"),
         phase_pdf=case_figure("phase", "pdf"),

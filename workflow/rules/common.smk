@@ -13,6 +13,7 @@ os.environ["PYTHONPATH"] = str(SRC)
 
 from piperobot.config import ConfigError, load_pipeline_config  # noqa: E402
 from piperobot.configfile import read_config_files  # noqa: E402
+from piperobot.imports import code_files  # noqa: E402
 
 
 def _load_settings():
@@ -45,24 +46,17 @@ wildcard_constraints:
     chunk=r"\d+",
 
 
-def package_files(*modules):
-    """Source files of the package modules a rule runs, as rule inputs.
+def script_code(script):
+    """The package files that ``workflow/scripts/<script>.py`` imports, as rule inputs.
 
-    The paths are relative to the working folder where they can be, so that
-    a finished copy of the checkout is up to date in its new place.
+    Found by following the imports (:mod:`piperobot.imports`), so that an
+    edit of any module a job runs reruns the job. The paths are relative to
+    the working folder where they can be, so that a finished copy of the
+    checkout is up to date in its new place.
     """
     here = Path.cwd()
-    files = [SRC / "piperobot" / f"{name}.py" for name in ("__init__", "jobs", *modules)]
+    files = code_files(Path(workflow.basedir) / "workflow" / "scripts" / f"{script}.py", SRC)
     return [os.path.relpath(p, here) if p.is_relative_to(here) else str(p) for p in files]
-
-
-CORE = ("config", "model", "integrators", "methods", "samples", "io", "exact", "metrics")
-SIMULATE_CODE = package_files(*CORE)
-METRICS_CODE = package_files(*CORE)
-PLOT_CODE = package_files(*CORE, "plotting")
-TABLE_CODE = package_files(*CORE, "latex")
-STUDY_CODE = package_files(*CORE, "latex", "studies")
-DESIGN_CODE = package_files(*CORE, "latex", "batch", "steady", "design")
 
 
 def case_json(wildcards):
@@ -71,7 +65,7 @@ def case_json(wildcards):
 
 def figure_label(case_id, kind):
     """The paper's number of a case figure, for the HTML report."""
-    from piperobot.latex import figure_number
+    from piperobot.latex.cases import figure_number
 
     return f"Fig. {figure_number(CASE_IDS.index(case_id), kind)}"
 

@@ -4,7 +4,7 @@
 rule make_tables:
     input:
         metrics=expand(rules.compute_metrics.output.metrics, case=CASE_IDS),
-        code=TABLE_CODE,
+        code=script_code("make_tables"),
     output:
         csv=report("results/metrics.csv", caption="../report/metrics.rst", category="Tables"),
         tables="results/tables/tables.tex",

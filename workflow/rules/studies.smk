@@ -8,7 +8,7 @@ rule plot_errors:
             rules.simulate_case.output.samples,
             case=[i for i in GRID_CASES if CASES[i].steps_per_period == int(wildcards.steps)],
         ),
-        code=PLOT_CODE,
+        code=script_code("plot_errors"),
     output:
         pdf="results/figures/studies/errors-n{steps}.pdf",
         png=report(
@@ -27,7 +27,7 @@ rule plot_errors:
 rule plot_force_residuals:
     input:
         samples=expand(rules.simulate_case.output.samples, case=GRID_CASES),
-        code=PLOT_CODE,
+        code=script_code("plot_force_residuals"),
     output:
         pdf="results/figures/studies/force-residuals.pdf",
         png=report(
@@ -44,7 +44,7 @@ rule plot_force_residuals:
 
 rule compute_convergence:
     input:
-        code=STUDY_CODE,
+        code=script_code("compute_convergence"),
     output:
         errors="results/studies/convergence/errors.csv",
         orders="results/studies/convergence/orders.csv",
@@ -62,7 +62,7 @@ rule compute_convergence:
 rule plot_convergence:
     input:
         errors=rules.compute_convergence.output.errors,
-        code=PLOT_CODE,
+        code=script_code("plot_convergence"),
     output:
         pdf="results/figures/studies/convergence.pdf",
         png=report(
@@ -81,7 +81,7 @@ rule compute_design_chunk:
     group:
         "design"
     input:
-        code=DESIGN_CODE,
+        code=script_code("compute_design_chunk"),
     output:
         chunk="results/studies/design/chunks/{chunk}.parquet",
     params:
@@ -99,7 +99,7 @@ rule gather_design:
             rules.compute_design_chunk.output.chunk,
             chunk=range(SETTINGS.studies.design.n_chunks),
         ),
-        code=DESIGN_CODE,
+        code=script_code("gather_design"),
     output:
         table="results/studies/design/design.parquet",
         largest="results/studies/design/largest-errors.csv",
@@ -115,7 +115,7 @@ rule gather_design:
 rule plot_design:
     input:
         table=rules.gather_design.output.table,
-        code=PLOT_CODE,
+        code=script_code("plot_design"),
     output:
         velocity_pdf="results/figures/studies/design-velocity.pdf",
         velocity_png=report(

@@ -4,8 +4,8 @@ from pathlib import Path
 
 from piperobot.config import ConvergenceStudy, ModelParams
 from piperobot.jobs import job_log
-from piperobot.latex import macros_tex
-from piperobot.studies import (
+from piperobot.latex.cases import macros_tex
+from piperobot.studies.convergence import (
     convergence_errors,
     convergence_macros,
     observed_orders,

@@ -1,9 +1,9 @@
 """Compute one chunk of the design map: exact and numerical drifts at its points."""
 
 from piperobot.config import DesignStudy, ModelParams
-from piperobot.design import chunk_points, design_table
 from piperobot.io import write_table
 from piperobot.jobs import job_log
+from piperobot.studies.design import chunk_points, design_table
 
 with job_log(snakemake.log[0], f"compute_design_chunk {snakemake.wildcards.chunk}") as log:
     study = DesignStudy.model_validate_json(snakemake.params.study)

@@ -5,10 +5,10 @@ from pathlib import Path
 import pandas as pd
 
 from piperobot.config import DesignStudy
-from piperobot.design import design_macros, largest_errors
 from piperobot.io import write_table
 from piperobot.jobs import job_log, read_input_table
-from piperobot.latex import macros_tex
+from piperobot.latex.cases import macros_tex
+from piperobot.studies.design import design_macros, largest_errors
 
 with job_log(snakemake.log[0], "gather_design") as log:
     study = DesignStudy.model_validate_json(snakemake.params.study)

@@ -5,7 +5,7 @@ from pathlib import Path
 
 from piperobot import Case, ModelParams
 from piperobot.jobs import job_log
-from piperobot.latex import paper_tex
+from piperobot.latex.cases import paper_tex
 
 with job_log(snakemake.log[0], "make_tables") as log:
     params = snakemake.params

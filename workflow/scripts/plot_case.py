@@ -1,7 +1,7 @@
 """Draw the three figures of one case: dynamics, phase trajectories, force."""
 
 from piperobot.jobs import job_log, read_input_samples
-from piperobot.plotting import case_figures, save_figure
+from piperobot.plotting.figures import case_figures, save_figure
 
 with job_log(snakemake.log[0], f"plot_case {snakemake.wildcards.case}") as log:
     samples, case = read_input_samples(snakemake.input.samples)

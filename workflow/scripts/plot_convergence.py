@@ -3,8 +3,8 @@
 import pandas as pd
 
 from piperobot.jobs import job_log
-from piperobot.plotting import convergence_figure, save_figure
-from piperobot.studies import ORDER_METRICS
+from piperobot.plotting.figures import convergence_figure, save_figure
+from piperobot.studies.convergence import ORDER_METRICS
 
 with job_log(snakemake.log[0], "plot_convergence"):
     errors = pd.read_csv(snakemake.input.errors)

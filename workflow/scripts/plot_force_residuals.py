@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from piperobot.jobs import job_log, read_input_samples
-from piperobot.plotting import residuals_figure, save_figure
+from piperobot.plotting.figures import residuals_figure, save_figure
 
 with job_log(snakemake.log[0], "plot_force_residuals"):
     runs = {Path(p).stem: read_input_samples(p) for p in snakemake.input.samples}

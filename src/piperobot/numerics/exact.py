@@ -20,8 +20,8 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import ModelParams
-from piperobot.model import forcing
-from piperobot.samples import samples_frame
+from piperobot.numerics.model import forcing
+from piperobot.numerics.samples import samples_frame
 
 #: Coarse scan spacing, as a fraction of the excitation period.
 SCAN_POINTS_PER_PERIOD = 64
@@ -226,7 +226,7 @@ def exact_samples(solution: ExactSolution, points_per_period: int) -> pd.DataFra
     Returns
     -------
     pandas.DataFrame
-        The columns of :data:`piperobot.samples.COLUMNS`; switch points have
+        The columns of :data:`piperobot.numerics.samples.COLUMNS`; switch points have
         v = 0 and ``crossing`` set, and ``coef`` is the coefficient of the
         phase that ends at each sample.
     """

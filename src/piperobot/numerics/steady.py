@@ -4,7 +4,7 @@ The displacement does not enter eqs (1)-(2), and the forcing repeats every
 period P = 2*pi/w, so the motion over one period depends on the velocity at
 its start alone: the period map F takes v(kP) to v((k+1)P), and the same
 period also yields the displacement gained, dx(v). Both come from the
-closed-form phases of :mod:`piperobot.exact` over one period started at
+closed-form phases of :mod:`piperobot.numerics.exact` over one period started at
 t = 0. F is increasing (solutions of a one-dimensional equation cannot
 cross), with slope exp(-integral of 2h over the period) in (0, 1] (the
 switches add nothing: at v = 0 the two phases share v' = f sin(wt)). Its
@@ -20,7 +20,7 @@ from typing import NamedTuple
 import numpy as np
 
 from piperobot.config import ModelParams
-from piperobot.exact import iter_phases, phase_state, solve_exact
+from piperobot.numerics.exact import iter_phases, phase_state, solve_exact
 
 #: The fixed point is accepted once the Newton correction is below this
 #: fraction of the velocity scale (rounding in F is about 1e-16 of it, and

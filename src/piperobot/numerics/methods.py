@@ -14,9 +14,9 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import Case, ModelParams
-from piperobot.integrators import newmark_stepper
-from piperobot.model import friction_coefficient, friction_coefficients
-from piperobot.samples import samples_frame
+from piperobot.numerics.integrators import newmark_stepper
+from piperobot.numerics.model import friction_coefficient, friction_coefficients
+from piperobot.numerics.samples import samples_frame
 
 #: A full step that would stop closer than this fraction of T short of t_end
 #: is stretched to end at t_end instead, so rounding in t never leaves a
@@ -41,7 +41,7 @@ def simulate(case: Case) -> pd.DataFrame:
     pandas.DataFrame
         One row per sample (the initial state, the end of every step and,
         for the improved method, every zero-velocity point), columns
-        :data:`piperobot.samples.COLUMNS`.
+        :data:`piperobot.numerics.samples.COLUMNS`.
 
     Raises
     ------
@@ -72,7 +72,7 @@ def loop_samples(
     Returns
     -------
     pandas.DataFrame
-        Columns :data:`piperobot.samples.COLUMNS`.
+        Columns :data:`piperobot.numerics.samples.COLUMNS`.
 
     Raises
     ------
@@ -102,7 +102,7 @@ def check_finite(t: np.ndarray, *states: np.ndarray) -> None:
 def step_loop(case: Case) -> tuple[list, list, list, list, list]:
     """Run the stepping loop of ``case.method`` on plain floats.
 
-    Every step goes through :func:`piperobot.integrators.newmark_stepper`,
+    Every step goes through :func:`piperobot.numerics.integrators.newmark_stepper`,
     whose two full-length steps (one per coefficient) are built once. The
     full steps that keep the sign of v (so the coefficient of law (4) cannot
     change) run in a tight inner loop without the switching tests; the step

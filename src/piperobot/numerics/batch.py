@@ -1,15 +1,15 @@
 """Many cases advanced at once, as numpy arrays over cases (spec sections 3 and 9).
 
 One Python iteration advances every case that has not reached its end by
-one step with exactly the rules of :func:`piperobot.methods.step_loop`: the
+one step with exactly the rules of :func:`piperobot.numerics.methods.step_loop`: the
 coefficient from law (4) at the step's start, the last step shortened to end
 at t_end (a full step that would end within ``MERGE_FRACTION * T`` of t_end
 is merged into it), and for the improved method a reduced step (eqs 9-12)
 wherever v changes sign strictly. Each case keeps its own model, time step,
 duration and method; cases that reach their end leave the arrays. The
 arithmetic is the single-case loop's, operation for operation, and the step
-is :func:`piperobot.integrators.newmark_stepper`, so the samples agree with
-:func:`piperobot.methods.simulate` to the last bit wherever ``np.sin`` and
+is :func:`piperobot.numerics.integrators.newmark_stepper`, so the samples agree with
+:func:`piperobot.numerics.methods.simulate` to the last bit wherever ``np.sin`` and
 ``math.sin`` agree.
 """
 
@@ -23,9 +23,9 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import Case
-from piperobot.integrators import newmark_stepper
-from piperobot.methods import MERGE_FRACTION, initial_acceleration, loop_samples
 from piperobot.metrics import hermite_interpolate
+from piperobot.numerics.integrators import newmark_stepper
+from piperobot.numerics.methods import MERGE_FRACTION, initial_acceleration, loop_samples
 
 
 def simulate_batch(cases: Sequence[Case]) -> list[pd.DataFrame]:
@@ -39,7 +39,7 @@ def simulate_batch(cases: Sequence[Case]) -> list[pd.DataFrame]:
     Returns
     -------
     list of pandas.DataFrame
-        For each case, in order, the frame :func:`piperobot.methods.simulate`
+        For each case, in order, the frame :func:`piperobot.numerics.methods.simulate`
         returns for it.
     """
     if not cases:

@@ -448,8 +448,8 @@ def paper_tex(
     texts : dict of str to str
         ``tables``, ``macros``, ``figures``, ``appendix`` and ``studyfigures``.
     """
-    from piperobot.exact import solve_exact
     from piperobot.metrics import metrics_frame
+    from piperobot.numerics.exact import solve_exact
 
     metrics = metrics_frame(dict(rows))
     switches = solve_exact(model, 2 * model.period).switch_times

@@ -14,10 +14,10 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import Case, ConvergenceStudy, ModelParams
-from piperobot.exact import solve_exact
-from piperobot.latex import format_number
-from piperobot.methods import simulate
+from piperobot.latex.cases import format_number
 from piperobot.metrics import compute_metrics, metrics_frame
+from piperobot.numerics.exact import solve_exact
+from piperobot.numerics.methods import simulate
 
 #: Metrics whose order is fitted, with their labels in tables and figures.
 ORDER_METRICS = (

@@ -17,10 +17,10 @@ from collections.abc import Callable
 import numpy as np
 import pandas as pd
 
-from piperobot.batch import drift_last_period_batch
 from piperobot.config import Case, DesignStudy, ModelParams
-from piperobot.model import quasi_static_velocity
-from piperobot.steady import exact_drifts
+from piperobot.numerics.batch import drift_last_period_batch
+from piperobot.numerics.model import quasi_static_velocity
+from piperobot.numerics.steady import exact_drifts
 
 #: Columns of the design table, in order (spec section 9).
 DESIGN_COLUMNS = (
@@ -154,7 +154,7 @@ def design_macros(table: pd.DataFrame, study: DesignStudy) -> dict[tuple[str, st
     smallest and largest ratio of the exact mean velocity at the lowest
     omega to its quasi-static limit over the h_ratio values.
     """
-    from piperobot.latex import format_number
+    from piperobot.latex.cases import format_number
 
     values = {
         ("design", "points"): str(study.n_points),

@@ -20,9 +20,9 @@ from matplotlib.backends.backend_pdf import FigureCanvasPdf
 from matplotlib.figure import Figure
 
 from piperobot.config import Case, ModelParams
-from piperobot.exact import exact_samples, solve_exact
 from piperobot.metrics import errors_in_time, force_law_residual
-from piperobot.model import quasi_static_velocity
+from piperobot.numerics.exact import exact_samples, solve_exact
+from piperobot.numerics.model import quasi_static_velocity
 
 #: Shared look: serif text at the size of a journal's captions, thin lines,
 #: inward ticks on all sides, no chart junk.
@@ -517,7 +517,7 @@ def design_velocity_figure(table: pd.DataFrame) -> Figure:
     Parameters
     ----------
     table : pandas.DataFrame
-        The design table (:data:`piperobot.design.DESIGN_COLUMNS`).
+        The design table (:data:`piperobot.studies.design.DESIGN_COLUMNS`).
     """
     points = table.drop_duplicates(["omega", "h_ratio"])
     colors = ["#1f3b73", "#d95f02", "#1b9e77", "#7570b3", "#e7298a", "#666666"]

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import ModelParams
-from piperobot.model import forcing
+from piperobot.numerics.model import forcing
 
 #: Stored columns, in order (spec section 4).
 COLUMNS = ("t", "x", "v", "a", "va", "P", "coef", "crossing")
