@@ -35,9 +35,8 @@ rule all:
     input:
         expand(rules.simulate_case.output.samples, case=CASE_IDS),
         expand(rules.compute_metrics.output.metrics, case=CASE_IDS),
-        expand("results/figures/{case}/{kind}.{ext}", case=DRAWN, kind=FIGURE_KINDS,
-               ext=("pdf", "png")),
-        expand("{name}.{ext}", name=STUDY_FIGURES, ext=("pdf", "png")),
+        expand(rules.plot_case.output, case=DRAWN),
+        STUDY_FIGURE_FILES,
         rules.make_tables.output,
         rules.compute_convergence.output,
         rules.gather_design.output,

@@ -6,9 +6,9 @@ from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
 from piperobot.config import Case, ModelParams
-from piperobot.metrics import hermite_displacement
 from piperobot.numerics.batch import drift_last_period_batch, simulate_batch
 from piperobot.numerics.exact import solve_exact
+from piperobot.numerics.interpolation import hermite_displacement
 from piperobot.numerics.methods import simulate
 from piperobot.numerics.steady import (
     drift_exact_last_period,

@@ -13,7 +13,7 @@ from pydantic import ValidationError
 
 from piperobot.config import Case, DesignStudy, ModelParams, PipelineConfig
 from piperobot.io import read_table
-from piperobot.metrics import hermite_displacement
+from piperobot.numerics.interpolation import hermite_displacement
 from piperobot.numerics.methods import simulate
 from piperobot.numerics.model import quasi_static_velocity
 from piperobot.studies.design import (

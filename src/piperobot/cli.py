@@ -3,39 +3,23 @@
 Every input is validated before anything is computed or written; a bad one
 ends the program with exit status 2 and one line on stderr that names the
 option and what it allows. Ctrl-C ends it quietly with status 130.
+
+Only the standard library is imported at the top, and each command imports
+what it needs inside :func:`main`, whose handler turns Ctrl-C into status
+130 however early it comes.
 """
 
 from __future__ import annotations
 
 import argparse
-import math
 import os
-import shutil
+import re
 import sys
-import time
-from collections.abc import Sequence
-from importlib.metadata import version
-from pathlib import Path
+from collections.abc import Callable, Sequence
+from typing import Any
 
-import pandas as pd
-from pydantic import BaseModel, ValidationError
-
-from piperobot.config import (
-    Case,
-    ConfigError,
-    DesignStudy,
-    ExactRun,
-    ModelParams,
-    config_schema,
-    error_message,
-    short_repr,
-)
-from piperobot.configfile import load_config_files
-from piperobot.io import OutputError, SamplesError, read_samples, write_output, write_samples
-from piperobot.metrics import METRIC_NAMES, compare_metrics, compute_metrics, metrics_json
-from piperobot.numerics.exact import exact_samples, solve_exact
-from piperobot.numerics.methods import SimulationError, simulate
-
+#: Options of the model's fields, with their defaults (those of ModelParams).
+MODEL_OPTIONS = ("omega", "f", "h1", "h2", "x0", "v0")
 #: Command-line spelling of each validated field.
 OPTION_NAMES = {
     "steps_per_period": "--steps-per-period",
@@ -43,17 +27,19 @@ OPTION_NAMES = {
     "method": "--method",
     "periods": "--periods",
     "points_per_period": "--points-per-period",
-    **{name: f"--{name}" for name in ModelParams.model_fields},
+    "start": "--omega-start",
+    "stop": "--omega-stop",
+    "num": "--omega-num",
+    "h_ratio": "--h-ratio",
+    **{name: f"--{name}" for name in MODEL_OPTIONS},
 }
-#: Options a whole-run check (e.g. the step limit) is about.
+#: Options a check of the whole run (e.g. the step limit) is about.
 RUN_OPTIONS = {
     "simulate": "--steps-per-period/--time-step/--periods",
     "exact": "--points-per-period/--periods",
-    "design": "--f/--h1/--x0/--v0",
-    "design-study": "--periods/--steps-per-period/--omega-num",
+    "design": "--periods/--steps-per-period/--omega-num",
 }
-#: Columns of a metrics table that must hold numbers (others compare as text).
-NUMERIC_COLUMNS = (*METRIC_NAMES, "steps_per_period", "T")
+METHODS = ("conventional", "improved")
 
 
 class UsageError(Exception):
@@ -61,12 +47,23 @@ class UsageError(Exception):
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line, no usage block
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        # what Python 3.13 takes for a negative number: -1e0, -5., -1E3 are
+        # values, not options, on every Python this package supports
+        self._negative_number_matcher = re.compile(r"-\.?\d")
+
+    def error(self, message: str) -> Any:  # one line, no usage block
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
     """Build the argument parser of the ``piperobot`` command."""
+    from importlib.metadata import version
+
+    from piperobot.config import DesignStudy, ModelParams
+
+    model = ModelParams()
     parser = _Parser(prog="piperobot", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"%(prog)s {version('piperobot')}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -74,73 +71,77 @@ def build_parser() -> argparse.ArgumentParser:
     def command(name: str, summary: str, description: str) -> argparse.ArgumentParser:
         return commands.add_parser(name, help=summary, description=description)
 
-    simulate_cmd = command(
+    def model_options(sub: argparse.ArgumentParser, names: Sequence[str]) -> None:
+        for name in names:
+            default = getattr(model, name)
+            sub.add_argument(f"--{name}", type=float, default=default, help=f"default {default}")
+
+    def out_option(sub: argparse.ArgumentParser, what: str) -> None:
+        # a str, not a Path: Path("dir/") drops the slash that marks a folder
+        sub.add_argument("--out", required=True, metavar="FILE.parquet", help=what)
+
+    simulate = command(
         "simulate",
         "integrate one case to a Parquet file",
         "Integrate x'' + 2h x' = f sin(w t) with Newmark's average-acceleration scheme, "
         "conventionally or with the reduced step at every zero of the velocity, and write "
         "the samples (t, x, v, a, va, P, coef, crossing) to a Parquet file.",
     )
-    step = simulate_cmd.add_mutually_exclusive_group(required=True)
+    step = simulate.add_mutually_exclusive_group(required=True)
     step.add_argument("--steps-per-period", type=int, metavar="N", help="T = (2 pi / w) / N")
     step.add_argument("--time-step", type=float, metavar="T", help="the time step itself")
-    simulate_cmd.add_argument(
-        "--method",
-        required=True,
-        choices=["conventional", "improved"],
-        help="friction treatment at the velocity's sign changes",
+    simulate.add_argument(
+        "--method", required=True, choices=METHODS, help="friction treatment at the switches"
     )
-    _add_run_options(simulate_cmd)
 
-    exact_cmd = command(
+    exact = command(
         "exact",
         "sample the exact solution to a Parquet file",
         "Sample the closed-form piecewise solution on a uniform grid and at every switch "
         "of the velocity's sign, with the columns of a simulation.",
     )
-    exact_cmd.add_argument(
+    exact.add_argument(
         "--points-per-period",
         type=int,
         default=400,
         metavar="N",
         help="uniform samples per period, besides every switch (default 400)",
     )
-    _add_run_options(exact_cmd)
+    for sub in (simulate, exact):
+        sub.add_argument(
+            "--periods", type=float, default=10.0, metavar="K", help="duration in periods"
+        )
+        model_options(sub, MODEL_OPTIONS)
+        out_option(sub, "where to write")
 
-    metrics_cmd = command(
+    metrics = command(
         "metrics",
         "print the metrics of a samples file",
         "Score a samples file against the exact solution of its own run and print the "
         "metrics as one JSON object (a missing value is null).",
     )
-    metrics_cmd.add_argument(
-        "file", type=Path, metavar="FILE.parquet", help="written by simulate or exact"
-    )
+    metrics.add_argument("file", metavar="FILE.parquet", help="written by simulate or exact")
 
-    check_cmd = command(
+    check = command(
         "check-config",
         "validate a pipeline config file",
         "Validate FILE merged over ./config.yaml, the way `snakemake --configfile FILE` "
         "merges it, and list the cases Snakemake would run. Exit 0 valid, 2 invalid.",
     )
-    check_cmd.add_argument(
-        "path", type=Path, metavar="FILE", help="a YAML config (config.yaml itself, or yours)"
-    )
+    check.add_argument("path", metavar="FILE", help="a YAML config (config.yaml itself, or yours)")
 
-    compare_cmd = command(
+    compare = command(
         "compare-metrics",
         "list metrics that moved from a baseline; exit 1 if any did",
         "Compare two metrics tables by case and list every value that moved beyond "
         "atol + rtol * |baseline|. Exit 0 nothing moved, 1 something moved, 2 bad input.",
     )
-    compare_cmd.add_argument("new", type=Path, metavar="NEW.csv", help="the table just made")
-    compare_cmd.add_argument(
-        "baseline", type=Path, metavar="BASELINE.csv", help="the committed table"
-    )
-    compare_cmd.add_argument("--rtol", type=float, default=1e-9, help="default 1e-9")
-    compare_cmd.add_argument("--atol", type=float, default=1e-12, help="default 1e-12")
+    compare.add_argument("new", metavar="NEW.csv", help="the table just made")
+    compare.add_argument("baseline", metavar="BASELINE.csv", help="the committed table")
+    compare.add_argument("--rtol", type=float, default=1e-9, help="default 1e-9")
+    compare.add_argument("--atol", type=float, default=1e-12, help="default 1e-12")
 
-    design_cmd = command(
+    design = command(
         "design",
         "compute a design map to a Parquet file",
         "Compute the design map outside Snakemake, as the pipeline does: at every (omega, "
@@ -149,132 +150,117 @@ def build_parser() -> argparse.ArgumentParser:
         "those of studies.design. A progress bar goes to stderr when the work takes more "
         "than a second and stderr is a terminal.",
     )
-    defaults = DesignStudy()
-    shown = " ".join
-    for flag, kind, many, default, metavar, what in (
-        ("--omega-start", float, False, defaults.omega.start, "W", "lowest omega"),
-        ("--omega-stop", float, False, defaults.omega.stop, "W", "highest omega"),
-        ("--omega-num", int, False, defaults.omega.num, "N", "frequencies, evenly spaced"),
-        ("--h-ratio", float, True, defaults.h_ratio, "R", "h2/h1 values in [0, 1)"),
-        ("--steps-per-period", int, True, defaults.steps_per_period, "N", "step sizes"),
-        ("--periods", int, False, defaults.periods, "K", "periods of each numerical run"),
+    study = DesignStudy()
+    for flag, kind, default, metavar, what in (
+        ("--omega-start", float, study.omega.start, "W", "lowest omega"),
+        ("--omega-stop", float, study.omega.stop, "W", "highest omega"),
+        ("--omega-num", int, study.omega.num, "N", "frequencies, evenly spaced"),
+        ("--periods", int, study.periods, "K", "periods of each numerical run"),
     ):
-        text = shown(f"{v:g}" for v in default) if many else f"{default:g}"
-        design_cmd.add_argument(
-            flag,
-            type=kind,
-            nargs="+" if many else None,
-            default=default,
-            metavar=metavar,
-            help=f"{what} (default {text})",
+        design.add_argument(
+            flag, type=kind, default=default, metavar=metavar, help=f"{what} (default {default:g})"
         )
-    design_cmd.add_argument(
-        "--method",
-        nargs="+",
-        choices=["conventional", "improved"],
-        default=defaults.method,
-        help="methods (default both)",
-    )
-    for name in ("f", "h1", "x0", "v0"):
-        default = ModelParams.model_fields[name].default
-        design_cmd.add_argument(
-            f"--{name}", type=float, default=default, help=f"{default} by default"
+    for flag, kind, defaults, metavar, what in (
+        ("--h-ratio", float, study.h_ratio, "R", "h2/h1 values in [0, 1)"),
+        ("--steps-per-period", int, study.steps_per_period, "N", "step sizes"),
+    ):
+        shown = " ".join(f"{v:g}" for v in defaults)
+        design.add_argument(
+            flag, type=kind, nargs="+", default=defaults, metavar=metavar, help=f"{what} ({shown})"
         )
-    design_cmd.add_argument(
-        "--out", required=True, metavar="FILE.parquet", help="where to write the table"
+    design.add_argument(
+        "--method", nargs="+", choices=METHODS, default=study.method, help="default both"
     )
+    model_options(design, ("f", "h1", "x0", "v0"))
+    out_option(design, "where to write the table")
 
-    schema_cmd = command(
+    schema = command(
         "schema",
         "print the JSON Schema of config.yaml",
         "Print (or write) the JSON Schema of config.yaml, generated from the models that "
         "validate it.",
     )
-    schema_cmd.add_argument("--out", metavar="FILE.json", help="write it here instead of stdout")
+    schema.add_argument("--out", metavar="FILE.json", help="write it here instead of stdout")
     return parser
 
 
-def _add_run_options(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--periods",
-        type=float,
-        default=10.0,
-        metavar="K",
-        help="duration in excitation periods (default 10)",
-    )
-    for name, field in ModelParams.model_fields.items():
-        parser.add_argument(
-            f"--{name}", type=float, default=field.default, help=f"{field.default} by default"
-        )
-    # a str, not a Path: Path("dir/") drops the slash that marks a folder
-    parser.add_argument("--out", required=True, metavar="FILE.parquet", help="where to write")
+def _validate(model: Any, values: dict, command: str) -> Any:
+    """Validate ``values`` with ``model``; a bad one becomes a one-line error naming its option."""
+    from pydantic import ValidationError
 
+    from piperobot.config_errors import option_error
 
-def _validate(
-    model: type[BaseModel], values: dict, command: str, options: dict | None = None
-) -> BaseModel:
-    """Validate ``values``; a bad one becomes a one-line error naming its option.
-
-    ``options`` maps field names to options (default :data:`OPTION_NAMES`);
-    a check of the whole run is reported under :data:`RUN_OPTIONS`.
-    """
     try:
         return model.model_validate(values)
     except ValidationError as error:
-        item = error.errors(include_url=False)[0]
-        field = next((str(p) for p in reversed(item["loc"]) if isinstance(p, str)), "")
-        option = (options or OPTION_NAMES).get(field) or RUN_OPTIONS[command]
-        message = error_message(item).replace("Input should be", "must be")
-        got = f" (got {short_repr(item['input'])})" if field else ""
-        raise UsageError(f"{option}: {message}{got}") from None
+        raise UsageError(option_error(error, OPTION_NAMES, RUN_OPTIONS[command])) from None
 
 
-def _model_values(args: argparse.Namespace) -> dict:
-    return {name: getattr(args, name) for name in ModelParams.model_fields}
+def _model_values(args: argparse.Namespace, names: Sequence[str] = MODEL_OPTIONS) -> dict:
+    return {name: getattr(args, name) for name in names}
 
 
-def _run_simulate(args: argparse.Namespace) -> None:
-    case = _validate(
-        Case,
-        {
-            "model": _model_values(args),
-            "steps_per_period": args.steps_per_period,
-            "T": args.time_step,
-            "method": args.method,
-            "periods": args.periods,
-        },
-        "simulate",
-    )
+def _checked_out(path: str) -> str:
+    """Refuse a path that cannot be written before any work starts."""
+    from piperobot.atomic import OutputError, check_output
+
     try:
-        samples = simulate(case)
-    except SimulationError as error:
-        raise UsageError(str(error)) from None
-    _write(lambda: write_samples(samples, case, args.out))
+        check_output(path)
+    except OutputError as error:
+        raise UsageError(f"--out: {error}") from None
+    return path
 
 
-def _run_exact(args: argparse.Namespace) -> None:
-    run = _validate(
-        ExactRun,
-        {
-            "model": _model_values(args),
-            "periods": args.periods,
-            "points_per_period": args.points_per_period,
-        },
-        "exact",
-    )
-    solution = solve_exact(run.model, run.t_end)
-    samples = exact_samples(solution, run.points_per_period)
-    _write(lambda: write_samples(samples, run, args.out))
+def _write(write: Callable[[], None]) -> None:
+    from piperobot.atomic import OutputError
 
-
-def _write(write) -> None:
     try:
         write()
     except OutputError as error:
         raise UsageError(f"--out: {error}") from None
 
 
+def _run_simulate(args: argparse.Namespace) -> None:
+    from piperobot.config import Case
+    from piperobot.io import write_samples
+    from piperobot.numerics.methods import SimulationError, simulate
+
+    values = {
+        "model": _model_values(args),
+        "steps_per_period": args.steps_per_period,
+        "T": args.time_step,
+        "method": args.method,
+        "periods": args.periods,
+    }
+    case = _validate(Case, values, "simulate")
+    out = _checked_out(args.out)
+    try:
+        samples = simulate(case)
+    except SimulationError as error:
+        raise UsageError(str(error)) from None
+    _write(lambda: write_samples(samples, case, out))
+
+
+def _run_exact(args: argparse.Namespace) -> None:
+    from piperobot.config import ExactRun
+    from piperobot.io import write_samples
+    from piperobot.numerics.exact import exact_samples, solve_exact
+
+    values = {
+        "model": _model_values(args),
+        "periods": args.periods,
+        "points_per_period": args.points_per_period,
+    }
+    run = _validate(ExactRun, values, "exact")
+    out = _checked_out(args.out)
+    samples = exact_samples(solve_exact(run.model, run.t_end), run.points_per_period)
+    _write(lambda: write_samples(samples, run, out))
+
+
 def _run_metrics(args: argparse.Namespace) -> None:
+    from piperobot.io import SamplesError, read_samples
+    from piperobot.metrics import compute_metrics, metrics_json
+
     try:
         samples, run = read_samples(args.file)
     except SamplesError as error:
@@ -283,10 +269,16 @@ def _run_metrics(args: argparse.Namespace) -> None:
 
 
 def _run_check_config(args: argparse.Namespace) -> None:
-    base = Path("config.yaml")
-    paths = [args.path]
-    if base.is_file() and not (args.path.exists() and base.samefile(args.path)):
-        paths = [base, args.path]
+    import shutil
+    from pathlib import Path
+
+    from piperobot.config import ConfigError
+    from piperobot.configfile import load_config_files
+
+    base, path = Path("config.yaml"), Path(args.path)
+    paths = [path]
+    if base.is_file() and not (path.exists() and base.samefile(path)):
+        paths = [base, path]
     try:
         settings = load_config_files(paths)
     except ConfigError as error:
@@ -302,66 +294,35 @@ def _run_check_config(args: argparse.Namespace) -> None:
     print(f"{args.path}: valid{merged}; {len(ids)} cases: {shown}")
 
 
-def _read_metrics_table(label: str, path: Path) -> pd.DataFrame:
-    try:
-        table = pd.read_csv(path, encoding="utf-8", keep_default_na=True)
-    except FileNotFoundError:
-        raise UsageError(f"{label}: {path}: no such file") from None
-    except UnicodeDecodeError:
-        raise UsageError(f"{label}: {path}: not UTF-8 text") from None
-    except pd.errors.EmptyDataError:
-        raise UsageError(f"{label}: {path}: empty") from None
-    except (OSError, pd.errors.ParserError) as error:
-        reason = " ".join(str(error).split())[:200]
-        raise UsageError(f"{label}: cannot read {path}: {reason}") from None
-    if "case" not in table.columns:
-        raise UsageError(f"{label}: {path} has no 'case' column")
-    repeated = table["case"][table["case"].duplicated()]
-    if len(repeated):
-        raise UsageError(f"{label}: {path}: case {repeated.iloc[0]!r} appears more than once")
-    for column in table.columns:
-        if column in NUMERIC_COLUMNS:
-            numbers = pd.to_numeric(table[column], errors="coerce")
-            bad = numbers.isna() & table[column].notna()
-            if bad.any():
-                row = int(bad.to_numpy().nonzero()[0][0])
-                raise UsageError(
-                    f"{label}: {path}: {column} of case {table['case'].iloc[row]!r} is not "
-                    f"a number (got {short_repr(table[column].iloc[row])})"
-                )
-            table[column] = numbers
-    return table
-
-
 def _run_compare_metrics(args: argparse.Namespace) -> int:
+    import math
+
+    from piperobot.baseline import TableError, compare_metrics, read_metrics_table
+
     for name in ("rtol", "atol"):
         value = getattr(args, name)
         if not (math.isfinite(value) and value >= 0):
             raise UsageError(f"--{name}: must be a finite number >= 0 (got {value!r})")
-    new = _read_metrics_table("NEW", args.new)
-    baseline = _read_metrics_table("BASELINE", args.baseline)
-    moved = compare_metrics(new, baseline, rtol=args.rtol, atol=args.atol)
+    tables = {}
+    for label, path in (("NEW", args.new), ("BASELINE", args.baseline)):
+        try:
+            tables[label] = read_metrics_table(path)
+        except TableError as error:
+            raise UsageError(f"{label}: {error}") from None
+    moved = compare_metrics(tables["NEW"], tables["BASELINE"], rtol=args.rtol, atol=args.atol)
+    tolerance = f"rtol={args.rtol:g}, atol={args.atol:g}"
     if moved.empty:
-        print(f"no metric moved beyond rtol={args.rtol:g}, atol={args.atol:g}")
+        print(f"no metric moved beyond {tolerance}")
         return 0
-    print(f"{len(moved)} values moved beyond rtol={args.rtol:g}, atol={args.atol:g}:")
+    print(f"{len(moved)} values moved beyond {tolerance}:")
     print(moved.to_string(index=False, float_format=lambda v: f"{v:.10g}"))
     return 1
 
 
-DESIGN_OPTIONS = {
-    "start": "--omega-start",
-    "stop": "--omega-stop",
-    "num": "--omega-num",
-    "h_ratio": "--h-ratio",
-    "steps_per_period": "--steps-per-period",
-    "method": "--method",
-    "periods": "--periods",
-}
-
-
 def _run_design(args: argparse.Namespace) -> None:
+    from piperobot.config import DesignStudy, ModelParams
     from piperobot.io import write_table
+    from piperobot.progress import ProgressBar
     from piperobot.studies.design import design_points, design_table
 
     values = {
@@ -371,56 +332,32 @@ def _run_design(args: argparse.Namespace) -> None:
         "method": args.method,
         "periods": args.periods,
     }
-    study = _validate(DesignStudy, values, "design-study", DESIGN_OPTIONS)
-    base = {"omega": 1.0, "h2": 0.0, **{n: getattr(args, n) for n in ("f", "h1", "x0", "v0")}}
-    model = _validate(ModelParams, base, "design")
+    study = _validate(DesignStudy, values, "design")
+    # the map sets omega and h2 at each point; the rest of the model is the user's
+    model = _validate(ModelParams, _model_values(args, ("f", "h1", "x0", "v0")), "design")
+    out = _checked_out(args.out)
     progress = ProgressBar("design", "points")
     try:
         table = design_table(study, model, design_points(study), progress)
     finally:
         progress.close()
-    _write(lambda: write_table(table, study.model_dump_json(), args.out))
-
-
-class ProgressBar:
-    """A one-line progress bar on stderr, shown only on a terminal and after ``delay`` s."""
-
-    def __init__(self, label: str, unit: str, delay: float = 1.0, stream=None) -> None:
-        self.label, self.unit, self.delay = label, unit, delay
-        self.stream = stream or sys.stderr
-        self.start = time.monotonic()
-        self.shown = False
-
-    def __call__(self, done: int, total: int) -> None:
-        """Show that ``done`` of ``total`` units are finished."""
-        elapsed = time.monotonic() - self.start
-        if not self.stream.isatty() or (not self.shown and elapsed < self.delay):
-            return
-        width = 30
-        filled = round(width * done / total) if total else width
-        bar = "#" * filled + "-" * (width - filled)
-        self.stream.write(f"\r{self.label} [{bar}] {done}/{total} {self.unit}, {elapsed:.0f} s")
-        self.stream.flush()
-        self.shown = True
-
-    def close(self) -> None:
-        """End the bar's line, if one was drawn."""
-        if self.shown:
-            self.stream.write("\n")
-            self.stream.flush()
+    _write(lambda: write_table(table, study.model_dump_json(), out))
 
 
 def _run_schema(args: argparse.Namespace) -> None:
     import json
 
+    from piperobot.atomic import write_text
+    from piperobot.config import config_schema
+
     text = json.dumps(config_schema(), indent=2, sort_keys=True) + "\n"
     if args.out is None:
         print(text, end="")
     else:
-        _write(lambda: write_output(text.encode(), args.out))
+        _write(lambda: write_text(text, args.out))
 
 
-COMMANDS = {
+COMMANDS: dict[str, Callable[[argparse.Namespace], int | None]] = {
     "simulate": _run_simulate,
     "exact": _run_exact,
     "metrics": _run_metrics,

@@ -6,8 +6,8 @@ duration, f any real number), the case list of the pipeline, the studies
 and the paper settings. Every model forbids unknown keys, so a typo such as
 ``omgea`` is an error rather than a silently ignored value; types are strict
 (``true`` is not a number and ``'40'`` is not an integer) and every float
-must be finite. :func:`format_validation_error` turns pydantic's errors into
-lines that start with the full key path.
+must be finite. :mod:`piperobot.config_errors` turns pydantic's errors into
+the lines a user reads.
 
 Work is bounded before it starts, by limits that are the same on every
 machine (so a config is valid everywhere or nowhere):
@@ -33,6 +33,8 @@ from typing import Annotated, Literal, get_args
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from piperobot.config_errors import format_validation_error
+
 Method = Literal["conventional", "improved"]
 PdfMode = Literal["auto", "always", "never"]
 
@@ -50,8 +52,18 @@ MAX_DESIGN_POINTS = 10_000_000
 #: Numerical cases one design job advances together (about 300 bytes each).
 MAX_BATCH_CASES = 1_000_000
 
+METHODS: tuple[Method, ...] = get_args(Method)
+#: The step sizes (steps per period) of the paper's four cases, each with both methods.
+PAPER_STEPS = (40, 80)
+
+
+def case_id(steps_per_period: int, method: str) -> str:
+    """Id of the case with this step and method, unless it is named: ``n40-improved``."""
+    return f"n{steps_per_period}-{method}"
+
+
 #: The cases the paper's text discusses by name (spec section 7).
-PAPER_CASES = ("n40-conventional", "n40-improved", "n80-conventional", "n80-improved")
+PAPER_CASES = tuple(case_id(n, m) for n in PAPER_STEPS for m in METHODS)
 
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False, ge=-MAX_MAGNITUDE, le=MAX_MAGNITUDE)]
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False, le=MAX_MAGNITUDE)]
@@ -251,14 +263,25 @@ class CaseList(StrictModel):
 
     def ids(self) -> list[str]:
         """Case ids in figure order: ``n<steps>-<method>`` or the item's name."""
-        grid = [f"n{n}-{m}" for n in self.grid.steps_per_period for m in self.grid.method]
-        return grid + [x.name or f"n{x.steps_per_period}-{x.method}" for x in self.extra]
+        extra = [x.name or case_id(x.steps_per_period or 0, x.method) for x in self.extra]
+        return self.grid_ids() + extra
+
+    def grid_steps(self) -> list[int]:
+        """List the grid's step sizes (steps per period), each once, in order."""
+        return list(dict.fromkeys(self.grid.steps_per_period))
+
+    def grid_ids(self, steps_per_period: int | None = None) -> list[str]:
+        """Ids of the grid's cases, in order; only those of one step size if given."""
+        return [
+            case_id(n, m)
+            for n in self.grid.steps_per_period
+            for m in self.grid.method
+            if steps_per_period in (None, n)
+        ]
 
     def with_figures(self) -> list[str]:
         """Ids of the cases that draw figures, in figure order."""
-        grid = self.grid.figures
-        flags = [grid] * (len(self.grid.steps_per_period) * len(self.grid.method))
-        flags += [x.figures for x in self.extra]
+        flags = [self.grid.figures] * len(self.grid_ids()) + [x.figures for x in self.extra]
         return [i for i, drawn in zip(self.ids(), flags, strict=True) if drawn]
 
 
@@ -402,7 +425,7 @@ class PipelineConfig(StrictModel):
             try:
                 built.append(Case.model_validate(values))
             except ValidationError as error:
-                first = format_validation_error(error).splitlines()[0]
+                first = format_validation_error(error, Case).splitlines()[0]
                 raise ValueError(f"{where}: {first}") from None
         return dict(zip(self.cases.ids(), built, strict=True))
 
@@ -415,19 +438,20 @@ class PipelineConfig(StrictModel):
         if self.paper.pdf == "never":
             return None
         ids, drawn = self.cases.ids(), self.cases.with_figures()
-        for case_id in PAPER_CASES:
-            steps, method = case_id[1:].split("-")
-            if case_id not in ids:
-                return (
-                    f"paper.pdf: the paper's text needs case {case_id} (steps_per_period "
-                    f"{steps}, method {method}, in cases.grid or cases.extra); add it or "
-                    "set paper: {pdf: never}"
-                )
-            if case_id not in drawn:
-                return (
-                    f"paper.pdf: the paper's text shows the figures of case {case_id}; "
-                    "set figures: true for it or paper: {pdf: never}"
-                )
+        for steps in PAPER_STEPS:
+            for method in METHODS:
+                name = case_id(steps, method)
+                if name not in ids:
+                    return (
+                        f"paper.pdf: the paper's text needs case {name} (steps_per_period "
+                        f"{steps}, method {method}, in cases.grid or cases.extra); add it or "
+                        "set paper: {pdf: never}"
+                    )
+                if name not in drawn:
+                    return (
+                        f"paper.pdf: the paper's text shows the figures of case {name}; "
+                        "set figures: true for it or paper: {pdf: never}"
+                    )
         for name in ("convergence", "design"):
             methods = getattr(self.studies, name).method
             if set(methods) != {"conventional", "improved"}:
@@ -453,7 +477,7 @@ def load_pipeline_config(values: dict) -> PipelineConfig:
     try:
         return PipelineConfig.model_validate(values)
     except ValidationError as error:
-        raise ConfigError(format_validation_error(error)) from None
+        raise ConfigError(format_validation_error(error, PipelineConfig)) from None
 
 
 def config_schema() -> dict:
@@ -462,112 +486,3 @@ def config_schema() -> dict:
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "piperobot config.yaml"
     return schema
-
-
-#: Keys that earlier versions accepted, with what to do instead.
-REMOVED_KEYS = {
-    "integrator": "removed: Newmark is the only integrator (spec section 2); delete this key",
-}
-#: Longest excerpt of a bad input that an error line repeats.
-MAX_ECHO = 80
-
-
-def format_validation_error(error: ValidationError, prefix: str = "") -> str:
-    """Turn a pydantic error into one readable line per problem.
-
-    Parameters
-    ----------
-    error : pydantic.ValidationError
-        The error raised by ``Model.model_validate``.
-    prefix : str
-        Key path prepended to every location (e.g. ``"cases.extra[0]"``).
-
-    Returns
-    -------
-    str
-        Lines of the form ``path: message``; an unknown key lists the keys
-        that are allowed at that place. A repeated input is cut to
-        :data:`MAX_ECHO` characters.
-    """
-    lines = []
-    for item in error.errors(include_url=False):
-        path = _join_path(prefix, item["loc"])
-        message = error_message(item)
-        if item["type"] == "extra_forbidden":
-            key = item["loc"][-1]
-            allowed = _allowed_keys(error.title, item["loc"][:-1])
-            message = REMOVED_KEYS.get(key) or "unknown key" + (
-                f"; allowed keys: {', '.join(allowed)}" if allowed else ""
-            )
-        elif item["type"] == "literal_error":
-            message = message.replace("Input should be", "must be")
-        if not isinstance(item.get("input", {}), dict) and item["type"] != "extra_forbidden":
-            message += f" (got {short_repr(item['input'])})"
-        lines.append(f"{path}: {message}" if path else message)
-    return "\n".join(lines)
-
-
-#: Bounds of pydantic's comparison errors, in words.
-_BOUNDS = {
-    "greater_than": ("gt", "greater than"),
-    "greater_than_equal": ("ge", "greater than or equal to"),
-    "less_than": ("lt", "less than"),
-    "less_than_equal": ("le", "less than or equal to"),
-}
-
-
-def error_message(item: dict) -> str:
-    """Phrase one pydantic error item, with bounds written as ``1e+100``."""
-    if item["type"] in _BOUNDS:
-        key, words = _BOUNDS[item["type"]]
-        bound = item.get("ctx", {}).get(key)
-        if isinstance(bound, int):
-            return f"Input should be {words} {bound}"
-        if isinstance(bound, float):
-            return f"Input should be {words} {bound:g}"
-    return item["msg"].removeprefix("Value error, ")
-
-
-def short_repr(value: object) -> str:
-    """``repr(value)`` cut to :data:`MAX_ECHO` characters."""
-    if isinstance(value, list | tuple | dict) and len(value) > MAX_ECHO:
-        return f"a {type(value).__name__} of {len(value)} items"
-    text = repr(value)
-    return text if len(text) <= MAX_ECHO else text[: MAX_ECHO - 3] + "..."
-
-
-def _join_path(prefix: str, loc: tuple) -> str:
-    path = prefix
-    for part in loc:
-        if isinstance(part, int):
-            path += f"[{part}]"
-        else:
-            path += f".{part}" if path else str(part)
-    return path
-
-
-def _allowed_keys(title: str, loc: tuple) -> list[str]:
-    """Field names of the model reached by following ``loc`` from model ``title``."""
-    model = next((m for m in _strict_models() if m.__name__ == title), None)
-    for part in loc:
-        if model is None:
-            return []
-        if isinstance(part, str):
-            model = _nested_model(model.model_fields[part].annotation)
-    return list(model.model_fields) if model is not None else []
-
-
-def _strict_models() -> list[type[StrictModel]]:
-    found, todo = [], [StrictModel]
-    while todo:
-        subclasses = todo.pop().__subclasses__()
-        found += subclasses
-        todo += subclasses
-    return found
-
-
-def _nested_model(annotation) -> type[BaseModel] | None:
-    """Find the model inside an annotation such as ``Grid`` or ``list[ExtraCase]``."""
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    return next((m for m in map(_nested_model, get_args(annotation)) if m), None)

@@ -1,26 +1,10 @@
-"""Parquet files of samples: the only module that knows the file format.
+"""Parquet files of samples and study tables: the only module that knows the file format.
 
 Files are written with an explicit schema and page checksums, and carry the
 validated run description (a :class:`~piperobot.config.Case` or
 :class:`~piperobot.config.ExactRun`) and the package and library versions in
-their key-value metadata, never anything that changes between runs.
-
-Where a file goes (:func:`write_output`):
-
-- a new path or a regular file is replaced atomically: the bytes go to a
-  temporary file beside it, which is renamed over it, so an interrupted run
-  never leaves a half-written file under the final name. A new file gets
-  the mode the umask gives, a replaced one keeps its mode. (A rename splits
-  a hard link: the other names keep the old contents.)
-- a symbolic link is followed: its target is written as above, the link
-  stays;
-- a character device (``/dev/null``) or a FIFO is written through;
-- a folder, a path ending in ``/``, a read-only file and anything else are
-  refused with one line.
-
-Temporary files are named ``.piperobot-<hash of the name>-<random>.tmp`` and
-locked while written; a later write to the same name removes the ones left
-by a killed run, and only those (a lock that no process holds).
+their key-value metadata, never anything that changes between runs. The
+bytes reach the disk through :func:`piperobot.atomic.write_output`.
 
 :func:`read_samples` refuses, in one line, a file that is not a piperobot
 samples file, fails its checksums, or holds values that no run produces:
@@ -29,13 +13,8 @@ non-finite numbers, times that go backwards, or an end other than the run's.
 
 from __future__ import annotations
 
-import contextlib
-import fcntl
-import hashlib
 import json
 import os
-import stat
-import tempfile
 from importlib.metadata import version
 from pathlib import Path
 
@@ -44,6 +23,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from piperobot.atomic import write_output
 from piperobot.config import Case, ExactRun
 
 SCHEMA = pa.schema(
@@ -52,12 +32,6 @@ SCHEMA = pa.schema(
 )
 _LIBRARIES = ("numpy", "pandas", "pyarrow", "pydantic")
 _KIND = {Case: "simulation", ExactRun: "exact"}
-#: Test hook: a writer stops (as if killed) at the named point, see tests/test_io.py.
-STOP_AT_ENV = "PIPEROBOT_TEST_STOP_AT"
-
-
-class OutputError(ValueError):
-    """An output path that cannot be written; the message is one line."""
 
 
 class SamplesError(ValueError):
@@ -102,117 +76,9 @@ def write_samples(samples: pd.DataFrame, run: Case | ExactRun, path: str | Path)
     run : Case or ExactRun
         What produced the samples; stored as JSON in the metadata.
     path : str or Path
-        Destination, handled by :func:`write_output`.
+        Destination, handled by :func:`piperobot.atomic.write_output`.
     """
     write_output(samples_bytes(samples, run), path)
-
-
-def write_output(data: bytes, path: str | Path) -> None:
-    """Write ``data`` to ``path`` by the rules of this module's docstring.
-
-    Raises
-    ------
-    OutputError
-        Naming the path and why it cannot be written.
-    """
-    text = os.fspath(path)
-    if not text:
-        raise OutputError("empty path")
-    if text.endswith(os.sep):
-        raise OutputError(f"{text}: ends in '/', a folder; give a file name")
-    target = Path(os.path.realpath(text)) if os.path.islink(text) else Path(text)
-    try:
-        info = target.stat()
-    except FileNotFoundError:
-        info = None
-    except OSError as error:
-        raise OutputError(f"{text}: {error.strerror}") from None
-    if info is not None:
-        if stat.S_ISDIR(info.st_mode):
-            raise OutputError(f"{text}: is a folder; give a file name")
-        if stat.S_ISCHR(info.st_mode) or stat.S_ISFIFO(info.st_mode):
-            try:
-                with open(target, "wb") as stream:
-                    stream.write(data)
-            except OSError as error:
-                raise OutputError(f"{text}: {error.strerror}") from None
-            return
-        if not stat.S_ISREG(info.st_mode):
-            raise OutputError(f"{text}: not a regular file, character device or FIFO")
-        if not info.st_mode & 0o222:
-            raise OutputError(f"{text}: is read-only; remove it or make it writable first")
-    try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        _replace_atomically(data, target, info)
-    except OSError as error:
-        where = error.filename or text
-        raise OutputError(f"{where}: {error.strerror or error}") from None
-
-
-def _replace_atomically(data: bytes, target: Path, info: os.stat_result | None) -> None:
-    prefix = _temporary_prefix(target)
-    remove_stale_temporaries(target)
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=prefix, suffix=".tmp")
-    try:
-        fcntl.flock(fd, fcntl.LOCK_EX)
-        if os.stat(tmp).st_ino != os.fstat(fd).st_ino:
-            raise OSError(f"temporary file {tmp} was removed while being written")
-        if info is not None:
-            mode = stat.S_IMODE(info.st_mode)
-        else:
-            umask = os.umask(0)
-            os.umask(umask)
-            mode = 0o666 & ~umask
-        os.fchmod(fd, mode)
-        with os.fdopen(os.dup(fd), "wb") as stream:
-            half = len(data) // 2
-            stream.write(data[:half])
-            _stop_here_for_tests("write")
-            stream.write(data[half:])
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    finally:
-        os.close(fd)
-
-
-def _temporary_prefix(target: Path) -> str:
-    digest = hashlib.sha256(target.name.encode("utf-8", "surrogateescape")).hexdigest()[:12]
-    return f".piperobot-{digest}-"
-
-
-def remove_stale_temporaries(target: str | Path) -> list[Path]:
-    """Remove temporary files of ``target`` left by killed writers; return them.
-
-    A temporary file whose lock no process holds belongs to no running
-    writer.
-    """
-    target = Path(target)
-    removed = []
-    for candidate in target.parent.glob(_temporary_prefix(target) + "*.tmp"):
-        try:
-            fd = os.open(candidate, os.O_RDONLY)
-        except OSError:
-            continue
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            continue  # a live writer holds it
-        else:
-            with contextlib.suppress(OSError):
-                candidate.unlink()
-                removed.append(candidate)
-        finally:
-            os.close(fd)
-    return removed
-
-
-def _stop_here_for_tests(point: str) -> None:
-    """Kill this process at ``point`` when the test hook asks for it."""
-    if os.environ.get(STOP_AT_ENV) == point:
-        os.kill(os.getpid(), 9)
 
 
 def read_samples(path: str | Path) -> tuple[pd.DataFrame, Case | ExactRun]:
@@ -278,7 +144,7 @@ def _check_values(samples: pd.DataFrame, run: Case | ExactRun) -> None:
 
 
 def write_table(frame: pd.DataFrame, description: str, path: str | Path) -> None:
-    """Write a study table (e.g. the design map) to Parquet, by the rules of :func:`write_output`.
+    """Write a study table (e.g. the design map) to Parquet, atomically.
 
     Parameters
     ----------

@@ -10,7 +10,8 @@ import pandas as pd
 
 from piperobot.config import Case, ExactRun, ModelParams
 from piperobot.numerics.exact import ExactSolution, solve_exact
-from piperobot.numerics.model import friction_coefficients
+from piperobot.numerics.interpolation import hermite_displacement
+from piperobot.numerics.model import friction_coefficient
 
 #: Names of the metrics, in the order they are reported.
 METRIC_NAMES = (
@@ -141,41 +142,22 @@ def crossing_times(samples: pd.DataFrame) -> np.ndarray:
     return np.sort(np.concatenate((inserted, between)))
 
 
-def hermite_displacement(t: np.ndarray, x: np.ndarray, v: np.ndarray, t_query: float) -> float:
-    """Displacement at ``t_query`` by cubic Hermite interpolation on (x, v).
-
-    The interval is the one whose start is the last sample at or before
-    ``t_query`` (the last interval where ``t_query`` is the last sample).
-    Returns NaN when ``t_query`` lies outside ``[t[0], t[-1]]``.
-    """
-    if not t[0] <= t_query <= t[-1]:
-        return math.nan
-    i = min(int(np.searchsorted(t, t_query, side="right")) - 1, len(t) - 2)
-    if t[i + 1] == t[i]:
-        return float(x[i])
-    return float(hermite_interpolate(t[i], x[i], v[i], t[i + 1], x[i + 1], v[i + 1], t_query))
+#: A sample lies on the friction law when |P - 2h v| is at most this fraction
+#: of the largest |P| of its run: rounding leaves about 1e-16 of it, the
+#: smallest defect of a switch in the studies is about 1e-6.
+ON_LAW_RTOL = 1e-9
 
 
-def hermite_interpolate(t0, x0, v0, t1, x1, v1, t_query):
-    """Cubic Hermite interpolation of x on one interval ``[t0, t1]`` (t1 > t0).
-
-    Works on floats and elementwise on arrays, with the same operations in
-    the same order, so both give the same bits.
-    """
-    h = t1 - t0
-    s = (t_query - t0) / h
-    one_minus_s = 1.0 - s
-    h00 = (1.0 + 2.0 * s) * (one_minus_s * one_minus_s)
-    h10 = s * (one_minus_s * one_minus_s)
-    h01 = s * s * (3.0 - 2.0 * s)
-    h11 = s * s * (s - 1.0)
-    return h00 * x0 + h10 * h * v0 + h01 * x1 + h11 * h * v1
+def off_law(residual: np.ndarray, force: np.ndarray) -> np.ndarray:
+    """Which samples leave the friction law (see :data:`ON_LAW_RTOL`)."""
+    scale = float(np.max(np.abs(force))) if len(force) else 0.0
+    return residual > ON_LAW_RTOL * (scale or 1.0)
 
 
 def force_law_residual(p: ModelParams, samples: pd.DataFrame) -> np.ndarray:
     """|P - 2h(v, a) v| per sample, with 2h from law (4)."""
     v = samples["v"].to_numpy()
-    c = friction_coefficients(p, v, samples["a"].to_numpy())
+    c = friction_coefficient(p, v, samples["a"].to_numpy())
     return np.abs(samples["P"].to_numpy() - c * v)
 
 
@@ -215,56 +197,3 @@ def metrics_frame(rows: dict[str, dict]) -> pd.DataFrame:
     """One row per case: column ``case``, then :data:`METRIC_NAMES`."""
     frame = pd.DataFrame.from_dict(rows, orient="index", columns=list(METRIC_NAMES))
     return frame.rename_axis("case").reset_index()
-
-
-def compare_metrics(
-    new: pd.DataFrame, baseline: pd.DataFrame, rtol: float = 1e-9, atol: float = 1e-12
-) -> pd.DataFrame:
-    """List every value that moved beyond ``atol + rtol * |baseline|``.
-
-    Parameters
-    ----------
-    new, baseline : pandas.DataFrame
-        Metrics tables with a ``case`` column.
-    rtol, atol : float
-        Relative and absolute tolerance for numbers; NaN equals NaN, and text
-        (such as a ``method`` column) must match exactly.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Columns ``case, metric, baseline, new, difference``, one row per moved
-        value; a case or metric present in only one table is a row too, with
-        NaN on the missing side.
-    """
-    old = baseline.set_index("case")
-    cur = new.set_index("case")
-    cases = list(dict.fromkeys([*old.index, *cur.index]))
-    names = list(dict.fromkeys([*old.columns, *cur.columns]))
-    moved = []
-    for case in cases:
-        for name in names:
-            a, b = _cell(old, case, name), _cell(cur, case, name)
-            if isinstance(a, str) or isinstance(b, str):  # a text column: exact match
-                if a != b:
-                    moved.append((case, name, a, b, math.nan))
-                continue
-            missing = a is None or b is None
-            a, b = (math.nan if x is None else x for x in (a, b))
-            both_nan = math.isnan(a) and math.isnan(b)
-            if missing or (not both_nan and not abs(b - a) <= atol + rtol * abs(a)):
-                moved.append((case, name, a, b, b - a))
-    return pd.DataFrame(moved, columns=["case", "metric", "baseline", "new", "difference"])
-
-
-def _cell(table: pd.DataFrame, case: str, name: str) -> float | str | None:
-    """Return the value of ``name`` for ``case``, or None where the table lacks either.
-
-    Numbers come back as floats, text as str, a missing cell as NaN.
-    """
-    if case not in table.index or name not in table.columns:
-        return None
-    value = table.at[case, name]
-    if isinstance(value, str):
-        return value
-    return math.nan if pd.isna(value) else float(value)

@@ -7,7 +7,7 @@ rule simulate_case:
     input:
         code=script_code("simulate_case"),
     output:
-        samples="results/simulations/{case}.parquet",
+        samples=outputs.SAMPLES,
     params:
         case=case_json,
     log:
@@ -23,7 +23,7 @@ rule compute_metrics:
         samples=rules.simulate_case.output.samples,
         code=script_code("compute_metrics"),
     output:
-        metrics="results/metrics/{case}.json",
+        metrics=outputs.METRICS,
     log:
         "results/logs/compute_metrics/{case}.log",
     script:
@@ -37,12 +37,8 @@ rule plot_case:
         samples=rules.simulate_case.output.samples,
         code=script_code("plot_case"),
     output:
-        dynamics_pdf=case_figure("dynamics", "pdf"),
-        phase_pdf=case_figure("phase", "pdf"),
-        force_pdf=case_figure("force", "pdf"),
-        dynamics_png=case_figure("dynamics", "png"),
-        phase_png=case_figure("phase", "png"),
-        force_png=case_figure("force", "png"),
+        **case_figures("pdf"),
+        **case_figures("png"),
     log:
         "results/logs/plot_case/{case}.log",
     script:

@@ -1,5 +1,5 @@
 # Everything that is not a rule: config validation, the case list, the
-# package files each stage depends on, and the targets of `rule all`.
+# package files each stage depends on, and the output paths of the rules.
 import os
 import shutil
 import sys
@@ -11,6 +11,7 @@ SRC = Path(workflow.basedir) / "src"
 sys.path.insert(0, str(SRC))
 os.environ["PYTHONPATH"] = str(SRC)
 
+from piperobot import outputs  # noqa: E402
 from piperobot.config import ConfigError, load_pipeline_config  # noqa: E402
 from piperobot.configfile import read_config_files  # noqa: E402
 from piperobot.imports import code_files  # noqa: E402
@@ -36,8 +37,13 @@ SETTINGS = _load_settings()
 CASES = SETTINGS.case_list()
 CASE_IDS = list(CASES)
 DRAWN = SETTINGS.cases.with_figures()
-GRID_STEPS = list(dict.fromkeys(SETTINGS.cases.grid.steps_per_period))
-GRID_CASES = CASE_IDS[: len(GRID_STEPS) * len(SETTINGS.cases.grid.method)]
+GRID_STEPS = SETTINGS.cases.grid_steps()
+GRID_CASES = SETTINGS.cases.grid_ids()
+STUDY_FIGURE_FILES = [
+    outputs.study_figure(name, ext)
+    for name in outputs.study_figure_names(GRID_STEPS, bool(GRID_CASES))
+    for ext in outputs.FIGURE_FORMATS
+]
 
 
 wildcard_constraints:
@@ -63,28 +69,45 @@ def case_json(wildcards):
     return CASES[wildcards.case].model_dump_json()
 
 
-def figure_label(case_id, kind):
+def report_figure_number(case_id, kind):
     """The paper's number of a case figure, for the HTML report."""
     from piperobot.latex.cases import figure_number
 
     return f"Fig. {figure_number(CASE_IDS.index(case_id), kind)}"
 
 
-def case_figure(kind, ext):
-    """One figure file of a case; the PNGs go into the HTML report."""
-    path = f"results/figures/{{case}}/{kind}.{ext}"
-    if ext == "pdf":
-        return path
-    return report(
-        path,
-        caption=f"../report/{kind}.rst",
-        category="Figures",
-        subcategory="{case}",
-        labels=lambda wildcards: {
-            "case": wildcards.case,
-            "figure": figure_label(wildcards.case, kind),
-        },
-    )
+def case_figures(ext):
+    """The three figure files of a case in one format, by kind; the PNGs go into the report."""
+    paths = {}
+    for kind in outputs.FIGURE_KINDS:
+        path = outputs.case_figure(kind, ext)
+        paths[f"{kind}_{ext}"] = path if ext == "pdf" else report(
+            path,
+            caption=f"../report/{kind}.rst",
+            category="Figures",
+            subcategory="{case}",
+            labels=lambda wildcards, kind=kind: {
+                "case": wildcards.case,
+                "figure": report_figure_number(wildcards.case, kind),
+            },
+        )
+    return paths
+
+
+def study_figures(name, key="", **labels):
+    """The PDF and the PNG of one study figure (``outputs.STUDY_FIGURES``), named for a rule."""
+    figure = next(f for f in outputs.STUDY_FIGURES if f.name == name)
+    prefix = f"{key}_" if key else ""
+    return {
+        f"{prefix}pdf": outputs.study_figure(name, "pdf"),
+        f"{prefix}png": report(
+            outputs.study_figure(name, "png"),
+            caption=f"../report/{figure.report}.rst",
+            category="Studies",
+            subcategory=figure.group,
+            labels=labels or None,
+        ),
+    }
 
 
 TEX_HINT = (
@@ -111,12 +134,3 @@ def paper_pdf():
 
 
 PAPER_PDF = paper_pdf()
-FIGURE_KINDS = ("dynamics", "phase", "force")
-STUDY_FIGURES = [
-    *[f"results/figures/studies/errors-n{n}" for n in GRID_STEPS],
-    *(["results/figures/studies/force-residuals"] if GRID_CASES else []),
-    "results/figures/studies/convergence",
-    "results/figures/studies/design-velocity",
-    "results/figures/studies/design-errors",
-]
-STUDY_FIGURES_PDF = [f"{name}.pdf" for name in STUDY_FIGURES]

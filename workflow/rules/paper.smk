@@ -23,16 +23,18 @@ rule make_tables:
         "../scripts/make_tables.py"
 
 
+def _pdfs(paths):
+    return [path for path in paths if path.endswith(".pdf")]
+
+
 rule build_paper:
     input:
         tex="paper/main.tex",
         tables=rules.make_tables.output,
         convergence=rules.compute_convergence.output,
         design=rules.gather_design.output,
-        figures=expand(
-            "results/figures/{case}/{kind}.pdf", case=DRAWN, kind=FIGURE_KINDS
-        ),
-        study_figures=STUDY_FIGURES_PDF,
+        figures=_pdfs(expand(rules.plot_case.output, case=DRAWN)),
+        study_figures=_pdfs(STUDY_FIGURE_FILES),
     output:
         pdf=report("results/paper/main.pdf", caption="../report/paper.rst", category="Paper"),
     log:

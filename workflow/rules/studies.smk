@@ -1,23 +1,17 @@
 # Studies beyond the paper: errors in time at each grid step size, the
-# force-law residual of every grid sample, and the convergence study.
+# force-law residual of every grid sample, the convergence study and the
+# design map.
 
 
 rule plot_errors:
     input:
         samples=lambda wildcards: expand(
             rules.simulate_case.output.samples,
-            case=[i for i in GRID_CASES if CASES[i].steps_per_period == int(wildcards.steps)],
+            case=SETTINGS.cases.grid_ids(int(wildcards.steps)),
         ),
         code=script_code("plot_errors"),
     output:
-        pdf="results/figures/studies/errors-n{steps}.pdf",
-        png=report(
-            "results/figures/studies/errors-n{steps}.png",
-            caption="../report/errors.rst",
-            category="Studies",
-            subcategory="Errors in time",
-            labels={"step": "2 pi / {steps}"},
-        ),
+        **study_figures("errors-n{steps}", step="2 pi / {steps}"),
     log:
         "results/logs/plot_errors/n{steps}.log",
     script:
@@ -29,13 +23,9 @@ rule plot_force_residuals:
         samples=expand(rules.simulate_case.output.samples, case=GRID_CASES),
         code=script_code("plot_force_residuals"),
     output:
-        pdf="results/figures/studies/force-residuals.pdf",
-        png=report(
-            "results/figures/studies/force-residuals.png",
-            caption="../report/residuals.rst",
-            category="Studies",
-            subcategory="Force-law residual",
-        ),
+        **study_figures("force-residuals"),
+    params:
+        cases=GRID_CASES,
     log:
         "results/logs/plot_force_residuals.log",
     script:
@@ -64,13 +54,7 @@ rule plot_convergence:
         errors=rules.compute_convergence.output.errors,
         code=script_code("plot_convergence"),
     output:
-        pdf="results/figures/studies/convergence.pdf",
-        png=report(
-            "results/figures/studies/convergence.png",
-            caption="../report/convergence.rst",
-            category="Studies",
-            subcategory="Convergence",
-        ),
+        **study_figures("convergence"),
     log:
         "results/logs/plot_convergence.log",
     script:
@@ -117,20 +101,8 @@ rule plot_design:
         table=rules.gather_design.output.table,
         code=script_code("plot_design"),
     output:
-        velocity_pdf="results/figures/studies/design-velocity.pdf",
-        velocity_png=report(
-            "results/figures/studies/design-velocity.png",
-            caption="../report/design-velocity.rst",
-            category="Studies",
-            subcategory="Design map",
-        ),
-        errors_pdf="results/figures/studies/design-errors.pdf",
-        errors_png=report(
-            "results/figures/studies/design-errors.png",
-            caption="../report/design-errors.rst",
-            category="Studies",
-            subcategory="Design map",
-        ),
+        **study_figures("design-velocity", "velocity"),
+        **study_figures("design-errors", "errors"),
     log:
         "results/logs/plot_design.log",
     script:

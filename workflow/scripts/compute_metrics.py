@@ -1,13 +1,11 @@
 """Score one case against the exact solution; write its metrics as JSON."""
 
-from pathlib import Path
-
-from piperobot import compute_metrics
+from piperobot.atomic import write_text
 from piperobot.jobs import job_log, read_input_samples
-from piperobot.metrics import metrics_json
+from piperobot.metrics import compute_metrics, metrics_json
 
 with job_log(snakemake.log[0], f"compute_metrics {snakemake.wildcards.case}") as log:
     samples, case = read_input_samples(snakemake.input.samples)
     metrics = compute_metrics(samples, case)
-    Path(snakemake.output.metrics).write_text(metrics_json(metrics))
+    write_text(metrics_json(metrics), snakemake.output.metrics)
     log.info("%s: %s", snakemake.wildcards.case, metrics)

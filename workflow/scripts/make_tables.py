@@ -3,9 +3,13 @@
 import json
 from pathlib import Path
 
-from piperobot import Case, ModelParams
+from piperobot.atomic import write_text
+from piperobot.config import Case, ModelParams
 from piperobot.jobs import job_log
-from piperobot.latex.cases import paper_tex
+from piperobot.latex.cases import case_texts
+from piperobot.latex.studies import study_figures_tex
+from piperobot.metrics import metrics_frame
+from piperobot.studies.cases import first_switch_times
 
 with job_log(snakemake.log[0], "make_tables") as log:
     params = snakemake.params
@@ -15,8 +19,11 @@ with job_log(snakemake.log[0], "make_tables") as log:
         for i, p in zip(cases, snakemake.input.metrics, strict=True)
     }
     model = ModelParams.model_validate_json(params.model)
-    metrics, texts = paper_tex(rows, cases, model, list(params.drawn), list(params.grid_steps))
-    metrics.to_csv(snakemake.output.csv, index=False)
+    metrics = metrics_frame(rows)
+    write_text(metrics.to_csv(index=False), snakemake.output.csv)
+    texts = case_texts(metrics, cases, model, list(params.drawn), first_switch_times(model))
+    grid_steps = list(params.grid_steps)
+    texts["studyfigures"] = study_figures_tex(grid_steps, bool(grid_steps))
     for name, text in texts.items():
-        Path(snakemake.output[name]).write_text(text)
+        write_text(text, snakemake.output[name])
     log.info("%d cases tabulated", len(cases))

@@ -3,7 +3,8 @@
 import pandas as pd
 
 from piperobot.jobs import job_log
-from piperobot.plotting.figures import convergence_figure, save_figure
+from piperobot.plotting.studies import convergence_figure
+from piperobot.plotting.style import save_figure
 from piperobot.studies.convergence import ORDER_METRICS
 
 with job_log(snakemake.log[0], "plot_convergence"):

@@ -1,7 +1,8 @@
 """Draw the design map: exact mean velocity, and each method's drift error, against omega."""
 
 from piperobot.jobs import job_log, read_input_table
-from piperobot.plotting.figures import design_error_figure, design_velocity_figure, save_figure
+from piperobot.plotting.studies import design_error_figure, design_velocity_figure
+from piperobot.plotting.style import save_figure
 
 with job_log(snakemake.log[0], "plot_design"):
     table = read_input_table(snakemake.input.table)

@@ -1,7 +1,9 @@
 """Integrate one case to its Parquet file."""
 
-from piperobot import Case, simulate, write_samples
+from piperobot.config import Case
+from piperobot.io import write_samples
 from piperobot.jobs import job_log
+from piperobot.numerics.methods import simulate
 
 with job_log(snakemake.log[0], f"simulate_case {snakemake.wildcards.case}") as log:
     case = Case.model_validate_json(snakemake.params.case)

@@ -1,10 +1,7 @@
-r"""LaTeX text generated from the results: the tables, the numbers, the figures.
+r"""LaTeX of the cases: their tables, the numbers the text quotes, their figure floats.
 
-Every number in the paper comes from a macros file, which defines
-``\pr{<key>}{<name>}``; an unknown key stops the LaTeX run with an error
-instead of printing nothing. Figures are numbered by the paper's rule
-(spec section 7): cases in config order, three figures each, whatever page
-they are placed on; study figures are numbered S1, S2, ...
+Figures are numbered by the paper's rule (spec section 7): cases in config
+order, three figures each, whatever page they are placed on.
 """
 
 from __future__ import annotations
@@ -14,26 +11,20 @@ from collections.abc import Mapping
 
 import pandas as pd
 
-from piperobot.config import PAPER_CASES, Case, ModelParams
+from piperobot.config import METHODS, PAPER_CASES, Case, ModelParams
+from piperobot.latex.text import case_tex, format_number, longtable, macros_tex, step_label
+from piperobot.outputs import FIGURE_KINDS, case_figure, in_results
 
-FIGURE_KINDS = (
-    (
-        "dynamics",
-        "Time histories of displacement, velocity, acceleration and the product of the last "
-        "two; wide light curves: the exact solution",
-    ),
-    (
-        "phase",
-        "Phase-plane curves: velocity against displacement, acceleration against velocity, "
-        "and velocity times acceleration against displacement; wide light curves: exact",
-    ),
-    (
-        "force",
-        r"Friction force $P = f\sin\omega t - \ddot{x}$ applied by the integrator against "
-        r"the velocity; wide light lines: the law~\eqref{eq:law}; crosses: samples off the "
-        "law; circles: zero-velocity points; the inset spans every off-law sample",
-    ),
-)
+#: Caption of each figure of a case, by kind.
+CASE_CAPTIONS = {
+    "dynamics": "Time histories of displacement, velocity, acceleration and the product of "
+    "the last two; wide light curves: the exact solution",
+    "phase": "Phase-plane curves: velocity against displacement, acceleration against "
+    "velocity, and velocity times acceleration against displacement; wide light curves: exact",
+    "force": r"Friction force $P = f\sin\omega t - \ddot{x}$ applied by the integrator against "
+    r"the velocity; wide light lines: the law~\eqref{eq:law}; crosses: samples off the "
+    "law; circles: zero-velocity points; the inset spans every off-law sample",
+}
 #: Ratios conventional / improved given for each step size with both methods.
 RATIOS = (
     ("x_ratio", "max_abs_x_error"),
@@ -73,74 +64,14 @@ ERROR_GROUPS = (
 )
 
 
-def latex_escape(text: str) -> str:
-    r"""Escape the characters a case id or a path may hold (``_`` to ``\_``, ...)."""
-    for char, escaped in (
-        ("\\", r"\textbackslash{}"),
-        ("_", r"\_"),
-        ("&", r"\&"),
-        ("%", r"\%"),
-        ("#", r"\#"),
-        ("$", r"\$"),
-        ("{", r"\{"),
-        ("}", r"\}"),
-        ("~", r"\textasciitilde{}"),
-        ("^", r"\textasciicircum{}"),
-    ):
-        if char == "\\":
-            text = text.replace(char, "\0")
-        else:
-            text = text.replace(char, escaped)
-    return text.replace("\0", r"\textbackslash{}")
-
-
-def case_tex(case_id: str) -> str:
-    r"""Write a case id as LaTeX: ``\texttt{n40\_x}``."""
-    return rf"\texttt{{{latex_escape(case_id)}}}"
-
-
-def format_number(value: float | int, kind: str = "num") -> str:
-    r"""Format a number for LaTeX text.
-
-    ``int`` as is; ``num`` with 6 significant digits and ``num3`` with 3;
-    ``sci`` with 3 significant digits, as ``1.23\times10^{-4}`` in math mode
-    outside [0.01, 1000). NaN prints as an em dash.
-    """
-    if isinstance(value, float) and math.isnan(value):
-        return "---"
-    if kind == "int":
-        return str(int(value))
-    if kind in ("num", "num3"):
-        # '#' keeps trailing zeros (0.0110, 3.00): three digits are three digits
-        text = f"{value:#.{6 if kind == 'num' else 3}g}".rstrip(".")
-        if kind == "num":
-            text = f"{value:.6g}"
-        if "e" in text:
-            return format_number(value, "sci")
-        return rf"\ensuremath{{{text}}}" if value < 0 else text
-    if value == 0:
-        return "0"
-    if 1e-2 <= abs(value) < 1e3:
-        return format_number(value, "num3")
-    mantissa, exponent = f"{value:.2e}".split("e")
-    return rf"\ensuremath{{{mantissa}\times10^{{{int(exponent)}}}}}"
-
-
-def step_label(case: Case) -> str:
-    r"""``$2\pi/40$`` or ``$0.05$``: the time step T of a case."""
-    if case.steps_per_period is not None:
-        return rf"$2\pi/{case.steps_per_period}$"
-    return rf"${case.T:g}$"
-
-
-def figure_label(case_id: str, kind: str) -> str:
+def case_figure_label(case_id: str, kind: str) -> str:
     """LaTeX label of one figure of a case."""
     return f"fig:{case_id}-{kind}"
 
 
 def figure_number(index: int, kind: str) -> int:
     """Paper number of a figure: three per case, in case order (spec section 7)."""
-    return 3 * index + [k for k, _ in FIGURE_KINDS].index(kind) + 1
+    return 3 * index + FIGURE_KINDS.index(kind) + 1
 
 
 def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
@@ -191,7 +122,7 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
             else "; exact values in parentheses."
         )
     )
-    state = _longtable(
+    state = longtable(
         "lll" + "r" * len(STATE_COLUMNS),
         state_caption,
         "tab:state",
@@ -225,45 +156,10 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
         "first step), at the switches of the settled motion (after the first period) and at "
         "the end of the first step."
     )
-    errors = _longtable(
+    errors = longtable(
         "l" + "r" * len(metrics_order), error_caption, "tab:errors", error_head, rows
     )
     return state + "\n" + errors
-
-
-def _longtable(columns: str, caption: str, label: str, head: list[str], rows: list[str]) -> str:
-    """Build a booktabs ``longtable`` that repeats its header on every page."""
-    lines = [
-        rf"\begin{{longtable}}{{@{{}}{columns}@{{}}}}",
-        rf"\caption{{{caption}}}\label{{{label}}}\\",
-        r"\toprule",
-        *head,
-        r"\midrule",
-        r"\endfirsthead",
-        r"\toprule",
-        *head,
-        r"\midrule",
-        r"\endhead",
-        r"\bottomrule",
-        r"\endfoot",
-        *rows,
-        r"\end{longtable}",
-        "",
-    ]
-    return "\n".join(lines)
-
-
-def macros_tex(values: Mapping[tuple[str, str], str], comment: str) -> str:
-    r"""Define ``\pr{key}{name}`` for each ``(key, name) -> text`` of ``values``."""
-    lines = [f"% {comment}; written by piperobot, do not edit.", r"\makeatletter"]
-    lines += [rf"\@namedef{{pr@{key}@{name}}}{{{text}}}" for (key, name), text in values.items()]
-    lines += [
-        r"\makeatother",
-        r"\providecommand{\pr}[2]{\ifcsname pr@#1@#2\endcsname\csname pr@#1@#2\endcsname"
-        r"\else\PackageError{piperobot}{No number #1/#2 in the macros}{}\fi}",
-        "",
-    ]
-    return "\n".join(lines)
 
 
 def case_macros(
@@ -294,10 +190,10 @@ def case_macros(
         format_number(t) for t in (list(switch_times) + [math.nan] * 2)[:2]
     )
     for steps, pair in _method_pairs(cases).items():
-        conventional, improved = (table.loc[pair[m]] for m in ("conventional", "improved"))
+        conventional, improved = (table.loc[pair[m]] for m in METHODS)
         for name, metric in RATIOS:
             values[f"n{steps}", name] = _ratio(conventional[metric], improved[metric])
-    for method in ("conventional", "improved"):
+    for method in METHODS:
         by_steps = {
             c.steps_per_period: i
             for i, c in cases.items()
@@ -354,13 +250,15 @@ def figures_tex(cases: Mapping[str, Case], drawn: list[str]) -> str:
             rf"friction; case {case_tex(case_id)}"
         )
         blocks = []
-        for kind, caption in FIGURE_KINDS:
+        for kind in FIGURE_KINDS:
             width = r"0.6\textwidth" if kind == "force" else r"\textwidth"
+            path = in_results(case_figure(kind, "pdf", case_id))
             blocks.append(
                 rf"\setcounter{{figure}}{{{figure_number(index, kind) - 1}}}"
                 r"\begin{figure}[tbp]\centering"
-                rf"\includegraphics[width={width}]{{figures/{case_id}/{kind}.pdf}}"
-                rf"\caption{{{caption} ({where}).}}\label{{{figure_label(case_id, kind)}}}"
+                rf"\includegraphics[width={width}]{{{path}}}"
+                rf"\caption{{{CASE_CAPTIONS[kind]} ({where}).}}"
+                rf"\label{{{case_figure_label(case_id, kind)}}}"
                 r"\end{figure}"
             )
         lines.append(rf"\@namedef{{casefig@{case_id}}}{{%")
@@ -388,80 +286,40 @@ def appendix_tex(cases: Mapping[str, Case], drawn: list[str]) -> str:
     return "\n".join(lines) + "\n"
 
 
-RESIDUALS_FLOAT = (
-    r"\begin{studyfigure}\centering"
-    r"\includegraphics[width=\textwidth]{figures/studies/force-residuals.pdf}"
-    r"\caption{Force-law residual $|P - 2h\dot{x}|$ of every sample of the grid cases, "
-    r"with $P = f\sin\omega t - \ddot{x}$ the force the integrator applied and $2h$ "
-    r"from~\eqref{eq:improved-law}. Residuals at or below the dashed line "
-    r"($10^{-9}$ of the largest $|P|$) count as on the law and are drawn on "
-    r"it.}\label{fig:residuals}\end{studyfigure}"
-)
-
-
-def study_figures_tex(grid_steps: list[int], has_grid: bool) -> str:
-    """Figure floats of the errors in time (one per grid step size) and of the residuals."""
-    blocks = []
-    if has_grid:  # discussed first, so numbered first
-        blocks.append(RESIDUALS_FLOAT)
-    for n in grid_steps:
-        blocks.append(
-            r"\begin{studyfigure}\centering"
-            rf"\includegraphics[width=\textwidth]{{figures/studies/errors-n{n}.pdf}}"
-            rf"\caption{{Errors against the exact solution in time at $T = 2\pi/{n}$: "
-            r"displacement (top) and velocity (bottom), for each method of the grid; "
-            r"thin vertical lines mark the exact switch times.}"
-            rf"\label{{fig:errors-n{n}}}\end{{studyfigure}}"
-        )
-    return (
-        "% The study figures of the grid; written by piperobot, do not edit.\n"
-        + "\n".join(blocks)
-        + "\n"
-    )
-
-
-def error_figures_ref(grid_steps: list[int]) -> str:
-    r"""Define ``\errorfigures``: a reference to the error figures of the grid."""
-    labels = [rf"\ref{{fig:errors-n{n}}}" for n in grid_steps]
-    if not labels:
-        text = "no error figures: the grid is empty"
-    elif len(labels) == 1:
-        text = rf"Figure~{labels[0]}"
-    else:
-        text = rf"Figures~{labels[0]}--{labels[-1]}"
-    return rf"\newcommand{{\errorfigures}}{{{text}}}" + "\n"
-
-
-def paper_tex(
-    rows: Mapping[str, dict],
+def case_texts(
+    metrics: pd.DataFrame,
     cases: Mapping[str, Case],
     model: ModelParams,
     drawn: list[str],
-    grid_steps: list[int],
-) -> tuple[pd.DataFrame, dict[str, str]]:
-    """Everything the pipeline's table job writes, from the metrics of every case.
+    switch_times: list[float],
+) -> dict[str, str]:
+    """Everything the pipeline's table job writes as LaTeX, from the metrics of every case.
+
+    Parameters
+    ----------
+    metrics : pandas.DataFrame
+        One row per case (:func:`piperobot.metrics.metrics_frame`).
+    cases : dict of str to Case
+        Every case by id, in figure order.
+    model : ModelParams
+        The config's model.
+    drawn : list of str
+        Ids of the cases that have figures.
+    switch_times : list of float
+        The first switch times of the exact solution of ``model``.
 
     Returns
     -------
-    metrics : pandas.DataFrame
-        One row per case (the CSV).
-    texts : dict of str to str
-        ``tables``, ``macros``, ``figures``, ``appendix`` and ``studyfigures``.
+    dict of str to str
+        ``tables``, ``macros``, ``figures`` and ``appendix``.
     """
-    from piperobot.metrics import metrics_frame
-    from piperobot.numerics.exact import solve_exact
-
-    metrics = metrics_frame(dict(rows))
-    switches = solve_exact(model, 2 * model.period).switch_times
-    values = case_macros(metrics, cases, model, list(switches))
-    texts = {
+    values = case_macros(metrics, cases, model, switch_times)
+    return {
         "tables": tables_tex(metrics, cases),
         "macros": macros_tex(values, "Numbers of the cases"),
-        "figures": figures_tex(cases, drawn) + error_figures_ref(grid_steps),
+        "figures": figures_tex(cases, drawn),
         "appendix": appendix_tex(cases, drawn),
-        "studyfigures": study_figures_tex(grid_steps, bool(grid_steps)),
     }
-    return metrics, texts
 
 
 def _ratio(numerator: float, denominator: float) -> str:

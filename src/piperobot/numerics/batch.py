@@ -23,9 +23,10 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import Case
-from piperobot.metrics import hermite_interpolate
-from piperobot.numerics.integrators import newmark_stepper
-from piperobot.numerics.methods import MERGE_FRACTION, initial_acceleration, loop_samples
+from piperobot.numerics.integrators import newmark_stepper, reduced_step
+from piperobot.numerics.interpolation import hermite_interpolate
+from piperobot.numerics.methods import initial_acceleration, last_full_start, loop_samples
+from piperobot.numerics.model import forward_phase
 
 
 def simulate_batch(cases: Sequence[Case]) -> list[pd.DataFrame]:
@@ -53,11 +54,11 @@ def simulate_batch(cases: Sequence[Case]) -> list[pd.DataFrame]:
     # case comes from iteration j: it goes to row start + j of the output
     starts = ends - counts
     rows = np.concatenate([starts[record[0]] + j for j, record in enumerate(history)])
-    t, x, v, a, crossing = (np.empty_like(values) for values in columns)
-    for out, values in zip((t, x, v, a, crossing), columns, strict=True):
+    t, x, v, a, coef, crossing = (np.empty_like(values) for values in columns)
+    for out, values in zip((t, x, v, a, coef, crossing), columns, strict=True):
         out[rows] = values
     return [
-        loop_samples(item.model, t[i:j], x[i:j], v[i:j], a[i:j], crossing[i:j])
+        loop_samples(item.model, t[i:j], x[i:j], v[i:j], a[i:j], coef[i:j], crossing[i:j])
         for item, i, j in zip(cases, starts.tolist(), ends.tolist(), strict=True)
     ]
 
@@ -128,7 +129,7 @@ def _start(cases: Sequence[Case]) -> _Running:
     c_forward = column(2.0 * p.h2 for p in models)
     c_backward = column(2.0 * p.h1 for p in models)
     positive, negative = v > 0.0, v < 0.0
-    forward = _law_4(positive, negative, a)
+    forward = forward_phase(v, a)
     run = _Running(
         case=np.arange(len(cases)),
         t=np.zeros(len(cases)),
@@ -141,7 +142,7 @@ def _start(cases: Sequence[Case]) -> _Running:
         c=np.where(forward, c_forward, c_backward),
         T=T,
         t_end=t_end,
-        last_full_start=t_end - T - MERGE_FRACTION * T,
+        last_full_start=last_full_start(t_end, T),
         f=column(p.f for p in models),
         omega=column(p.omega for p in models),
         c_forward=c_forward,
@@ -156,11 +157,6 @@ def _start(cases: Sequence[Case]) -> _Running:
     return run.keep(np.lexsort((run.improved, run.omega * T)))
 
 
-def _law_4(positive: np.ndarray, negative: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """Forward (2 h2) by law (4): v > 0, or v = 0 and a > 0."""
-    return positive | (~(positive | negative) & (a > 0.0))
-
-
 def _run(
     cases: Sequence[Case], history: list[tuple[np.ndarray, ...]] | None
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -168,13 +164,15 @@ def _run(
 
     Returns x(t_end) and x(t_end - period) of each case; every sample
     (initial state included) is appended to ``history`` as the tuple
-    ``(case, t, x, v, a, crossing)`` of arrays, unless it is None.
+    ``(case, t, x, v, a, coef, crossing)`` of arrays, unless it is None;
+    ``coef`` is the coefficient of the step that ended at the sample.
     """
     run = _start(cases)
     x_end = np.full(len(cases), math.nan)
     x_back = np.full(len(cases), math.nan)
     if history is not None:
-        history.append((run.case, run.t, run.x, run.v, run.a, np.zeros(len(cases), dtype=bool)))
+        no_crossing = np.zeros(len(cases), dtype=bool)
+        history.append((run.case, run.t, run.x, run.v, run.a, run.c.copy(), no_crossing))
     while run.case.size:
         t, x, v, a = run.t, run.x, run.v, run.a
         final = t > run.last_full_start
@@ -187,12 +185,9 @@ def _run(
         crossed = run.improved & ((run.positive & negative) | (run.negative & positive))
         if crossed.any():
             i = np.flatnonzero(crossed)
-            s_i, x_i, v_i, a_i = s[i], x[i], v[i], a[i]
-            Tr = -v_i / (v1[i] - v_i) * s_i  # eq (9)
-            t1[i] = t[i] + Tr
-            x1[i] = x_i + (x1[i] - x_i) * Tr / s_i  # eq (10)
-            v1[i] = 0.0  # eq (11)
-            a1[i] = a_i + (a1[i] - a_i) * Tr / s_i  # eq (12)
+            t1[i], x1[i], v1[i], a1[i] = reduced_step(
+                t[i], x[i], v[i], a[i], s[i], x1[i], v1[i], a1[i]
+            )
             positive[i] = negative[i] = False
         if any_final:
             last = final & ~crossed
@@ -207,10 +202,10 @@ def _run(
             )
             run.t_query[j] = math.inf
         if history is not None:
-            history.append((run.case, t1, x1, v1, a1, crossed))
+            history.append((run.case, t1, x1, v1, a1, run.c.copy(), crossed))
 
         # eq (4) for the next step; only the cases whose choice flips need a new c
-        forward = _law_4(positive, negative, a1)
+        forward = forward_phase(v1, a1)
         flipped = forward != run.forward
         if flipped.any():
             k = np.flatnonzero(flipped)

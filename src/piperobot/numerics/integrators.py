@@ -1,7 +1,9 @@
-"""One time step of x'' + c x' = f sin(w t) with c held constant.
+"""One time step of x'' + c x' = f sin(w t) with c held constant, and the reduced step.
 
 The Newmark step of spec section 2 is written once, in
 :func:`newmark_stepper`; :func:`newmark_step` is the same step as one call.
+The reduced step of the improved method (eqs 9-12) is written once, in
+:func:`reduced_step`.
 The caller supplies the forcing at the end of the step, so the same code
 advances one case on Python floats (forcing from ``math.sin``) or many
 cases at once on numpy arrays (forcing from ``np.sin``). Newmark is the only
@@ -20,6 +22,7 @@ import numpy as np
 BETA = 0.25
 GAMMA = 0.5
 
+#: A float, or an array with one entry per case.
 Value = TypeVar("Value", float, np.ndarray)
 
 
@@ -86,3 +89,31 @@ def newmark_step(
         x1 = x0 + s v0 + s^2 ((1/2 - beta) a0 + beta a1).
     """
     return newmark_stepper(s, c)(x0, v0, a0, force1)
+
+
+def reduced_step(
+    t0: Value, x0: Value, v0: Value, a0: Value, s: Value, x1: Value, v1: Value, a1: Value
+) -> tuple[Value, Value, float, Value]:
+    """Shorten a step across which v changes sign so that it ends where v = 0 (eqs 9-12).
+
+    Parameters
+    ----------
+    t0, x0, v0, a0 : float or ndarray
+        State at the start of the step.
+    s : float or ndarray
+        Length of the full step that was taken.
+    x1, v1, a1 : float or ndarray
+        State at the end of the full step; v1 has the other sign than v0.
+
+    Returns
+    -------
+    tuple
+        ``(t, x, v, a)`` at the end of the reduced step of length
+        Tr = -v0 / (v1 - v0) s (eq 9): x and a interpolated linearly
+        (eqs 10, 12), and v = 0.0 exactly (eq 11), a float that broadcasts
+        into an array.
+    """
+    Tr = -v0 / (v1 - v0) * s  # eq (9)
+    x = x0 + (x1 - x0) * Tr / s  # eq (10)
+    a = a0 + (a1 - a0) * Tr / s  # eq (12)
+    return t0 + Tr, x, 0.0, a  # eq (11): v = 0

@@ -9,13 +9,14 @@ point (paper eqs 9-12), and stores that point as a sample.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
 
 from piperobot.config import Case, ModelParams
-from piperobot.numerics.integrators import newmark_stepper
-from piperobot.numerics.model import friction_coefficient, friction_coefficients
+from piperobot.numerics.integrators import newmark_stepper, reduced_step
+from piperobot.numerics.model import forward_phase, friction_coefficient
 from piperobot.numerics.samples import samples_frame
 
 #: A full step that would stop closer than this fraction of T short of t_end
@@ -48,17 +49,25 @@ def simulate(case: Case) -> pd.DataFrame:
     SimulationError
         When the state overflows to an infinity or NaN.
     """
-    *state, crossing_rows = step_loop(case)
-    t, x, v, a = (_to_array(values) for values in state)
+    run = step_loop(case)
+    t, x, v, a = (_to_array(values) for values in (run.t, run.x, run.v, run.a))
     crossing = np.zeros(len(t), dtype=bool)
-    crossing[crossing_rows] = True
-    return loop_samples(case.model, t, x, v, a, crossing)
+    crossing[run.crossing_rows] = True
+    # the coefficient is constant over each stretch that starts at a row of coef_rows
+    coef = np.repeat(run.coefs, np.diff([*run.coef_rows, len(t)]))
+    return loop_samples(case.model, t, x, v, a, coef, crossing)
 
 
 def loop_samples(
-    p: ModelParams, t: np.ndarray, x: np.ndarray, v: np.ndarray, a: np.ndarray, crossing
+    p: ModelParams,
+    t: np.ndarray,
+    x: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    coef: np.ndarray,
+    crossing: np.ndarray,
 ) -> pd.DataFrame:
-    """Build the samples frame of a stepping loop's states, with each step's coefficient.
+    """Build the samples frame of a stepping loop's states.
 
     Parameters
     ----------
@@ -66,6 +75,9 @@ def loop_samples(
         The model that was integrated.
     t, x, v, a : ndarray, shape (n,)
         States at the samples, in time order, starting with the initial one.
+    coef : ndarray, shape (n,)
+        The coefficient of the step that ended at each sample (at t = 0: the
+        first step's).
     crossing : ndarray of bool, shape (n,)
         Flags of the zero-velocity points inserted by the improved method.
 
@@ -79,11 +91,6 @@ def loop_samples(
     SimulationError
         When a state is an infinity or NaN.
     """
-    # the coefficient of each step was chosen from the state at its start,
-    # which is the previous sample (at t = 0: the first step's own)
-    coef = np.empty_like(t)
-    coef[0] = friction_coefficient(p, v[0], a[0])
-    coef[1:] = friction_coefficients(p, v[:-1], a[:-1])
     check_finite(t, x, v, a)
     return samples_frame(p, t, x, v, a, coef, crossing)
 
@@ -99,79 +106,116 @@ def check_finite(t: np.ndarray, *states: np.ndarray) -> None:
         )
 
 
-def step_loop(case: Case) -> tuple[list, list, list, list, list]:
+def last_full_start(t_end, T):
+    """Latest start of a full step: one starting later is the last step, merged up to t_end.
+
+    Floats or arrays. A full step that would end within ``MERGE_FRACTION * T``
+    of t_end would leave a vanishing last step, so it is merged into it.
+    """
+    return t_end - T - MERGE_FRACTION * T
+
+
+@dataclass
+class LoopRecord:
+    """What :func:`step_loop` recorded, one entry per sample unless said otherwise.
+
+    Attributes
+    ----------
+    t, x, v, a : list of float
+        The samples, the initial state first.
+    coef_rows, coefs : list
+        The coefficient of the steps: ``coefs[k]`` for the samples from row
+        ``coef_rows[k]`` up to the next such row (row 0: the first step's).
+    crossing_rows : list of int
+        Rows of the zero-velocity points inserted by the improved method.
+    """
+
+    t: list[float]
+    x: list[float]
+    v: list[float]
+    a: list[float]
+    coef_rows: list[int] = field(default_factory=list)
+    coefs: list[float] = field(default_factory=list)
+    crossing_rows: list[int] = field(default_factory=list)
+
+
+def step_loop(case: Case) -> LoopRecord:
     """Run the stepping loop of ``case.method`` on plain floats.
 
-    Every step goes through :func:`piperobot.numerics.integrators.newmark_stepper`,
-    whose two full-length steps (one per coefficient) are built once. The
-    full steps that keep the sign of v (so the coefficient of law (4) cannot
-    change) run in a tight inner loop without the switching tests; the step
-    that leaves the sign, and the last step, go through the general path.
+    Each pass chooses the coefficient by law (4) from the state at the start,
+    takes full steps that keep the sign of v on the fast path
+    (:func:`_steps_keeping_sign`), and then one general step: the full step
+    that leaves the sign (reduced to the zero of v by the improved method),
+    or the last step, shortened to end at t_end.
     ``tests/test_methods.py`` checks the result bit for bit against the
     spec's loop written plainly on top of ``newmark_step``.
-
-    Returns
-    -------
-    tuple of list
-        ``(t, x, v, a, crossing_rows)``: per-sample values, and the row
-        numbers of the zero-velocity points inserted by the improved method.
     """
     p = case.model
     improved = case.method == "improved"
     T, t_end = case.time_step, case.t_end
-    f, omega, sin = p.f, p.omega, math.sin
+    f, omega = p.f, p.omega
     c_forward, c_backward = 2.0 * p.h2, 2.0 * p.h1
-    full_forward, full_backward = newmark_stepper(T, c_forward), newmark_stepper(T, c_backward)
-    last_full_start = t_end - T - MERGE_FRACTION * T
+    full_steps = {True: newmark_stepper(T, c_forward), False: newmark_stepper(T, c_backward)}
+    last_start = last_full_start(t_end, T)
 
     t, x, v, a = 0.0, p.x0, p.v0, initial_acceleration(p)
-    ts, xs, vs, as_, crossing_rows = [t], [x], [v], [a], []
-    # bound once: a method lookup per append would cost a tenth of the loop
-    t_append, x_append, v_append, a_append = ts.append, xs.append, vs.append, as_.append
+    run = LoopRecord([t], [x], [v], [a])
     while t < t_end:
-        # eq (4), from the state at the start of the step
-        forward = v > 0.0 or (v == 0.0 and a > 0.0)
+        forward = bool(forward_phase(v, a))
         c = c_forward if forward else c_backward
-        full_step = full_forward if forward else full_backward
-        sign = 1.0 if forward else -1.0
-
-        # fast path: full steps whose end keeps the sign that chose c
-        s, final = T, False
-        while t <= last_full_start:
+        # the stretch of this c starts at the next row; the first one at row 0,
+        # whose sample records the first step's coefficient
+        run.coef_rows.append(len(run.t) if run.coefs else 0)
+        run.coefs.append(c)
+        t, x, v, a, left = _steps_keeping_sign(
+            full_steps[forward], forward, t, x, v, a, T, last_start, f, omega, run
+        )
+        if left is not None:  # a full step that leaves the sign
+            s, (x1, v1, a1) = T, left
             t1 = t + T
-            x1, v1, a1 = full_step(x, v, a, f * sin(omega * t1))
-            if sign * v1 <= 0.0:  # forward: v1 <= 0; backward: v1 >= 0
-                break  # this step is the general path's full step: keep it
-            t = t1
-            x, v, a = x1, v1, a1  # (three names swap without building a tuple)
-            t_append(t)
-            x_append(x)
-            v_append(v)
-            a_append(a)
-        else:
-            if t >= t_end:
-                break
-            # the last step, shortened to end at t_end
-            s, final = t_end - t, True
-            t1 = t + s
-            x1, v1, a1 = newmark_stepper(s, c)(x, v, a, f * sin(omega * t1))
-
-        # general path: the step that leaves the sign, or the last step
-        if improved and ((v < 0.0 < v1) or (v > 0.0 > v1)):
-            Tr = -v / (v1 - v) * s  # eq (9)
-            t1 = t + Tr
-            x1 = x + (x1 - x) * Tr / s  # eq (10)
-            v1 = 0.0  # eq (11)
-            a1 = a + (a1 - a) * Tr / s  # eq (12)
-            crossing_rows.append(len(ts))
-        elif final:
+        else:  # the last step, shortened to end at t_end (the fast path stops short of it)
+            s = t_end - t
+            x1, v1, a1 = newmark_stepper(s, c)(x, v, a, f * math.sin(omega * (t + s)))
             t1 = t_end  # t + (t_end - t) can miss t_end by one rounding
-        ts.append(t1)
-        xs.append(x1)
-        vs.append(v1)
-        as_.append(a1)
+        if improved and ((v < 0.0 < v1) or (v > 0.0 > v1)):
+            t1, x1, v1, a1 = reduced_step(t, x, v, a, s, x1, v1, a1)
+            run.crossing_rows.append(len(run.t))
+        run.t.append(t1)
+        run.x.append(x1)
+        run.v.append(v1)
+        run.a.append(a1)
         t, x, v, a = t1, x1, v1, a1
-    return ts, xs, vs, as_, crossing_rows
+    return run
+
+
+def _steps_keeping_sign(step, forward, t, x, v, a, T, last_start, f, omega, run):
+    """Take full steps from ``(t, x, v, a)`` while each ends with the sign that chose c.
+
+    Stops before a step that would leave that sign (forward: end with
+    v <= 0; backward: v >= 0), returning its end state as ``left`` without
+    recording it, or once the next step is the last one (``left`` None).
+
+    Returns
+    -------
+    tuple
+        ``(t, x, v, a, left)``: the state reached and ``(x1, v1, a1)`` or None.
+    """
+    sign = 1.0 if forward else -1.0
+    sin = math.sin
+    # bound once: a method lookup per append would cost a tenth of the loop
+    t_append, x_append, v_append, a_append = run.t.append, run.x.append, run.v.append, run.a.append
+    while t <= last_start:
+        t1 = t + T
+        x1, v1, a1 = step(x, v, a, f * sin(omega * t1))
+        if sign * v1 <= 0.0:
+            return t, x, v, a, (x1, v1, a1)
+        t = t1
+        x, v, a = x1, v1, a1  # (three names swap without building a tuple)
+        t_append(t)
+        x_append(x)
+        v_append(v)
+        a_append(a)
+    return t, x, v, a, None
 
 
 def initial_acceleration(p: ModelParams) -> float:

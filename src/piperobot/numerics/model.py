@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from piperobot.config import ModelParams
+from piperobot.numerics.integrators import Value
 
 
 def forcing(p: ModelParams, t):
@@ -18,20 +19,23 @@ def forcing(p: ModelParams, t):
     return p.f * np.sin(p.omega * np.asarray(t, dtype=np.float64))
 
 
-def friction_coefficient(p: ModelParams, v: float, a: float) -> float:
-    """Coefficient 2h of the improved law (4).
+def forward_phase(v: Value, a: Value) -> Value:
+    """Whether law (4) picks the forward coefficient 2 h2: v > 0, or v = 0 and a > 0.
 
-    2*h2 when v > 0, or when v = 0 and a > 0; 2*h1 otherwise. For v != 0
-    this equals the conventional law (2).
+    The one place the law is written. Works on floats (returns a bool) and
+    elementwise on arrays (returns a bool array); for v != 0 it is law (2).
     """
-    if v > 0.0 or (v == 0.0 and a > 0.0):
-        return 2.0 * p.h2
-    return 2.0 * p.h1
+    return (v > 0.0) | ((v == 0.0) & (a > 0.0))
 
 
-def friction_coefficients(p: ModelParams, v: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """Vectorised :func:`friction_coefficient` over arrays of states."""
-    forward = (v > 0.0) | ((v == 0.0) & (a > 0.0))
+def friction_coefficient(p: ModelParams, v: Value, a: Value) -> Value:
+    """Coefficient 2h of law (4) at one state (a float) or at arrays of states (an array).
+
+    2*h2 where :func:`forward_phase` holds, 2*h1 elsewhere.
+    """
+    forward = forward_phase(v, a)
+    if np.ndim(forward) == 0:
+        return 2.0 * p.h2 if forward else 2.0 * p.h1
     return np.where(forward, 2.0 * p.h2, 2.0 * p.h1)
 
 

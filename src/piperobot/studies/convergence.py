@@ -13,8 +13,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from piperobot.config import Case, ConvergenceStudy, ModelParams
-from piperobot.latex.cases import format_number
+from piperobot.config import Case, ConvergenceStudy, ModelParams, case_id
 from piperobot.metrics import compute_metrics, metrics_frame
 from piperobot.numerics.exact import solve_exact
 from piperobot.numerics.methods import simulate
@@ -33,7 +32,7 @@ ORDER_METRICS = (
 def convergence_cases(study: ConvergenceStudy, model: ModelParams) -> dict[str, Case]:
     """List the study's cases by id (``n<steps>-<method>``), step sizes outer."""
     return {
-        f"n{n}-{method}": Case(
+        case_id(n, method): Case(
             model=model, steps_per_period=n, method=method, periods=study.periods
         )
         for n in study.steps_per_period
@@ -94,52 +93,24 @@ def observed_orders(errors: pd.DataFrame, fit_from: int) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["method", "metric", "order", "points", "fit_from"])
 
 
-def orders_table_tex(orders: pd.DataFrame) -> str:
-    """Booktabs table of the observed orders: one row per metric, one column per method."""
-    methods = list(dict.fromkeys(orders["method"]))
-    table = orders.set_index(["metric", "method"])["order"]
-    lines = [
-        r"\begin{tabular}{@{}l" + "r" * len(methods) + "@{}}",
-        r"\toprule",
-        " & ".join(["metric", *methods]) + r" \\",
-        r"\midrule",
-    ]
-    for metric, label in ORDER_METRICS:
-        cells = [_order(table.get((metric, m), math.nan)) for m in methods]
-        lines.append(" & ".join([label, *cells]) + r" \\")
-    lines += [r"\bottomrule", r"\end{tabular}", ""]
-    return "\n".join(lines)
+def halving_ratios(errors: pd.DataFrame, fit_from: int) -> pd.DataFrame:
+    """Error ratios per halving of the step, over the fitted step sizes, coarsest first.
 
-
-def convergence_macros(
-    errors: pd.DataFrame, orders: pd.DataFrame, study: ConvergenceStudy
-) -> dict[tuple[str, str], str]:
-    """Numbers of the study for the text: key ``conv``.
-
-    Names: ``<method>_<metric>`` for each order; ``fit_from``, ``coarsest``
-    and ``finest`` (steps per period); ``<method>_<metric>_ratios``, the
-    error ratios per halving over the fitted step sizes, as a list.
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``method``, ``metric``, ``steps_per_period`` (of the coarser
+        step) and ``ratio``, the absolute error at T over that at the next
+        finer step, for each metric of :data:`ORDER_METRICS`.
     """
-    values = {
-        ("conv", "fit_from"): str(study.fit_from),
-        ("conv", "coarsest"): str(min(study.steps_per_period)),
-        ("conv", "finest"): str(max(study.steps_per_period)),
-    }
-    for row in orders.itertuples():
-        values["conv", f"{row.method}_{row.metric}"] = _order(row.order)
+    rows = []
     for method, group in errors.groupby("method", sort=False):
-        # coarsest first: each ratio is the error at T over the error at T/2
-        group = group[group["steps_per_period"] >= study.fit_from].sort_values(
-            "T", ascending=False
-        )
+        group = group[group["steps_per_period"] >= fit_from].sort_values("T", ascending=False)
+        steps = group["steps_per_period"].to_numpy()
         for metric, _ in ORDER_METRICS:
             y = np.abs(group[metric].to_numpy(dtype=float))
             ratios = y[:-1] / y[1:]
-            values["conv", f"{method}_{metric}_ratios"] = ", ".join(
-                format_number(r, "num3") for r in ratios
-            )
-    return values
-
-
-def _order(value: float) -> str:
-    return "---" if math.isnan(value) else f"{value:.2f}"
+            rows += [
+                (method, metric, int(n), float(r)) for n, r in zip(steps, ratios, strict=False)
+            ]
+    return pd.DataFrame(rows, columns=["method", "metric", "steps_per_period", "ratio"])

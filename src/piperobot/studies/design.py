@@ -144,47 +144,6 @@ def largest_errors(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def design_macros(table: pd.DataFrame, study: DesignStudy) -> dict[tuple[str, str], str]:
-    """Numbers of the design map for the text: key ``design``.
-
-    Names: ``points``, ``omega_start``, ``omega_stop``, ``periods``,
-    ``h_ratios``; for each method and step size ``<method>_n<N>`` (the
-    largest relative drift error, in per cent) and ``<method>_n<N>_where``;
-    ``largest``, all of them as one phrase; ``qs_lowest`` and ``qs_highest``, the
-    smallest and largest ratio of the exact mean velocity at the lowest
-    omega to its quasi-static limit over the h_ratio values.
-    """
-    from piperobot.latex.cases import format_number
-
-    values = {
-        ("design", "points"): str(study.n_points),
-        ("design", "omega_start"): format_number(study.omega.start),
-        ("design", "omega_stop"): format_number(study.omega.stop),
-        ("design", "periods"): str(study.periods),
-        ("design", "h_ratios"): ", ".join(format_number(r) for r in study.h_ratio),
-    }
-    phrases = {}
-    for row in largest_errors(table).itertuples():
-        name = f"{row.method}_n{row.steps_per_period}"
-        percent = format_number(100.0 * row.drift_rel_error, "num3")
-        where = (
-            rf"$\omega = {format_number(row.omega, 'num3')}$, "
-            rf"$h_2/h_1 = {format_number(row.h_ratio, 'num3')}$"
-        )
-        values["design", name] = percent
-        values["design", f"{name}_where"] = where
-        phrases.setdefault(row.method, []).append(
-            rf"{percent}\,\% at $N = {row.steps_per_period}$ ({where})"
-        )
-    values["design", "largest"] = "; ".join(
-        f"{method}: " + ", ".join(items) for method, items in phrases.items()
-    )
-    ratios = quasi_static_ratios(table)
-    values["design", "qs_lowest"] = format_number(float(np.min(ratios)), "num3")
-    values["design", "qs_highest"] = format_number(float(np.max(ratios)), "num3")
-    return values
-
-
 def quasi_static_ratios(table: pd.DataFrame) -> np.ndarray:
     """Exact mean velocity at the lowest omega over its quasi-static limit, per h_ratio."""
     lowest = table[table["omega"] == table["omega"].min()].drop_duplicates("h_ratio")

@@ -1,0 +1,83 @@
+"""What the pipeline writes, and where: each output path and figure is named here once.
+
+The Snakefile's rules take their output paths from here, the LaTeX writer
+its figure files and labels, the HTML report its figure numbers. Paths are
+relative to the working folder; the LaTeX build finds files relative to
+:data:`RESULTS`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+RESULTS = "results"
+SAMPLES = f"{RESULTS}/simulations/{{case}}.parquet"
+METRICS = f"{RESULTS}/metrics/{{case}}.json"
+#: The three figures of every case (spec section 7), in the paper's order.
+FIGURE_KINDS = ("dynamics", "phase", "force")
+#: Every figure is written in both; the PDFs go into the paper, the PNGs into the report.
+FIGURE_FORMATS = ("pdf", "png")
+
+
+@dataclass(frozen=True)
+class StudyFigure:
+    """A figure of the studies.
+
+    Attributes
+    ----------
+    name : str
+        File stem under ``results/figures/studies``; ``{steps}`` in it makes
+        one figure per step size of the grid.
+    rule : str
+        The rule that draws it.
+    report : str
+        Its caption file in the HTML report, ``workflow/report/<report>.rst``.
+    group : str
+        Its heading among the studies of the HTML report.
+    """
+
+    name: str
+    rule: str
+    report: str
+    group: str
+
+    @property
+    def label(self) -> str:
+        """LaTeX label of the figure (with ``{steps}`` where the name has it)."""
+        return f"fig:{self.name}"
+
+
+#: The study figures, in the order the paper first cites them.
+STUDY_FIGURES = (
+    StudyFigure("force-residuals", "plot_force_residuals", "residuals", "Force-law residual"),
+    StudyFigure("errors-n{steps}", "plot_errors", "errors", "Errors in time"),
+    StudyFigure("convergence", "plot_convergence", "convergence", "Convergence"),
+    StudyFigure("design-velocity", "plot_design", "design-velocity", "Design map"),
+    StudyFigure("design-errors", "plot_design", "design-errors", "Design map"),
+)
+
+
+def case_figure(kind: str, ext: str, case: str = "{case}") -> str:
+    """Path of one figure of a case (``{case}`` left as a wildcard by default)."""
+    return f"{RESULTS}/figures/{case}/{kind}.{ext}"
+
+
+def study_figure(name: str, ext: str) -> str:
+    """Path of one study figure, by its :attr:`StudyFigure.name`."""
+    return f"{RESULTS}/figures/studies/{name}.{ext}"
+
+
+def study_figure_names(grid_steps: list[int], has_grid: bool) -> list[str]:
+    """File stems of every study figure a config makes, in the paper's order."""
+    names = []
+    for figure in STUDY_FIGURES:
+        if "{steps}" in figure.name:
+            names += [figure.name.format(steps=n) for n in grid_steps]
+        elif figure.rule != "plot_force_residuals" or has_grid:
+            names.append(figure.name)
+    return names
+
+
+def in_results(path: str) -> str:
+    """``path`` relative to :data:`RESULTS`, as the LaTeX build finds it."""
+    return path.removeprefix(f"{RESULTS}/")

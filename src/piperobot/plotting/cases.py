@@ -1,0 +1,235 @@
+"""The three figures of a case, after the paper's panels: dynamics, phase trajectories, force.
+
+Each function takes the data to draw and returns a :class:`matplotlib.figure.Figure`;
+nothing is computed here but the layout.
+"""
+
+from __future__ import annotations
+
+import matplotlib as mpl
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+
+from piperobot.config import ModelParams
+from piperobot.outputs import FIGURE_KINDS
+from piperobot.plotting.style import (
+    CROSSING_COLOR,
+    EXACT_COLOR,
+    LAW_COLOR,
+    LINE_COLOR,
+    OFF_LAW_COLOR,
+    STYLE,
+    TEXT_WIDTH,
+    caption_below,
+    exact_under,
+    panels,
+    title_above,
+)
+from piperobot.studies.cases import CaseFigureData
+
+
+def dynamics_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) -> Figure:
+    """Four panels against time: a) x, b) v, c) a, d) v*a.
+
+    Parameters
+    ----------
+    samples : pandas.DataFrame
+        Computed samples (columns of spec section 4).
+    exact : pandas.DataFrame, optional
+        Exact samples on a fine grid, drawn wide and light underneath.
+    """
+    contents = [
+        ("x", "a) displacement", "$x$"),
+        ("v", "b) velocity", r"$\dot{x}$"),
+        ("a", "c) acceleration", r"$\ddot{x}$"),
+        (
+            "va",
+            "d) velocity times acceleration",
+            r"$\dot{x}\,\ddot{x}$",
+        ),
+    ]
+    t = samples["t"].to_numpy()
+    with mpl.rc_context(STYLE):
+        fig, axes = panels(
+            TEXT_WIDTH,
+            0.62 * TEXT_WIDTH,
+            2,
+            2,
+            dict(left=0.075, right=0.985, bottom=0.125, top=0.95, wspace=0.2, hspace=0.62),
+        )
+        for ax, (column, caption, ylabel) in zip(axes, contents, strict=True):
+            if exact is not None:
+                exact_under(ax, exact["t"].to_numpy(), exact[column].to_numpy())
+            ax.plot(t, samples[column].to_numpy(), color=LINE_COLOR, zorder=2)
+            ax.set_xlim(t[0], t[-1])
+            ax.set_xlabel("$t$", labelpad=1)
+            ax.set_ylabel(ylabel, labelpad=2)
+            caption_below(ax, caption)
+        if exact is not None:
+            _exact_legend(fig)
+    return fig
+
+
+def _exact_legend(fig: Figure) -> None:
+    handles = [
+        mpl.lines.Line2D([], [], color=LINE_COLOR, linewidth=0.8),
+        mpl.lines.Line2D([], [], color=EXACT_COLOR, linewidth=2.2),
+    ]
+    fig.legend(
+        handles,
+        ["computed", "exact"],
+        loc="upper center",
+        ncols=2,
+        bbox_to_anchor=(0.5, 1.0),
+        handlelength=2.5,
+    )
+
+
+def phase_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) -> Figure:
+    """Three phase trajectories: a) v(x), b) a(v), c) v*a(x); exact ones underneath."""
+    contents = [
+        ("x", "v", "a) velocity against displacement", "$x$", r"$\dot{x}$"),
+        ("v", "a", "b) acceleration against velocity", r"$\dot{x}$", r"$\ddot{x}$"),
+        (
+            "x",
+            "va",
+            "c) velocity times acceleration\nagainst displacement",
+            "$x$",
+            r"$\dot{x}\,\ddot{x}$",
+        ),
+    ]
+    with mpl.rc_context(STYLE):
+        fig, axes = panels(
+            TEXT_WIDTH,
+            0.38 * TEXT_WIDTH,
+            1,
+            3,
+            dict(left=0.07, right=0.99, bottom=0.28, top=0.9, wspace=0.32),
+        )
+        for ax, (xcol, ycol, caption, xlabel, ylabel) in zip(axes, contents, strict=True):
+            if exact is not None:
+                exact_under(ax, exact[xcol].to_numpy(), exact[ycol].to_numpy())
+            ax.plot(samples[xcol].to_numpy(), samples[ycol].to_numpy(), color=LINE_COLOR, zorder=2)
+            ax.set_xlabel(xlabel, labelpad=1)
+            ax.set_ylabel(ylabel, labelpad=2)
+            caption_below(ax, caption)
+        if exact is not None:
+            _exact_legend(fig)
+    return fig
+
+
+def force_figure(samples: pd.DataFrame, model: ModelParams, off: np.ndarray) -> Figure:
+    """Friction force P against velocity, the law (2) underneath, an inset at the origin.
+
+    Parameters
+    ----------
+    samples : pandas.DataFrame
+        Computed samples.
+    model : ModelParams
+        The model, for the two branches of the law.
+    off : ndarray of bool, shape (n,)
+        The samples off the law (:func:`piperobot.metrics.off_law`).
+
+    Notes
+    -----
+    The samples are points joined in time order. The law P = 2 h2 v (v > 0),
+    2 h1 v (v < 0) is drawn wide and light under them, so both stay visible;
+    samples off the law are marked with crosses, the zero-velocity points of
+    the improved method with circles. The inset spans every off-law sample.
+    """
+    v = samples["v"].to_numpy()
+    force = samples["P"].to_numpy()
+    crossing = samples["crossing"].to_numpy()
+    with mpl.rc_context(STYLE):
+        fig, (ax,) = panels(
+            0.55 * TEXT_WIDTH,
+            0.47 * TEXT_WIDTH,
+            1,
+            1,
+            dict(left=0.14, right=0.975, bottom=0.12, top=0.975),
+        )
+        ax.set_xlabel(r"$\dot{x}$")
+        ax.set_ylabel("$P$")
+        _draw_force(ax, v, force, crossing, off, model, v.min(), v.max())
+        ax.axhline(0.0, color="0.6", linewidth=0.4, zorder=0)
+        ax.axvline(0.0, color="0.6", linewidth=0.4, zorder=0)
+        ax.legend(loc="upper left", handlelength=1.8)
+        (v_lo, v_hi), (p_lo, p_hi) = _inset_limits(v, force, off, model)
+        inset = ax.inset_axes((0.6, 0.07, 0.37, 0.37))
+        _draw_force(inset, v, force, crossing, off, model, v_lo, v_hi)
+        inset.axhline(0.0, color="0.6", linewidth=0.4, zorder=0)
+        inset.axvline(0.0, color="0.6", linewidth=0.4, zorder=0)
+        inset.set_xlim(v_lo, v_hi)
+        inset.set_ylim(p_lo, p_hi)
+        inset.tick_params(labelsize=5.5)
+        title_above(inset, "near the origin", 6.0)
+        ax.indicate_inset_zoom(inset, edgecolor="0.4", linewidth=0.5)
+    return fig
+
+
+def _inset_limits(v, force, off, model: ModelParams):
+    """Velocity and force ranges that hold the origin and every off-law sample."""
+    span = float(np.max(np.abs(v))) or 1.0
+    v_off = v[off]
+    v_lo, v_hi = min(0.0, *v_off) if v_off.size else 0.0, max(0.0, *v_off) if v_off.size else 0.0
+    width = max(v_hi - v_lo, 0.04 * span)
+    v_lo, v_hi = v_lo - 0.2 * width, v_hi + 0.2 * width
+    near = (v >= v_lo) & (v <= v_hi)
+    law = [2 * model.h1 * v_lo, 2 * model.h2 * v_hi, 0.0]
+    p_lo = min(*law, *force[near]) if near.any() else min(law)
+    p_hi = max(*law, *force[near]) if near.any() else max(law)
+    pad = 0.1 * ((p_hi - p_lo) or 1.0)
+    return (v_lo, v_hi), (p_lo - pad, p_hi + pad)
+
+
+def _draw_force(ax, v, force, crossing, off, model: ModelParams, v_min, v_max) -> None:
+    backward, forward = np.array([min(v_min, 0.0), 0.0]), np.array([0.0, max(v_max, 0.0)])
+    law = {"color": LAW_COLOR, "linewidth": 2.6, "solid_capstyle": "butt", "zorder": 1}
+    ax.plot(forward, 2 * model.h2 * forward, label="law (2)", **law)
+    ax.plot(backward, 2 * model.h1 * backward, **law)
+    ax.plot(
+        v,
+        force,
+        color=LINE_COLOR,
+        marker="o",
+        markersize=1.5,
+        linewidth=0.45,
+        label="computed",
+        zorder=2,
+    )
+    if crossing.any():
+        ax.plot(
+            v[crossing],
+            force[crossing],
+            linestyle="none",
+            marker="o",
+            markersize=3.2,
+            markerfacecolor="none",
+            markeredgecolor=CROSSING_COLOR,
+            markeredgewidth=0.6,
+            label="zero-velocity points",
+            zorder=3,
+        )
+    if off.any():
+        ax.plot(
+            v[off],
+            force[off],
+            linestyle="none",
+            marker="x",
+            markersize=3.2,
+            markeredgewidth=0.7,
+            color=OFF_LAW_COLOR,
+            label="off the law",
+            zorder=4,
+        )
+
+
+def case_figures(data: CaseFigureData, model: ModelParams) -> dict[str, Figure]:
+    """Draw the three figures of a case, by kind (:data:`piperobot.outputs.FIGURE_KINDS`)."""
+    figures = {
+        "dynamics": dynamics_figure(data.samples, data.exact),
+        "phase": phase_figure(data.samples, data.exact),
+        "force": force_figure(data.samples, model, data.off_law),
+    }
+    return {kind: figures[kind] for kind in FIGURE_KINDS}
