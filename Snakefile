@@ -40,5 +40,5 @@ rule all:
         rules.make_tables.output,
         rules.compute_convergence.output,
         rules.gather_design.output,
-        PAPER_PDF,
+        rules.build_paper.output if BUILDS_PDF else [],
     default_target: True

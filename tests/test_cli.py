@@ -1,12 +1,17 @@
+"""The piperobot command line (cli)."""
+
 import json
 import subprocess
 import sys
 
+import pandas as pd
 import pytest
 
 from piperobot.cli import main
-from piperobot.config import Case
-from piperobot.io import read_samples
+from piperobot.config import Case, DesignStudy, ModelParams
+from piperobot.io import read_samples, read_table
+from piperobot.numerics.exact import solve_exact
+from piperobot.studies.design import design_points, design_table
 
 
 def test_simulate_then_metrics(tmp_path, capsys):
@@ -19,7 +24,7 @@ def test_simulate_then_metrics(tmp_path, capsys):
     assert case == Case(steps_per_period=40, method="improved")
     assert main(["metrics", str(out)]) == 0
     metrics = json.loads(capsys.readouterr().out)
-    assert metrics["n_crossings"] == 19
+    assert metrics["n_crossings"] == len(solve_exact(case.model, case.t_end).switch_times)
     assert metrics["n_steps"] == len(samples) - 1
 
 
@@ -38,8 +43,8 @@ def test_model_options_reach_the_case(tmp_path):
 def test_exact_command(tmp_path, capsys):
     out = tmp_path / "exact.parquet"
     assert main(["exact", "--periods", "3", "--points-per-period", "50", "--out", str(out)]) == 0
-    samples, _ = read_samples(out)
-    assert samples.crossing.sum() == 5
+    samples, run = read_samples(out)
+    assert samples.crossing.sum() == len(solve_exact(run.model, run.t_end).switch_times)
     assert main(["metrics", str(out)]) == 0
     assert json.loads(capsys.readouterr().out)["max_abs_x_error"] == 0.0
 
@@ -109,3 +114,42 @@ def test_console_script_reports_without_traceback(tmp_path):
     assert result.stderr == (
         "piperobot simulate: error: --h1: must be greater than or equal to 0 (got -3.0)\n"
     )
+
+
+def _design_cli(tmp_path, *args, **kwargs):
+    out = tmp_path / "design.parquet"
+    command = [sys.executable, "-m", "piperobot.cli", "design", *args, "--out", str(out)]
+    return out, subprocess.run(command, capture_output=True, text=True, timeout=300, **kwargs)
+
+
+def test_design_command_writes_the_pipelines_table(tmp_path):
+    out, result = _design_cli(
+        tmp_path,
+        "--omega-start",
+        "0.3",
+        "--omega-stop",
+        "4",
+        "--omega-num",
+        "5",
+        "--h-ratio",
+        "0",
+        "0.1",
+        "0.5",
+        "--periods",
+        "12",
+    )
+    assert result.returncode == 0, result.stderr
+    assert result.stderr == ""  # no progress bar on a pipe
+    study = DesignStudy(
+        omega={"start": 0.3, "stop": 4.0, "num": 5}, h_ratio=[0.0, 0.1, 0.5], periods=12
+    )
+    expected = design_table(study, ModelParams(), design_points(study))
+    pd.testing.assert_frame_equal(read_table(out), expected, check_exact=True)
+
+
+def test_design_command_refuses_bad_options_in_one_line(tmp_path):
+    out, result = _design_cli(tmp_path, "--h-ratio", "1.0")
+    assert result.returncode == 2 and "--h-ratio" in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1 and not out.exists()
+    _, result = _design_cli(tmp_path, "--periods", "100000", "--steps-per-period", "80")
+    assert result.returncode == 2 and "limit of 2000000" in result.stderr

@@ -1,15 +1,17 @@
+"""The validated models of the model, a case and the whole config (config)."""
+
 import math
 
 import pytest
+from messages import validation_message
 from pydantic import ValidationError
 
-from piperobot.config import Case, ModelParams, format_validation_error
-
-
-def _message(model, values):
-    with pytest.raises(ValidationError) as info:
-        model.model_validate(values)
-    return format_validation_error(info.value)
+from piperobot.config import (
+    Case,
+    DesignStudy,
+    ModelParams,
+    PipelineConfig,
+)
 
 
 def test_paper_defaults():
@@ -23,50 +25,47 @@ def test_paper_defaults():
 @pytest.mark.parametrize("field", ["omega", "f", "h1", "h2", "x0", "v0"])
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
 def test_non_finite_model_values_are_rejected(field, bad):
-    message = _message(Case, {"steps_per_period": 40, "model": {field: bad}})
+    message = validation_message(Case, {"steps_per_period": 40, "model": {field: bad}})
     assert message.startswith(f"model.{field}: ")
     assert "finite" in message
 
 
-@pytest.mark.parametrize(
-    "values, path, allowed",
-    [
-        ({"model": {"omega": 0.0}}, "model.omega", "greater than or equal to 1e-100"),
-        ({"model": {"h1": -0.5}}, "model.h1", "greater than or equal to 0"),
-        ({"model": {"h2": -1e-9}}, "model.h2", "greater than or equal to 0"),
-        ({"steps_per_period": 0}, "steps_per_period", "greater than 0"),
-        ({"steps_per_period": 2.5}, "steps_per_period", "integer"),
-        ({"periods": -1}, "periods", "greater than 0"),
-        ({"method": "better"}, "method", "'conventional' or 'improved'"),
-        ({"integrator": "newmark"}, "integrator", "removed: Newmark is the only integrator"),
-        ({"steps_per_period": True}, "steps_per_period", "valid integer"),
-        ({"steps_per_period": "40"}, "steps_per_period", "valid integer"),
-        ({"model": {"h1": True}}, "model.h1", "valid number"),
-        ({"periods": 1e9}, "periods", "less than or equal to 100000"),
-        ({"model": {"f": 1e308}}, "model.f", "less than or equal to 1e+100"),
-    ],
-)
-def test_bad_values_name_the_field_and_what_is_allowed(values, path, allowed):
-    values = {"steps_per_period": 40, **values}
-    message = _message(Case, values)
-    assert message.startswith(f"{path}: ")
-    assert allowed in message
-
-
-def test_unknown_keys_are_rejected_with_the_allowed_ones():
-    message = _message(Case, {"steps_per_period": 40, "model": {"omgea": 1.0}})
-    assert message.startswith("model.omgea: unknown key")
-    assert "omega, f, h1, h2, x0, v0" in message
-    message = _message(Case, {"steps_per_period": 40, "mehtod": "improved"})
-    assert message.startswith("mehtod: unknown key")
-    assert "method" in message
-
-
 @pytest.mark.parametrize("values", [{}, {"steps_per_period": 40, "T": 0.1}])
 def test_exactly_one_time_step(values):
-    assert "exactly one of steps_per_period" in _message(Case, values)
+    assert "exactly one of steps_per_period" in validation_message(Case, values)
 
 
 def test_time_step_given_directly():
     assert Case(T=0.25).time_step == 0.25
-    assert "T: " in _message(Case, {"T": 0.0})
+    assert "T: " in validation_message(Case, {"T": 0.0})
+
+
+@pytest.mark.parametrize(
+    "values, path",
+    [
+        ({"h_ratio": [1.0]}, "h_ratio.0"),
+        ({"h_ratio": [-0.1]}, "h_ratio.0"),
+        ({"omega": {"start": 2.0, "stop": 1.0}}, "omega"),
+        ({"omega": {"num": 0}}, "omega.num"),
+        ({"periods": 0}, "periods"),
+        ({"periods": 100000, "steps_per_period": [80]}, ""),
+        ({"chunk_size": 0}, "chunk_size"),
+        ({"h_ratio": []}, ""),
+        ({"steps_per_period": [True]}, "steps_per_period.0"),
+    ],
+)
+def test_bad_design_sections_are_refused_with_their_path(values, path):
+    with pytest.raises(ValidationError) as info:
+        DesignStudy.model_validate(values)
+    locations = [".".join(map(str, e["loc"])) for e in info.value.errors()]
+    assert any(loc.startswith(path) for loc in locations), locations
+
+
+def test_the_default_config_holds_the_specs_design_study():
+    study = PipelineConfig().studies.design
+    assert (study.omega.start, study.omega.stop, study.omega.num) == (0.1, 5.0, 60)
+    assert study.h_ratio == [0.05, 0.1, 0.2, 0.5]
+    assert (study.steps_per_period, study.periods) == ([40, 80], 100)
+    assert study.n_points == 240 and study.n_chunks == 1
+    big = DesignStudy(omega={"num": 25_000}, chunk_size=2_500)
+    assert big.n_points == 100_000 and big.n_chunks == 40  # tens of jobs, not 10^5

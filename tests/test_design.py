@@ -1,25 +1,18 @@
-"""The design map: chunks, rows against single-case runs, config validation, the command."""
+"""The design map (studies.design): chunks, rows against single-case runs, largest errors."""
 
 import math
-import os
-import pty
-import subprocess
-import sys
 
 import numpy as np
 import pandas as pd
 import pytest
-from pydantic import ValidationError
 
-from piperobot.config import Case, DesignStudy, ModelParams, PipelineConfig
-from piperobot.io import read_table
+from piperobot.config import Case, DesignStudy, ModelParams
 from piperobot.numerics.interpolation import hermite_displacement
 from piperobot.numerics.methods import simulate
 from piperobot.numerics.model import quasi_static_velocity
 from piperobot.studies.design import (
     DESIGN_COLUMNS,
     chunk_points,
-    design_macros,
     design_points,
     design_table,
     largest_errors,
@@ -92,12 +85,6 @@ def test_the_mean_velocity_falls_with_omega_and_nears_the_quasi_static_limit():
         assert velocity[0] == pytest.approx(limit, rel=0.01)
 
 
-def test_quasi_static_limit_uses_the_size_of_the_force():
-    assert quasi_static_velocity(1.0, 1.0, 0.1) == pytest.approx((5 - 0.5) / math.pi)
-    assert quasi_static_velocity(-1.0, 1.0, 0.1) == quasi_static_velocity(1.0, 1.0, 0.1)
-    assert quasi_static_velocity(1.0, 1.0, 0.0) == math.inf
-
-
 def test_largest_errors_and_macros_say_where(small_table):
     largest = largest_errors(small_table)
     assert len(largest) == 4
@@ -107,98 +94,3 @@ def test_largest_errors_and_macros_say_where(small_table):
             & (small_table.steps_per_period == row.steps_per_period)
         ]
         assert abs(row.drift_rel_error) == part.drift_rel_error.abs().max()
-    values = design_macros(small_table, SMALL)
-    assert values["design", "points"] == "15"
-    assert "conventional:" in values["design", "largest"]
-    assert r"\omega = " in values["design", "improved_n80_where"]
-
-
-@pytest.mark.parametrize(
-    "values, path",
-    [
-        ({"h_ratio": [1.0]}, "h_ratio.0"),
-        ({"h_ratio": [-0.1]}, "h_ratio.0"),
-        ({"omega": {"start": 2.0, "stop": 1.0}}, "omega"),
-        ({"omega": {"num": 0}}, "omega.num"),
-        ({"periods": 0}, "periods"),
-        ({"periods": 100000, "steps_per_period": [80]}, ""),
-        ({"chunk_size": 0}, "chunk_size"),
-        ({"h_ratio": []}, ""),
-        ({"steps_per_period": [True]}, "steps_per_period.0"),
-    ],
-)
-def test_bad_design_sections_are_refused_with_their_path(values, path):
-    with pytest.raises(ValidationError) as info:
-        DesignStudy.model_validate(values)
-    locations = [".".join(map(str, e["loc"])) for e in info.value.errors()]
-    assert any(loc.startswith(path) for loc in locations), locations
-
-
-def test_the_default_config_holds_the_specs_design_study():
-    study = PipelineConfig().studies.design
-    assert (study.omega.start, study.omega.stop, study.omega.num) == (0.1, 5.0, 60)
-    assert study.h_ratio == [0.05, 0.1, 0.2, 0.5]
-    assert (study.steps_per_period, study.periods) == ([40, 80], 100)
-    assert study.n_points == 240 and study.n_chunks == 1
-    big = DesignStudy(omega={"num": 25_000}, chunk_size=2_500)
-    assert big.n_points == 100_000 and big.n_chunks == 40  # tens of jobs, not 10^5
-
-
-def _design_cli(tmp_path, *args, **kwargs):
-    out = tmp_path / "design.parquet"
-    command = [sys.executable, "-m", "piperobot.cli", "design", *args, "--out", str(out)]
-    return out, subprocess.run(command, capture_output=True, text=True, timeout=300, **kwargs)
-
-
-def test_design_command_writes_the_pipelines_table(tmp_path, small_table):
-    out, result = _design_cli(
-        tmp_path,
-        "--omega-start",
-        "0.3",
-        "--omega-stop",
-        "4",
-        "--omega-num",
-        "5",
-        "--h-ratio",
-        "0",
-        "0.1",
-        "0.5",
-        "--periods",
-        "12",
-    )
-    assert result.returncode == 0, result.stderr
-    assert result.stderr == ""  # no progress bar on a pipe
-    pd.testing.assert_frame_equal(read_table(out), small_table, check_exact=True)
-
-
-def test_design_command_refuses_bad_options_in_one_line(tmp_path):
-    out, result = _design_cli(tmp_path, "--h-ratio", "1.0")
-    assert result.returncode == 2 and "--h-ratio" in result.stderr
-    assert len(result.stderr.strip().splitlines()) == 1 and not out.exists()
-    _, result = _design_cli(tmp_path, "--periods", "100000", "--steps-per-period", "80")
-    assert result.returncode == 2 and "limit of 2000000" in result.stderr
-
-
-def test_design_command_shows_progress_on_a_terminal(tmp_path):
-    leader, follower = pty.openpty()
-    out = tmp_path / "design.parquet"
-    child = subprocess.Popen(
-        [sys.executable, "-m", "piperobot.cli", "design", "--omega-num", "500", "--out", str(out)],
-        stdout=subprocess.DEVNULL,
-        stderr=follower,
-        stdin=subprocess.DEVNULL,
-    )
-    os.close(follower)
-    seen = b""
-    while True:
-        try:
-            chunk = os.read(leader, 4096)
-        except OSError:
-            break
-        if not chunk:
-            break
-        seen += chunk
-    assert child.wait(timeout=300) == 0
-    os.close(leader)
-    text = seen.decode()
-    assert "design [" in text and "2000/2000 points" in text and text.endswith("\n")

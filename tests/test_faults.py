@@ -16,6 +16,8 @@ import time
 import pytest
 
 from piperobot.cli import main
+from piperobot.config import Case
+from piperobot.numerics.exact import solve_exact
 
 SIMULATE = ["simulate", "--steps-per-period", "40", "--method", "improved"]
 MEMORY_LIMIT = 1 << 30  # 1 GiB: far above a refusal's needs, far below a runaway's
@@ -258,7 +260,10 @@ def test_tiny_forcing_still_counts_the_crossings(capsys, tmp_path):
     )
     capsys.readouterr()
     assert main(["metrics", str(out)]) == 0
-    assert json.loads(capsys.readouterr().out)["n_crossings"] == 19
+    # eqs (1)-(4) are linear in f once the signs are fixed: the switches of f = 1
+    paper = Case(steps_per_period=40, method="conventional")
+    switches = solve_exact(paper.model, paper.t_end).switch_times
+    assert json.loads(capsys.readouterr().out)["n_crossings"] == len(switches)
 
 
 def test_version_and_help():

@@ -1,8 +1,7 @@
+"""Parquet files of samples and tables (io): round trips and what the reader refuses."""
+
 import json
 import os
-import stat
-import subprocess
-import sys
 
 import numpy as np
 import pandas as pd
@@ -10,15 +9,11 @@ import pytest
 
 from piperobot.config import Case, ExactRun
 from piperobot.io import (
-    STOP_AT_ENV,
-    OutputError,
     SamplesError,
     library_versions,
     read_metadata,
     read_samples,
-    remove_stale_temporaries,
     samples_bytes,
-    write_output,
     write_samples,
 )
 from piperobot.numerics.exact import exact_samples, solve_exact
@@ -62,138 +57,6 @@ def test_same_input_gives_same_bytes(tmp_path):
     assert (tmp_path / "a.parquet").read_bytes() == (tmp_path / "b.parquet").read_bytes()
 
 
-def test_metadata_holds_nothing_that_varies(tmp_path, samples):
-    path = tmp_path / "a.parquet"
-    write_samples(samples, CASE, path)
-    metadata = read_metadata(path)
-    assert set(metadata) == {"piperobot.kind", "piperobot.run", "piperobot.versions"}
-    assert "T" in json.loads(metadata["piperobot.run"])
-
-
-# --- where the writer writes (issue: no file clobbered) -------------------------------
-
-
-def test_new_file_gets_the_umask_mode_and_a_replaced_one_keeps_its_mode(tmp_path, samples):
-    old = os.umask(0o027)
-    try:
-        write_samples(samples, CASE, tmp_path / "new.parquet")
-    finally:
-        os.umask(old)
-    assert stat.S_IMODE((tmp_path / "new.parquet").stat().st_mode) == 0o640
-    kept = tmp_path / "kept.parquet"
-    kept.write_bytes(b"old")
-    kept.chmod(0o604)
-    write_samples(samples, CASE, kept)
-    assert stat.S_IMODE(kept.stat().st_mode) == 0o604
-    read_samples(kept)
-
-
-def test_a_symlink_is_followed_and_stays_a_link(tmp_path, samples):
-    target = tmp_path / "target.parquet"
-    target.write_bytes(b"old")
-    link = tmp_path / "link.parquet"
-    link.symlink_to(target)
-    write_samples(samples, CASE, link)
-    assert link.is_symlink() and read_samples(target)[1] == CASE
-    dangling = tmp_path / "dangling.parquet"
-    dangling.symlink_to(tmp_path / "made-by-write.parquet")
-    write_samples(samples, CASE, dangling)
-    assert dangling.is_symlink() and (tmp_path / "made-by-write.parquet").is_file()
-
-
-def test_character_devices_and_fifos_are_written_through(tmp_path, samples):
-    node = tmp_path / "null"
-    os.mknod(node, 0o666 | stat.S_IFCHR, os.makedev(1, 3))  # a /dev/null of our own
-    write_samples(samples, CASE, node)
-    assert stat.S_ISCHR(node.lstat().st_mode)
-    fifo = tmp_path / "fifo"
-    os.mkfifo(fifo)
-    reader = subprocess.Popen(["cat", str(fifo)], stdout=subprocess.PIPE)
-    write_samples(samples, CASE, fifo)
-    data = reader.communicate(timeout=30)[0]
-    assert stat.S_ISFIFO(fifo.lstat().st_mode)
-    assert data == samples_bytes(samples, CASE)
-
-
-@pytest.mark.parametrize(
-    "make, expected",
-    [
-        (lambda p: p.mkdir(), "is a folder"),
-        (lambda p: (p.write_bytes(b"keep"), p.chmod(0o444)), "is read-only"),
-    ],
-)
-def test_folders_and_read_only_files_are_refused_untouched(tmp_path, samples, make, expected):
-    path = tmp_path / "out.parquet"
-    make(path)
-    before = path.read_bytes() if path.is_file() else None
-    with pytest.raises(OutputError, match=expected):
-        write_samples(samples, CASE, path)
-    assert (path.read_bytes() if path.is_file() else None) == before
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["out.parquet"]
-
-
-@pytest.mark.parametrize("suffix", ["newdir/", ""])
-def test_trailing_slash_and_empty_path_are_refused(tmp_path, samples, suffix):
-    path = f"{tmp_path}/{suffix}" if suffix else ""
-    with pytest.raises(OutputError):
-        write_output(b"x", path)
-    assert list(tmp_path.iterdir()) == []
-
-
-def test_unwritable_places_give_one_line(tmp_path, samples):
-    (tmp_path / "file").write_text("")
-    for path in (tmp_path / "file" / "sub.parquet", tmp_path / ("n" * 250 + ".parquet")):
-        with pytest.raises(OutputError) as info:
-            write_samples(samples, CASE, path)
-        assert "\n" not in str(info.value)
-
-
-def _killed_writer(path, point="write"):
-    """Write in a child process that the test hook kills half-way (as SIGKILL would)."""
-    code = (
-        "import sys; from piperobot import Case, simulate, write_samples\n"
-        "case = Case(steps_per_period=40)\n"
-        "write_samples(simulate(case), case, sys.argv[1])\n"
-    )
-    env = dict(os.environ, **{STOP_AT_ENV: point})
-    result = subprocess.run([sys.executable, "-c", code, str(path)], env=env, timeout=60)
-    assert result.returncode == -9
-
-
-def test_killed_write_leaves_the_old_file_and_the_next_write_cleans_up(tmp_path, samples):
-    path = tmp_path / "a.parquet"
-    write_samples(samples, CASE, path)
-    before = path.read_bytes()
-    _killed_writer(path)
-    assert path.read_bytes() == before
-    leftovers = [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
-    assert len(leftovers) == 1
-    write_samples(samples, CASE, path)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.parquet"]
-
-
-def test_a_temporary_file_in_use_is_not_removed(tmp_path, samples):
-    import fcntl
-
-    path = tmp_path / "a.parquet"
-    _killed_writer(path)
-    (leftover,) = [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
-    with open(leftover, "rb") as handle:
-        fcntl.flock(handle, fcntl.LOCK_EX)  # as a live writer holds it
-        assert remove_stale_temporaries(path) == []
-        assert leftover.exists()
-    assert remove_stale_temporaries(path) == [leftover]
-
-
-# --- what the reader refuses (issue: bad data is not science) -------------------------
-
-
-def _bad_file(tmp_path, frame, run=CASE):
-    path = tmp_path / "bad.parquet"
-    path.write_bytes(samples_bytes(frame, run))
-    return path
-
-
 BAD_VALUES = {
     "nan in x": lambda s: s.assign(x=np.where(s.index == 5, np.nan, s.x)),
     "inf in v": lambda s: s.assign(v=np.where(s.index == 7, np.inf, s.v)),
@@ -205,6 +68,20 @@ BAD_VALUES = {
     "one row": lambda s: s.iloc[:1],
     "truncated run": lambda s: s.iloc[: len(s) // 2],
 }
+
+
+def test_metadata_holds_nothing_that_varies(tmp_path, samples):
+    path = tmp_path / "a.parquet"
+    write_samples(samples, CASE, path)
+    metadata = read_metadata(path)
+    assert set(metadata) == {"piperobot.kind", "piperobot.run", "piperobot.versions"}
+    assert "T" in json.loads(metadata["piperobot.run"])
+
+
+def _bad_file(tmp_path, frame, run=CASE):
+    path = tmp_path / "bad.parquet"
+    path.write_bytes(samples_bytes(frame, run))
+    return path
 
 
 @pytest.mark.parametrize("name", BAD_VALUES)

@@ -1,3 +1,5 @@
+"""The single-case stepping loops (numerics.methods) against the spec and the exact solution."""
+
 import math
 
 import numpy as np
@@ -12,31 +14,6 @@ from piperobot.numerics.model import friction_coefficient
 from piperobot.numerics.samples import samples_frame
 
 PERIOD = 2 * math.pi
-
-
-def test_newmark_step_follows_the_spec_formulas():
-    t0, x0, v0, a0, s, c, f, w = 0.3, 0.1, -0.2, 0.4, 0.05, 1.7, 1.2, 0.9
-    t1 = t0 + s
-    x1, v1, a1 = newmark_step(x0, v0, a0, s, c, f * math.sin(w * t1))
-    assert a1 == pytest.approx(
-        (f * math.sin(w * t1) - c * (v0 + 0.5 * s * a0)) / (1 + 0.5 * s * c), rel=1e-15
-    )
-    assert v1 == pytest.approx(v0 + s * (0.5 * a0 + 0.5 * a1), rel=1e-15)
-    assert x1 == pytest.approx(x0 + s * v0 + s * s * 0.25 * (a0 + a1), rel=1e-15)
-    # average acceleration satisfies eq (1) at the end of the step
-    assert a1 + c * v1 == pytest.approx(f * math.sin(w * t1), abs=1e-15)
-
-
-def test_newmark_step_on_arrays_equals_the_scalar_step():
-    rng = np.random.default_rng(3)
-    x0, v0, a0, force1 = rng.normal(size=(4, 50))
-    s, c = rng.uniform(0.01, 0.5, 50), rng.uniform(0.0, 3.0, 50)
-    arrays = newmark_step(x0, v0, a0, s, c, force1)
-    scalars = [
-        newmark_step(*map(float, args)) for args in zip(x0, v0, a0, s, c, force1, strict=True)
-    ]
-    # the same operations in the same order: equal to the last bit
-    assert np.array_equal(np.array(arrays), np.array(scalars).T)
 
 
 @pytest.mark.parametrize("method", ["conventional", "improved"])
@@ -54,7 +31,8 @@ def test_improved_reduced_steps_follow_eqs_9_to_12():
     p, T = case.model, case.time_step
     samples = simulate(case)
     rows = np.flatnonzero(samples.crossing.to_numpy())
-    assert len(rows) == 19
+    # one reduced step at each sign change of the exact solution
+    assert len(rows) == len(solve_exact(p, case.t_end).switch_times)
     for i in rows:
         prev, here = samples.iloc[i - 1], samples.iloc[i]
         c = here.coef
@@ -82,10 +60,12 @@ def test_conventional_takes_only_full_steps():
     case = Case(steps_per_period=40, method="conventional")
     samples = simulate(case)
     assert not samples.crossing.any()
-    assert len(samples) == 401
+    assert len(samples) == round(case.t_end / case.time_step) + 1
     assert np.allclose(np.diff(samples.t), case.time_step, rtol=1e-9, atol=0)
     v = samples.v.to_numpy()
-    assert np.count_nonzero(v[:-1] * v[1:] < 0) == 19
+    assert np.count_nonzero(v[:-1] * v[1:] < 0) == len(
+        solve_exact(case.model, case.t_end).switch_times
+    )
 
 
 @pytest.mark.parametrize("method", ["conventional", "improved"])

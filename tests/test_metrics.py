@@ -1,34 +1,25 @@
+"""The metrics of one case (metrics)."""
+
 import math
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from piperobot.config import Case, ExactRun
+from piperobot.config import Case, ExactRun, PipelineConfig
 from piperobot.metrics import (
     METRIC_NAMES,
     compute_metrics,
     crossing_times,
-    hermite_displacement,
+    metrics_frame,
 )
 from piperobot.numerics.exact import exact_samples, solve_exact
 from piperobot.numerics.methods import simulate
-
-PERIOD = 2 * math.pi
 
 
 def test_metric_names_are_exactly_the_documented_ones():
     case = Case(steps_per_period=40, method="improved")
     assert tuple(compute_metrics(simulate(case), case)) == METRIC_NAMES
-
-
-def test_hermite_is_exact_for_cubics():
-    t = np.array([0.0, 0.4, 1.1, 2.0])
-    x = t**3 - 2 * t**2 + 0.5
-    v = 3 * t**2 - 4 * t
-    for q in (0.0, 0.2, 0.9, 1.7, 2.0):
-        assert hermite_displacement(t, x, v, q) == pytest.approx(q**3 - 2 * q**2 + 0.5, abs=1e-14)
-    assert math.isnan(hermite_displacement(t, x, v, -0.1))
 
 
 def test_crossing_times_interpolate_v_linearly():
@@ -45,7 +36,8 @@ def test_exact_samples_score_zero_error():
     assert metrics["x_end_error"] == 0.0
     assert metrics["max_abs_x_error"] == 0.0
     assert metrics["crossing_time_error"] == 0.0
-    assert metrics["n_crossings"] == metrics["n_crossings_exact"] == 19
+    switches = solve_exact(run.model, run.t_end).switch_times
+    assert metrics["n_crossings"] == metrics["n_crossings_exact"] == len(switches)
     assert metrics["force_error_origin"] < 1e-14
 
 
@@ -54,7 +46,7 @@ def test_paper_case_metrics_are_consistent():
     samples = simulate(case)
     m = compute_metrics(samples, case)
     assert m["n_steps"] == len(samples) - 1
-    assert m["n_crossings"] == int(samples.crossing.sum()) == 19
+    assert m["n_crossings"] == int(samples.crossing.sum()) == m["n_crossings_exact"]
     assert m["x_end"] == samples.x.iloc[-1]
     assert m["x_end_error"] == m["x_end"] - m["x_end_exact"]
     assert m["drift_per_period_exact"] == pytest.approx(3.4356, abs=5e-4)
@@ -77,3 +69,16 @@ def test_short_runs_have_no_drift():
     case = Case(steps_per_period=40, periods=0.5)
     m = compute_metrics(simulate(case), case)
     assert math.isnan(m["drift_per_period"]) and math.isnan(m["drift_per_period_exact"])
+
+
+@pytest.fixture(scope="module")
+def paper_metrics():
+    cases = PipelineConfig().case_list()
+    rows = {i: compute_metrics(simulate(c), c) for i, c in cases.items()}
+    return cases, metrics_frame(rows)
+
+
+def test_metrics_frame_keeps_the_order_of_the_cases(paper_metrics):
+    cases, metrics = paper_metrics
+    assert list(metrics.case) == list(cases)
+    assert isinstance(metrics, pd.DataFrame)

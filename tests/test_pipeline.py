@@ -19,10 +19,12 @@ import pandas as pd
 import pytest
 from checkout import REPO, checkout
 
+from piperobot.baseline import compare_metrics, read_metrics_table
 from piperobot.cli import main
-from piperobot.config import PipelineConfig, config_schema
+from piperobot.config import PAPER_CASES, PipelineConfig, config_schema
 from piperobot.configfile import load_config_files
-from piperobot.metrics import compare_metrics
+
+pytestmark = pytest.mark.pipeline
 
 NO_PDF = "paper: {pdf: never}\n"
 ALWAYS = "paper: {pdf: always}\n"
@@ -137,17 +139,12 @@ def test_the_pdf_has_no_bitmap_fonts(two_builds):
 
 def test_metrics_match_the_committed_baseline(two_builds):
     results = two_builds[0] / "results"
-    new = pd.read_csv(results / "metrics.csv")
-    baseline = pd.read_csv(REPO / "tests" / "baseline" / "metrics.csv")
-    assert list(new.case) == [
-        "n40-conventional",
-        "n40-improved",
-        "n80-conventional",
-        "n80-improved",
-    ]
+    new = read_metrics_table(results / "metrics.csv")
+    baseline = read_metrics_table(REPO / "tests" / "baseline" / "metrics.csv")
+    assert list(new) == list(PAPER_CASES)
     assert compare_metrics(new, baseline).empty
-    errors = pd.read_csv(results / "studies" / "convergence" / "errors.csv")
-    committed = pd.read_csv(REPO / "tests" / "baseline" / "convergence-errors.csv")
+    errors = read_metrics_table(results / "studies" / "convergence" / "errors.csv")
+    committed = read_metrics_table(REPO / "tests" / "baseline" / "convergence-errors.csv")
     assert compare_metrics(errors, committed).empty
 
 

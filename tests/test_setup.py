@@ -10,7 +10,10 @@ import os
 import subprocess
 from pathlib import Path
 
+import pytest
 from checkout import checkout
+
+pytestmark = pytest.mark.pipeline
 
 OS_PYTHON = Path("/usr/bin/python3")
 STOCK_PATH = "/usr/sbin:/usr/bin:/sbin:/bin"

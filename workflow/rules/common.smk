@@ -116,21 +116,21 @@ TEX_HINT = (
 )
 
 
-def paper_pdf():
-    """The PDF target, or nothing when paper.pdf says not to build it.
+def builds_pdf():
+    """Whether this run builds the PDF (paper.pdf, and TeX where it is ``auto``).
 
     A job on a cluster node parses this file too, but never builds the PDF
     (a local rule): TeX is looked for only where Snakemake was started.
     """
     mode = SETTINGS.paper.pdf
     if workflow.remote_exec or workflow.subprocess_exec:
-        return []
+        return False
     has_tex = shutil.which("latexmk") is not None
     if mode == "always" and not has_tex:
         sys.exit(f"config error: paper.pdf is 'always' but latexmk is not installed; {TEX_HINT}")
     if mode == "auto" and not has_tex:
         print(f"paper.pdf: latexmk not found, skipping the PDF; {TEX_HINT}", file=sys.stderr)
-    return ["results/paper/main.pdf"] if mode == "always" or (mode == "auto" and has_tex) else []
+    return mode == "always" or (mode == "auto" and has_tex)
 
 
-PAPER_PDF = paper_pdf()
+BUILDS_PDF = builds_pdf()

@@ -1,6 +1,7 @@
 """Compile paper/main.tex with latexmk against results/; copy the PDF out."""
 
 from piperobot.jobs import build_pdf, job_log
+from piperobot.outputs import RESULTS
 
 with job_log(snakemake.log[0], "build_paper") as log:
-    build_pdf(snakemake.input.tex, "results", snakemake.output.pdf, log)
+    build_pdf(snakemake.input.tex, RESULTS, snakemake.output.pdf, log)

@@ -60,17 +60,17 @@ def format_number(value: float | int | None, kind: str = "num") -> str:
     if kind == "sci" and 1e-2 <= abs(value) < 1e3:
         kind = "num3"
     if kind == "sci":
-        return _scientific(value)
+        return _scientific(f"{value:.2e}")
     # '#' keeps trailing zeros (0.0110, 3.00): three digits are three digits
     text = f"{value:.6g}" if kind == "num" else f"{value:#.3g}".rstrip(".")
     if "e" in text:
-        return _scientific(value)
+        return _scientific(text)
     return rf"\ensuremath{{{text}}}" if value < 0 else text
 
 
-def _scientific(value: float | int) -> str:
-    r"""``1.23\times10^{-4}`` in math mode: three significant digits and a power of ten."""
-    mantissa, exponent = f"{value:.2e}".split("e")
+def _scientific(text: str) -> str:
+    r"""Write Python's ``1.23e-04`` as ``1.23\times10^{-4}`` in math mode, digits kept."""
+    mantissa, exponent = text.split("e")
     return rf"\ensuremath{{{mantissa}\times10^{{{int(exponent)}}}}}"
 
 
