@@ -358,11 +358,105 @@ class DesignStudy(StrictModel):
         return math.ceil(self.n_points / self.chunk_size)
 
 
+class SensitivityStudy(StrictModel):
+    """Conventional/improved ratios of the error metrics over many step sizes (spec section 10).
+
+    Every integer steps_per_period from ``steps_per_period.start`` to
+    ``steps_per_period.stop`` (grids commensurate with the forcing), and
+    ``incommensurate`` non-integer ones spaced logarithmically strictly inside
+    that range, each run with both methods over ``periods`` periods of the
+    config's model. The methods are not an option: the study is their ratio.
+    """
+
+    class StepRange(StrictModel):
+        """Integer steps per period from ``start`` to ``stop``, both included."""
+
+        start: Annotated[int, Field(ge=2, le=MAX_STEPS)] = 30
+        stop: Annotated[int, Field(ge=2, le=MAX_STEPS)] = 160
+
+        @model_validator(mode="after")
+        def _ordered(self) -> SensitivityStudy.StepRange:
+            if not self.start < self.stop:
+                raise ValueError(f"start ({self.start}) must be below stop ({self.stop})")
+            return self
+
+    steps_per_period: StepRange = StepRange()
+    incommensurate: Annotated[int, Field(ge=0, le=MAX_CASES)] = 50
+    # more than one period, so that the settled residual (force_error_later) exists
+    periods: Annotated[float, Field(gt=1, le=MAX_PERIODS, allow_inf_nan=False)] = 10.0
+
+    @model_validator(mode="after")
+    def _bounded(self) -> SensitivityStudy:
+        start, stop = self.steps_per_period.start, self.steps_per_period.stop
+        Case(steps_per_period=stop, periods=self.periods)
+        # the batch solver keeps every sample of every case in memory, so the
+        # whole study gets the memory bound of one case; this over-counts the
+        # non-integer steps as if each had ``stop`` steps per period
+        per_period = (start + stop) * (stop - start + 1) / 2 + self.incommensurate * stop
+        steps = 2 * (self.periods + 1) * per_period
+        if steps > MAX_STEPS:
+            raise ValueError(
+                f"about {steps:.3g} time steps over all cases exceed the limit of {MAX_STEPS}; "
+                "narrow steps_per_period, or use fewer incommensurate steps or periods"
+            )
+        return self
+
+
+class WorkPrecisionStudy(StrictModel):
+    """Error against cost: Newmark's two methods and scipy's ``solve_ivp`` (spec section 11).
+
+    Both Newmark methods at each of ``steps_per_period``, the improved one
+    also through the batch solver at ``batch_cases`` identical cases (for the
+    steps up to ``batch_max_steps_per_period``; 0 cases leaves these rows
+    out), and each of ``solvers`` at each ``rtol`` with
+    ``atol = rtol * atol_factor``, with and without events at v = 0.
+    ``timing`` adds CPU times, each the median of ``repeats`` runs.
+    """
+
+    periods: Annotated[float, Field(ge=1, le=MAX_PERIODS, allow_inf_nan=False)] = 10.0
+    steps_per_period: list[StepsPerPeriod] = [20, 40, 80, 160, 320, 640, 1280, 2560, 5120]
+    # scipy raises an rtol below 100 machine epsilons to that value
+    rtol: list[Annotated[float, Field(ge=1e-13, lt=1, allow_inf_nan=False)]] = [
+        1e-3,
+        1e-4,
+        1e-5,
+        1e-6,
+        1e-7,
+        1e-8,
+        1e-9,
+        1e-10,
+    ]
+    atol_factor: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)] = 1e-3
+    solvers: list[Literal["RK23", "RK45", "DOP853", "Radau", "BDF", "LSODA"]] = [
+        "RK45",
+        "DOP853",
+        "LSODA",
+        "Radau",
+    ]
+    batch_cases: Annotated[int, Field(ge=0, le=MAX_BATCH_CASES)] = 10_000
+    batch_max_steps_per_period: StepsPerPeriod = 1280
+    timing: bool = False
+    repeats: Annotated[int, Field(ge=1, le=99)] = 3
+
+    @model_validator(mode="after")
+    def _bounded(self) -> WorkPrecisionStudy:
+        if not (self.steps_per_period and self.rtol and self.solvers):
+            raise ValueError("steps_per_period, rtol and solvers need one value each at least")
+        Case(steps_per_period=max(self.steps_per_period), periods=self.periods)
+        return self
+
+    def atol(self, rtol: float) -> float:
+        """Absolute tolerance that goes with ``rtol``."""
+        return rtol * self.atol_factor
+
+
 class Studies(StrictModel):
     """The studies beyond the paper (spec section 9)."""
 
     convergence: ConvergenceStudy = ConvergenceStudy()
     design: DesignStudy = DesignStudy()
+    sensitivity: SensitivityStudy = SensitivityStudy()
+    workprecision: WorkPrecisionStudy = WorkPrecisionStudy()
 
 
 class PipelineConfig(StrictModel):
