@@ -1,0 +1,177 @@
+"""Step sensitivity (spec section 10): how the conventional/improved ratios vary with the step.
+
+The paper's two steps, 2*pi/40 and 2*pi/80, are nested grids commensurate with
+the forcing: in the settled motion every switch falls at the same offset
+inside its step, period after period. This study runs both methods at every
+integer number of steps per period in a range, and at non-integer numbers
+spaced logarithmically inside it (where the offsets drift from period to
+period), all in one call of the batch solver against one exact solution, and
+summarises the conventional/improved ratio of five error metrics over each
+of the two sets.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from piperobot.config import Case, ModelParams, SensitivityStudy
+from piperobot.metrics import compute_metrics
+from piperobot.numerics.batch import simulate_batch
+from piperobot.numerics.exact import solve_exact
+
+#: Metrics whose conventional/improved ratio the study reports (spec section 10).
+RATIO_METRICS = (
+    "force_error_origin",
+    "force_error_later",
+    "max_abs_x_error",
+    "drift_per_period_error",
+    "crossing_time_error",
+)
+METHODS = ("conventional", "improved")
+#: A logarithmically spaced step within this relative distance of an integer
+#: is that integer up to the rounding of ``np.geomspace``: a commensurate step.
+INTEGER_TOLERANCE = 1e-9
+#: Percentiles of the summary, by numpy's default (linear) interpolation.
+PERCENTILES = (10, 50, 90)
+
+
+def sensitivity_steps(study: SensitivityStudy) -> tuple[np.ndarray, np.ndarray]:
+    """Return the steps per period of the study's two sets.
+
+    Returns
+    -------
+    commensurate : ndarray of int, shape (stop - start + 1,)
+        Every integer from ``start`` to ``stop``.
+    incommensurate : ndarray of float, shape (m,)
+        ``np.geomspace(start, stop, incommensurate + 2)[1:-1]``, strictly
+        inside the range, less any value within :data:`INTEGER_TOLERANCE`
+        (relative) of an integer (such as 8 in ``geomspace(4, 16, 3)``): that
+        step is already in the commensurate set, so ``m`` may fall short of
+        ``incommensurate``.
+    """
+    start, stop = study.steps_per_period.start, study.steps_per_period.stop
+    commensurate = np.arange(start, stop + 1)
+    inner = np.geomspace(start, stop, study.incommensurate + 2)[1:-1]
+    integer = np.abs(inner - np.round(inner)) <= INTEGER_TOLERANCE * inner
+    return commensurate, inner[~integer]
+
+
+def sensitivity_cases(
+    study: SensitivityStudy, model: ModelParams
+) -> list[tuple[float, bool, Case]]:
+    """List ``(steps_per_period, commensurate, case)``, steps ascending, methods inner.
+
+    An integer step is given to :class:`~piperobot.config.Case` as
+    ``steps_per_period``, a non-integer one N as ``T = period / N``
+    (= 2 pi / (w N)).
+    """
+    commensurate, incommensurate = sensitivity_steps(study)
+    steps = [(float(n), True) for n in commensurate] + [(float(n), False) for n in incommensurate]
+    cases = []
+    for n, integer in sorted(steps):
+        step = {"steps_per_period": int(n)} if integer else {"T": model.period / n}
+        for method in METHODS:
+            case = Case(model=model, method=method, periods=study.periods, **step)
+            cases.append((n, integer, case))
+    return cases
+
+
+def sensitivity_ratios(study: SensitivityStudy, model: ModelParams) -> pd.DataFrame:
+    """Both methods' metrics and their ratios at every step of the study.
+
+    Every case goes through one call of
+    :func:`~piperobot.numerics.batch.simulate_batch` (the same samples as
+    :func:`~piperobot.numerics.methods.simulate`), scored by
+    :func:`~piperobot.metrics.compute_metrics` against one exact solution.
+
+    Parameters
+    ----------
+    study : SensitivityStudy
+        Step range, number of non-integer steps, periods.
+    model : ModelParams
+        The model (the config's).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per step, steps per period ascending: ``T`` (time units),
+        ``steps_per_period`` (float), ``commensurate`` (bool), then for each
+        metric m of :data:`RATIO_METRICS` the ratio ``m_ratio`` =
+        |conventional m| / |improved m|, then ``conventional_m`` and
+        ``improved_m``, each method's value (``drift_per_period_error``
+        signed, numerical minus exact).
+    """
+    listed = sensitivity_cases(study, model)
+    cases = [case for _, _, case in listed]
+    exact = solve_exact(model, study.periods * model.period)
+    scores = [
+        compute_metrics(samples, case, exact)
+        for samples, case in zip(simulate_batch(cases), cases, strict=True)
+    ]
+    by_method = {
+        method: pd.DataFrame([s for s, c in zip(scores, cases, strict=True) if c.method == method])
+        for method in METHODS
+    }
+    firsts = listed[:: len(METHODS)]
+    frame = pd.DataFrame(
+        {
+            "T": [case.time_step for _, _, case in firsts],
+            "steps_per_period": [n for n, _, _ in firsts],
+            "commensurate": [integer for _, integer, _ in firsts],
+        }
+    )
+    conventional, improved = (by_method[m] for m in METHODS)
+    for metric in RATIO_METRICS:
+        ratio = conventional[metric].abs() / improved[metric].abs()
+        frame[f"{metric}_ratio"] = ratio.to_numpy()
+    for method in METHODS:
+        for metric in RATIO_METRICS:
+            frame[f"{method}_{metric}"] = by_method[method][metric].to_numpy()
+    return frame
+
+
+def sensitivity_summary(ratios: pd.DataFrame) -> pd.DataFrame:
+    """Spread of each ratio over the commensurate and the incommensurate steps.
+
+    Parameters
+    ----------
+    ratios : pandas.DataFrame
+        The frame of :func:`sensitivity_ratios`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (metric, set), metrics in :data:`RATIO_METRICS` order,
+        ``commensurate`` before ``incommensurate``: ``metric``, ``set``,
+        ``count`` (finite ratios used; a NaN or infinite ratio, from an
+        undefined or zero metric, is left out), ``min``, ``p10``, ``median``,
+        ``p90``, ``max`` (``np.percentile`` with its default linear
+        interpolation), ``steps_per_period_at_min`` and
+        ``steps_per_period_at_max`` (the first such step, ascending). A set
+        without finite ratios has count 0 and NaN elsewhere.
+    """
+    rows = []
+    for metric in RATIO_METRICS:
+        for name, commensurate in (("commensurate", True), ("incommensurate", False)):
+            part = ratios[ratios["commensurate"] == commensurate]
+            values = part[f"{metric}_ratio"].to_numpy(dtype=float)
+            steps = part["steps_per_period"].to_numpy(dtype=float)
+            finite = np.isfinite(values)
+            values, steps = values[finite], steps[finite]
+            row = {"metric": metric, "set": name, "count": len(values)}
+            if len(values):
+                p10, median, p90 = np.percentile(values, PERCENTILES)
+                row |= {
+                    "min": values.min(),
+                    "p10": p10,
+                    "median": median,
+                    "p90": p90,
+                    "max": values.max(),
+                    "steps_per_period_at_min": steps[np.argmin(values)],
+                    "steps_per_period_at_max": steps[np.argmax(values)],
+                }
+            rows.append(row)
+    columns = ["metric", "set", "count", "min", "p10", "median", "p90", "max"]
+    columns += ["steps_per_period_at_min", "steps_per_period_at_max"]
+    return pd.DataFrame(rows, columns=columns)
