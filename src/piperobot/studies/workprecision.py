@@ -1,0 +1,529 @@
+"""Work-precision (spec section 11): error against cost for Newmark and scipy's ``solve_ivp``.
+
+Rows of the study, each a method at one setting on the model over
+``periods`` excitation periods:
+
+- conventional and improved Newmark at each step of the ladder
+  (:func:`piperobot.numerics.methods.simulate`);
+- the improved method through the batch solver at ``batch_cases``
+  identical cases (:func:`piperobot.numerics.batch.drift_last_period_batch`,
+  the history-free path of the design map), cost per case;
+- ``solve_ivp`` with each solver at each rtol (atol = rtol * atol_factor),
+  event-located and without events (:func:`ivp_solve` gives the recipe).
+
+Error: max |x - x_exact| over the method's own output points, and the
+relative error of the drift over the last period. Cost, in separate
+columns because the solvers count differently: ``nfev`` as each solver
+reports it (Radau leaves out the right-hand-side calls of its
+finite-difference Jacobian, LSODA counts them in), ``njev_x_dim``
+(Jacobian evaluations times the dimension, 2: what one finite-difference
+Jacobian costs in calls), ``nlu`` (LU decompositions), ``n_event_calls``
+(calls of the event function, counted by a wrapper: they evaluate the
+solver's interpolant, not the right-hand side) and ``rhs_calls`` (every
+call of the right-hand side, counted by a wrapper, Jacobians included).
+Newmark makes one force evaluation a step, so its ``nfev`` and
+``rhs_calls`` are its ``n_steps``. The counts are reproducible for one
+scipy version on one machine; CPU times, which are not, go to a separate
+frame (:func:`workprecision_timings`).
+
+scipy is imported here and nowhere else in the package.
+"""
+
+from __future__ import annotations
+
+import math
+import platform
+import statistics
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy.integrate import solve_ivp
+
+from piperobot.config import Case, ModelParams, WorkPrecisionStudy
+from piperobot.metrics import compute_metrics, crossing_times
+from piperobot.numerics.batch import drift_last_period_batch
+from piperobot.numerics.exact import ExactSolution, solve_exact
+from piperobot.numerics.methods import simulate
+from piperobot.numerics.model import forcing, friction_coefficient
+
+#: Dimension of the first-order system (x, v).
+DIMENSION = 2
+
+COST_COLUMNS = (
+    "label",
+    "method",
+    "integrator",
+    "events",
+    "setting",
+    "steps_per_period",
+    "rtol",
+    "atol",
+    "batch_cases",
+    "max_abs_x_error",
+    "drift",
+    "drift_exact",
+    "drift_rel_error",
+    "switch_time_error",
+    "n_switches",
+    "nfev",
+    "njev_x_dim",
+    "nlu",
+    "n_event_calls",
+    "rhs_calls",
+    "n_steps",
+    "n_points",
+    "n_segments",
+)
+TIMING_COLUMNS = (
+    "label",
+    "method",
+    "integrator",
+    "events",
+    "steps_per_period",
+    "rtol",
+    "atol",
+    "batch_cases",
+    "max_abs_x_error",
+    "drift_rel_error",
+    "repeats",
+    "cpu_seconds",
+    "cpu_seconds_per_case",
+    "cpu",
+)
+
+
+@dataclass(frozen=True)
+class IvpRun:
+    """The output of :func:`ivp_solve`.
+
+    Attributes
+    ----------
+    t, x, v : ndarray, shape (n,)
+        The solver's step points, over all segments (a restart point, which
+        repeats the end of the segment before, appears once).
+    drift : float
+        x(t_end) - x(t_end - period), the second from the dense output.
+    switches : ndarray, shape (m,)
+        Event times, one per restart (empty without events).
+    segment_coefficients : ndarray, shape (m + 1,)
+        The coefficient 2h each segment held (without events: NaN, one).
+    nfev, njev, nlu : int
+        Sums over the segments of what ``solve_ivp`` reports.
+    n_event_calls, rhs_calls : int
+        Calls of the event function and of the right-hand side, counted.
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
+    drift: float
+    switches: np.ndarray
+    segment_coefficients: np.ndarray
+    nfev: int
+    njev: int
+    nlu: int
+    n_event_calls: int
+    rhs_calls: int
+
+
+def rest_direction(p: ModelParams, t: float) -> float:
+    """Return a number whose sign the velocity takes just after rest at ``t``.
+
+    The acceleration at rest, f sin(w t); where that is zero, its
+    derivative f w cos(w t) (spec section 5).
+    """
+    a = float(forcing(p, t))
+    return a if a != 0.0 else p.f * p.omega * math.cos(p.omega * t)
+
+
+def ivp_solve(
+    p: ModelParams, t_end: float, solver: str, rtol: float, atol: float, events: bool = True
+) -> IvpRun:
+    """Integrate eqs (1)-(2) on ``[0, t_end]`` with ``scipy.integrate.solve_ivp``.
+
+    With ``events``, each segment holds one coefficient and ends at a
+    terminal event v = 0 that fires in either direction; the next segment
+    starts at the event time from the solver's state there (``y_events``),
+    with v set to exactly 0 and the coefficient that law (4) gives at rest,
+    :func:`piperobot.numerics.model.friction_coefficient` with a = f sin(w t).
+    Where that acceleration is 0 (t = 0 for the paper's data), (4) gives
+    2 h1, the paper's rule for Newmark's first step, but the velocity grows
+    with the sign of the forcing's derivative; a solver that held 2 h1 there
+    would stop on its event at once. So the derivative stands in for a
+    there (:func:`rest_direction`), which picks the phase the exact solution
+    starts with.
+
+    scipy does not skip an event at the start of an integration: with
+    g(t0) = v = 0 the first step's sign change (up or down) counts, and the
+    root found is t0 itself. The event function therefore returns, at
+    exactly t0, the sign the velocity takes next (the direction above);
+    elsewhere it returns v.
+
+    Without events the right-hand side picks 2h by the sign of v at each
+    call, by law (2) (at v = 0 the friction force 2h v is 0 whichever
+    coefficient is taken), so the switch happens inside a step.
+
+    Parameters
+    ----------
+    p : ModelParams
+        Model and initial state.
+    t_end : float
+        End time (at least one period, for the drift).
+    solver : str
+        A ``solve_ivp`` method: ``RK45``, ``DOP853``, ``LSODA``, ``Radau``, ...
+    rtol, atol : float
+        Tolerances passed to ``solve_ivp``.
+    events : bool
+        Event-located (True) or a single integration (False).
+
+    Returns
+    -------
+    IvpRun
+        Step points, drift, switches and counts.
+
+    Raises
+    ------
+    RuntimeError
+        When a solver fails, or an event makes no progress (a motion that
+        never leaves rest, such as f = 0 with v0 = 0).
+    """
+    counts = {"rhs": 0, "event": 0}
+
+    def rhs_with(coefficient):
+        def rhs(t, y):
+            counts["rhs"] += 1
+            c = friction_coefficient(p, y[1], 0.0) if coefficient is None else coefficient
+            return np.array([y[1], float(forcing(p, t)) - c * y[1]])
+
+        return rhs
+
+    t0, y0 = 0.0, np.array([p.x0, p.v0])
+    pieces, switches, coefficients = [], [], []
+    nfev = njev = nlu = 0
+    while True:
+        event, coefficient = None, None
+        if events:
+            start = y0[1] if y0[1] != 0.0 else rest_direction(p, t0)
+            coefficient = friction_coefficient(p, y0[1], start)
+            event = _counted_event(counts, t0, start)
+        coefficients.append(math.nan if coefficient is None else coefficient)
+        sol = solve_ivp(
+            rhs_with(coefficient),
+            (t0, t_end),
+            y0,
+            method=solver,
+            rtol=rtol,
+            atol=atol,
+            events=event,
+            dense_output=True,
+        )
+        if sol.status < 0:
+            raise RuntimeError(f"solve_ivp {solver} failed at t = {sol.t[-1]:.6g}: {sol.message}")
+        nfev, njev, nlu = nfev + sol.nfev, njev + sol.njev, nlu + sol.nlu
+        pieces.append(sol)
+        if sol.status == 0:
+            break
+        t_switch = float(sol.t_events[0][0])
+        if not t_switch > t0:
+            raise RuntimeError(f"solve_ivp {solver}: the event at t = {t0:.6g} makes no progress")
+        switches.append(t_switch)
+        if t_switch >= t_end:
+            break
+        t0, y0 = t_switch, np.array([sol.y_events[0][0][0], 0.0])
+
+    t = np.concatenate([pieces[0].t] + [sol.t[1:] for sol in pieces[1:]])
+    y = np.concatenate([pieces[0].y] + [sol.y[:, 1:] for sol in pieces[1:]], axis=1)
+    t_back = t[-1] - p.period
+    back = next(sol for sol in pieces if sol.t[0] <= t_back <= sol.t[-1])
+    return IvpRun(
+        t=t,
+        x=y[0],
+        v=y[1],
+        drift=float(y[0, -1] - back.sol(t_back)[0]),
+        switches=np.array(switches),
+        segment_coefficients=np.array(coefficients),
+        nfev=int(nfev),
+        njev=int(njev),
+        nlu=int(nlu),
+        n_event_calls=counts["event"],
+        rhs_calls=counts["rhs"],
+    )
+
+
+def _counted_event(counts: dict, t0: float, start: float):
+    """Terminal event v = 0 in both directions, reporting ``start`` at exactly ``t0``."""
+
+    def at_rest(t, y):
+        counts["event"] += 1
+        return y[1] if t != t0 else start
+
+    at_rest.terminal = True
+    at_rest.direction = 0.0
+    return at_rest
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One row of the study: a method at one step size or tolerance.
+
+    ``integrator`` is ``newmark``, ``newmark-batch`` or ``solve_ivp``;
+    the fields that do not apply are NaN (floats) or False.
+    """
+
+    label: str
+    method: str
+    integrator: str
+    events: bool = False
+    steps_per_period: float = math.nan
+    rtol: float = math.nan
+    atol: float = math.nan
+    batch_cases: int = 1
+
+    def case(self, model: ModelParams, periods: float) -> Case:
+        """Return the Newmark case of this setting."""
+        return Case(
+            model=model,
+            steps_per_period=int(self.steps_per_period),
+            method=self.method,
+            periods=periods,
+        )
+
+
+def workprecision_settings(study: WorkPrecisionStudy) -> list[Setting]:
+    """Every row of the study, in output order.
+
+    Newmark (conventional, then improved, steps ascending), the batch rows
+    (steps up to ``batch_max_steps_per_period``, none when ``batch_cases``
+    is 0), then each solver with events and without, rtol descending.
+    """
+    steps = sorted(study.steps_per_period)
+    rows = [
+        Setting(f"{method} Newmark", method, "newmark", steps_per_period=float(n))
+        for method in ("conventional", "improved")
+        for n in steps
+    ]
+    if study.batch_cases:
+        rows += [
+            Setting(
+                f"improved Newmark, batch of {study.batch_cases}",
+                "improved",
+                "newmark-batch",
+                steps_per_period=float(n),
+                batch_cases=study.batch_cases,
+            )
+            for n in steps
+            if n <= study.batch_max_steps_per_period
+        ]
+    for solver in study.solvers:
+        for events in (True, False):
+            label = f"{solver}, {'events' if events else 'no events'}"
+            rows += [
+                Setting(label, solver, "solve_ivp", events, rtol=rtol, atol=study.atol(rtol))
+                for rtol in sorted(study.rtol, reverse=True)
+            ]
+    return rows
+
+
+def run_setting(setting: Setting, model: ModelParams, periods: float):
+    """Do the work of one setting (what the timings measure) and return its raw output.
+
+    A samples frame (Newmark), the drifts of the batch's cases (an ndarray
+    of shape (batch_cases,)), or an :class:`IvpRun`.
+    """
+    if setting.integrator == "solve_ivp":
+        return ivp_solve(
+            model,
+            periods * model.period,
+            setting.method,
+            setting.rtol,
+            setting.atol,
+            setting.events,
+        )
+    case = setting.case(model, periods)
+    if setting.integrator == "newmark-batch":
+        return drift_last_period_batch([case] * setting.batch_cases)
+    return simulate(case)
+
+
+def score_setting(
+    setting: Setting, output, model: ModelParams, periods: float, exact: ExactSolution
+) -> dict:
+    """Score one setting's raw output: its row of the cost frame (:data:`COST_COLUMNS`).
+
+    A batch row takes max_abs_x_error, the switch-time error and the counts
+    from the single-case run of its case: the batch solver reproduces that
+    run's samples (to the last bit wherever ``np.sin`` and ``math.sin``
+    agree; ``tests/test_batch.py``), and its history-free path keeps none
+    of its own. Its drift is the batch's own, that of the case farthest from
+    the exact drift.
+    """
+    t_end = periods * model.period
+    x_exact_ends = exact(np.array([t_end, t_end - model.period]))[0]
+    drift_exact = float(x_exact_ends[0] - x_exact_ends[1])
+    row = {name: getattr(setting, name) for name in COST_COLUMNS if hasattr(setting, name)}
+    row["setting"] = "rtol" if setting.integrator == "solve_ivp" else "steps_per_period"
+    row["drift_exact"] = drift_exact
+    if setting.integrator == "solve_ivp":
+        x_exact = exact(output.t)[0]
+        if setting.events:
+            crossings = output.switches
+        else:
+            frame = pd.DataFrame({"t": output.t, "v": output.v, "crossing": False})
+            crossings = crossing_times(frame)
+        row |= {
+            "max_abs_x_error": float(np.max(np.abs(output.x - x_exact))),
+            "drift": output.drift,
+            "switch_time_error": _switch_time_error(crossings, exact.switch_times),
+            "n_switches": len(crossings),
+            "nfev": output.nfev,
+            "njev_x_dim": output.njev * DIMENSION,
+            "nlu": output.nlu,
+            "n_event_calls": output.n_event_calls,
+            "rhs_calls": output.rhs_calls,
+            "n_steps": len(output.t) - 1,
+            "n_points": len(output.t),
+            "n_segments": len(output.segment_coefficients),
+        }
+    else:
+        case = setting.case(model, periods)
+        samples = output if setting.integrator == "newmark" else simulate(case)
+        metrics = compute_metrics(samples, case, exact)
+        if setting.integrator == "newmark":
+            drift = metrics["drift_per_period"]
+        else:
+            drift = float(output[np.argmax(np.abs(output - drift_exact))])
+        n_steps = int(metrics["n_steps"])
+        row |= {
+            "max_abs_x_error": metrics["max_abs_x_error"],
+            "drift": drift,
+            "switch_time_error": metrics["crossing_time_error"],
+            "n_switches": int(metrics["n_crossings"]),
+            "nfev": n_steps,
+            "njev_x_dim": 0,
+            "nlu": 0,
+            "n_event_calls": 0,
+            "rhs_calls": n_steps,
+            "n_steps": n_steps,
+            "n_points": n_steps + 1,
+            "n_segments": 1,
+        }
+    row["drift_rel_error"] = (row["drift"] - drift_exact) / drift_exact
+    return row
+
+
+def _switch_time_error(times: np.ndarray, switches: np.ndarray) -> float:
+    """Largest distance from a numerical switch to the nearest exact one (NaN if none)."""
+    if not len(times) or not len(switches):
+        return math.nan
+    return float(np.max(np.min(np.abs(times[:, None] - switches[None, :]), axis=1)))
+
+
+def workprecision_cost(study: WorkPrecisionStudy, model: ModelParams) -> pd.DataFrame:
+    """Error and cost counts of every setting of the study (no timing).
+
+    Parameters
+    ----------
+    study : WorkPrecisionStudy
+        Ladder of steps, tolerances, solvers, batch size.
+    model : ModelParams
+        The model (the paper's).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per setting of :func:`workprecision_settings`, columns
+        :data:`COST_COLUMNS`:
+
+        - ``label`` (the series), ``method`` (Newmark method or solver),
+          ``integrator`` (``newmark``, ``newmark-batch``, ``solve_ivp``),
+          ``events`` (solve_ivp's event location; False for Newmark, whose
+          improved method finds its switches by eq (9)), ``setting`` (the
+          name of the varied parameter), ``steps_per_period`` or ``rtol``
+          and ``atol`` (NaN where they do not apply), ``batch_cases``;
+        - ``max_abs_x_error`` (max |x - x_exact| over the output points, in
+          units of x), ``drift`` and ``drift_exact`` (x(t_end) - x(t_end -
+          period)), ``drift_rel_error`` ((drift - drift_exact) / drift_exact),
+          ``switch_time_error`` (largest distance in time from a numerical
+          switch to the nearest exact one: event times; without events,
+          and for Newmark, crossings of v read off consecutive output points
+          by linear interpolation, as in spec section 6) and ``n_switches``;
+        - the counts of the module docstring, ``n_steps`` (accepted steps),
+          ``n_points`` (output points, the initial one included) and
+          ``n_segments`` (integrations: one more than the restarts). A
+          batch row's counts are per case.
+    """
+    exact = solve_exact(model, study.periods * model.period)
+    rows = [
+        score_setting(s, run_setting(s, model, study.periods), model, study.periods, exact)
+        for s in workprecision_settings(study)
+    ]
+    return pd.DataFrame(rows, columns=list(COST_COLUMNS))
+
+
+def cpu_name() -> str:
+    """Return the CPU's model name from /proc/cpuinfo, else ``platform.processor()``."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text(encoding="utf-8").splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def time_settings(
+    settings: list[Setting], model: ModelParams, periods: float, repeats: int
+) -> list[float]:
+    """Median CPU seconds (``time.process_time``) of each setting's :func:`run_setting`.
+
+    The repeats are interleaved (each round runs every setting once), so a
+    slow moment of the machine hits all settings alike.
+    """
+    times: list[list[float]] = [[] for _ in settings]
+    for _ in range(repeats):
+        for spent, setting in zip(times, settings, strict=True):
+            start = time.process_time()
+            run_setting(setting, model, periods)
+            spent.append(time.process_time() - start)
+    return [statistics.median(spent) for spent in times]
+
+
+def workprecision_timings(
+    study: WorkPrecisionStudy, model: ModelParams, cost: pd.DataFrame
+) -> pd.DataFrame:
+    """CPU time of every setting, the median of ``study.repeats`` runs.
+
+    Parameters
+    ----------
+    study, model
+        As for :func:`workprecision_cost`.
+    cost : pandas.DataFrame
+        That function's frame, whose errors the rows repeat.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`TIMING_COLUMNS`: ``cpu_seconds`` for the whole
+        setting (a batch row: all its cases), ``cpu_seconds_per_case`` the
+        same over ``batch_cases``, and ``cpu`` the processor's name.
+    """
+    settings = workprecision_settings(study)
+    seconds = time_settings(settings, model, study.periods, study.repeats)
+    frame = cost[[c for c in TIMING_COLUMNS if c in cost.columns]].copy()
+    frame["repeats"] = study.repeats
+    frame["cpu_seconds"] = seconds
+    frame["cpu_seconds_per_case"] = frame["cpu_seconds"] / frame["batch_cases"]
+    frame["cpu"] = cpu_name()
+    return frame[list(TIMING_COLUMNS)]
+
+
+def workprecision_study(study: WorkPrecisionStudy, model: ModelParams) -> dict[str, pd.DataFrame]:
+    """Run the study: frames ``cost``, and ``timings`` when ``study.timing`` is set."""
+    cost = workprecision_cost(study, model)
+    frames = {"cost": cost}
+    if study.timing:
+        frames["timings"] = workprecision_timings(study, model, cost)
+    return frames

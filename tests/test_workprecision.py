@@ -1,0 +1,227 @@
+"""Work-precision: the event recipe against the exact solution, the counts, the frames, config."""
+
+import math
+
+import numpy as np
+import pytest
+from pydantic import ValidationError
+from scipy.integrate import solve_ivp
+
+from piperobot.config import Case, ModelParams, PipelineConfig, WorkPrecisionStudy
+from piperobot.numerics.batch import drift_last_period_batch
+from piperobot.numerics.exact import solve_exact
+from piperobot.numerics.methods import simulate
+from piperobot.numerics.model import forcing, friction_coefficient
+from piperobot.studies.workprecision import (
+    COST_COLUMNS,
+    TIMING_COLUMNS,
+    cpu_name,
+    ivp_solve,
+    rest_direction,
+    workprecision_cost,
+    workprecision_settings,
+    workprecision_study,
+)
+
+P = ModelParams()
+T_END = 10 * P.period
+TIGHT = 1e-8
+COUNTS = ["nfev", "njev_x_dim", "nlu", "n_event_calls", "rhs_calls", "n_steps", "n_points"]
+SMALL = WorkPrecisionStudy(
+    periods=2,
+    steps_per_period=[20, 40],
+    rtol=[1e-3, 1e-5],
+    solvers=["RK45", "Radau", "LSODA"],
+    batch_cases=3,
+    batch_max_steps_per_period=20,
+)
+
+
+@pytest.fixture(scope="module")
+def exact():
+    return solve_exact(P, T_END)
+
+
+@pytest.fixture(scope="module")
+def tight_rk45():
+    return ivp_solve(P, T_END, "RK45", TIGHT, TIGHT * 1e-3, events=True)
+
+
+@pytest.fixture(scope="module")
+def small_cost():
+    return workprecision_cost(SMALL, P)
+
+
+def test_scipy_does_not_skip_an_event_at_the_start():
+    # why ivp_solve masks the event at a segment's start: from rest, g = v = 0
+    # at t0 and the first step's sign change is found at t0 itself
+    def at_rest(t, y):
+        return y[1]
+
+    at_rest.terminal = True
+    sol = solve_ivp(lambda t, y: [y[1], math.sin(t)], (1.0, 3.0), [0.0, 0.0], events=at_rest)
+    assert sol.status == 1 and sol.t_events[0][0] == 1.0
+
+
+def test_event_located_rk45_agrees_with_the_exact_solution(tight_rk45, exact):
+    run = tight_rk45
+    x_exact, v_exact, _ = exact(run.t)
+    # each step keeps its local error below atol + rtol |y|; in this damped
+    # motion the error over 10 periods stays on that scale (|x| <= 35)
+    assert np.max(np.abs(run.x - x_exact)) <= TIGHT * np.max(np.abs(x_exact))
+    drift_exact = exact(T_END)[0] - exact(T_END - P.period)[0]
+    assert abs(run.drift - drift_exact) <= TIGHT * abs(drift_exact)
+    # a switch is where v = 0: its time is off by the velocity error over |a|
+    switches = exact.switch_times
+    assert len(run.switches) == len(switches) == 19
+    v_tolerance = TIGHT * np.max(np.abs(v_exact)) + TIGHT * 1e-3
+    a_at_switch = np.abs(forcing(P, switches))
+    assert np.all(np.abs(run.switches - switches) <= 10 * v_tolerance / a_at_switch)
+
+
+def test_restarted_segments_start_with_the_law_4_coefficient(tight_rk45, exact):
+    run = tight_rk45
+    at_rest = [friction_coefficient(P, 0.0, float(forcing(P, t))) for t in run.switches]
+    assert run.segment_coefficients[1:].tolist() == at_rest
+    assert set(at_rest) == {2 * P.h1, 2 * P.h2}
+    # at t = 0 the acceleration is 0: the forcing's derivative picks the
+    # forward phase, the exact solution's first phase
+    assert rest_direction(P, 0.0) == P.f * P.omega > 0
+    assert run.segment_coefficients[0] == exact.coefs[0] == 2 * P.h2
+
+
+def test_no_event_run_holds_one_segment_and_switches_inside_steps():
+    run = ivp_solve(P, T_END, "RK45", 1e-4, 1e-7, events=False)
+    assert len(run.segment_coefficients) == 1 and run.switches.size == 0
+    assert run.n_event_calls == 0
+    assert np.count_nonzero(np.diff(np.sign(run.v[1:]))) == 19
+
+
+def test_without_events_switches_are_located_worse_and_loose_tolerances_err_more(exact):
+    """Measured before asserting (paper model, 10 periods, RK45, atol = rtol * 1e-3).
+
+    At rtol 1e-8 the event times are 4.5e-9 from the exact switches; without
+    events a switch is only known between two step points (found by linear
+    interpolation of v), 3.6e-8 off. At rtol 1e-4 the no-event run's
+    displacement error is 0.0115 against 3.2e-4 with events: its steps cross
+    the kink of the right-hand side at v = 0, where the embedded error
+    estimate, which assumes a smooth solution, misjudges the step. At rtol
+    1e-8 and below, the displacement errors of the two agree within a
+    factor of two (and DOP853, LSODA and Radau do better without events
+    there, their restarts starting from the dense output's state), so this
+    test does not claim more.
+    """
+    study = WorkPrecisionStudy(
+        steps_per_period=[20], rtol=[1e-4, TIGHT], solvers=["RK45"], batch_cases=0
+    )
+    rows = workprecision_cost(study, P)
+    ivp = rows[rows["integrator"] == "solve_ivp"].set_index(["events", "rtol"])
+    assert (
+        ivp.loc[(False, TIGHT), "switch_time_error"]
+        > 2 * ivp.loc[(True, TIGHT), "switch_time_error"]
+    )
+    assert ivp.loc[(False, 1e-4), "max_abs_x_error"] > 2 * ivp.loc[(True, 1e-4), "max_abs_x_error"]
+
+
+def test_cost_has_one_row_per_setting_with_positive_integer_counts(small_cost):
+    assert tuple(small_cost.columns) == COST_COLUMNS
+    assert len(small_cost) == len(workprecision_settings(SMALL)) == 2 * 2 + 1 + 3 * 2 * 2
+    for name in [*COUNTS, "n_segments", "n_switches"]:
+        assert small_cost[name].dtype.kind == "i", name
+    assert (small_cost[["nfev", "rhs_calls", "n_steps", "n_points", "n_segments"]] > 0).all().all()
+    ivp = small_cost[small_cost["integrator"] == "solve_ivp"]
+    assert (ivp["n_event_calls"][ivp["events"]] > 0).all()
+    assert (ivp["n_event_calls"][~ivp["events"]] == 0).all()
+    assert (ivp["n_segments"][~ivp["events"]] == 1).all()
+    np.testing.assert_allclose(ivp["atol"], ivp["rtol"] * 1e-3, rtol=1e-15)
+
+
+def test_solvers_count_their_jacobians_as_documented(small_cost):
+    ivp = small_cost[small_cost["integrator"] == "solve_ivp"]
+    explicit, radau = ivp[ivp["method"] == "RK45"], ivp[ivp["method"] == "Radau"]
+    assert (explicit[["njev_x_dim", "nlu"]] == 0).all().all()
+    assert (explicit["rhs_calls"] == explicit["nfev"]).all()
+    # Radau's nfev leaves out its finite-difference Jacobians: 2 calls each
+    # at least (one per column), more where scipy refines a column
+    assert (radau["njev_x_dim"] > 0).all() and (radau["nlu"] > 0).all()
+    assert (radau["rhs_calls"] >= radau["nfev"] + radau["njev_x_dim"]).all()
+    lsoda = ivp[ivp["method"] == "LSODA"]
+    assert (lsoda["rhs_calls"] == lsoda["nfev"]).all()
+
+
+def test_newmark_counts_one_force_evaluation_a_step(small_cost):
+    newmark = small_cost[small_cost["integrator"] != "solve_ivp"]
+    for row in newmark.itertuples():
+        case = Case(steps_per_period=int(row.steps_per_period), method=row.method, periods=2)
+        n_steps = len(simulate(case)) - 1
+        assert row.nfev == row.rhs_calls == row.n_steps == n_steps == row.n_points - 1
+        assert row.njev_x_dim == row.nlu == row.n_event_calls == 0
+
+
+def test_batch_rows_repeat_the_single_run_with_the_batch_drift(small_cost):
+    batch = small_cost[small_cost["integrator"] == "newmark-batch"]
+    assert batch["steps_per_period"].tolist() == [20.0] and batch["batch_cases"].tolist() == [3]
+    single = small_cost[
+        (small_cost["integrator"] == "newmark")
+        & (small_cost["method"] == "improved")
+        & (small_cost["steps_per_period"] == 20)
+    ]
+    for name in ["max_abs_x_error", *COUNTS]:
+        assert batch[name].iloc[0] == single[name].iloc[0]
+    drift = drift_last_period_batch([Case(steps_per_period=20, periods=2)])[0]
+    assert batch["drift"].iloc[0] == pytest.approx(single["drift"].iloc[0], rel=1e-12)
+    assert batch["drift"].iloc[0] == drift
+
+
+def test_drift_error_is_relative_to_the_exact_drift(small_cost):
+    expected = (small_cost["drift"] - small_cost["drift_exact"]) / small_cost["drift_exact"]
+    np.testing.assert_array_equal(small_cost["drift_rel_error"], expected)
+    assert small_cost["drift_exact"].nunique() == 1
+
+
+def test_timings_only_when_asked():
+    quick = WorkPrecisionStudy(
+        periods=1, steps_per_period=[20], rtol=[1e-3], solvers=["RK45"], batch_cases=2
+    )
+    assert set(workprecision_study(quick, P)) == {"cost"}
+    timed = WorkPrecisionStudy.model_validate(quick.model_dump() | {"timing": True, "repeats": 2})
+    frames = workprecision_study(timed, P)
+    timings = frames["timings"]
+    assert tuple(timings.columns) == TIMING_COLUMNS and len(timings) == len(frames["cost"])
+    assert (timings["cpu_seconds"] >= 0).all() and (timings["repeats"] == 2).all()
+    expected = timings["cpu_seconds"] / timings["batch_cases"]
+    np.testing.assert_array_equal(timings["cpu_seconds_per_case"], expected)
+    assert (timings["cpu"] == cpu_name()).all() and cpu_name()
+
+
+def test_config_defaults_and_place():
+    study = PipelineConfig().studies.workprecision
+    assert study == WorkPrecisionStudy()
+    assert study.steps_per_period == [20 * 2**k for k in range(9)]
+    assert study.rtol == [10.0**-k for k in range(3, 11)]
+    assert study.solvers == ["RK45", "DOP853", "LSODA", "Radau"]
+    assert study.atol(1e-6) == pytest.approx(1e-9, rel=1e-15)
+    assert (study.periods, study.batch_cases, study.repeats) == (10, 10_000, 3)
+    assert study.timing is False
+
+
+@pytest.mark.parametrize(
+    "values",
+    [
+        {"solvers": ["Euler"]},
+        {"solvers": []},
+        {"rtol": []},
+        {"rtol": [1e-15]},
+        {"rtol": [1.0]},
+        {"steps_per_period": []},
+        {"steps_per_period": [400_000]},
+        {"periods": 0.5},
+        {"atol_factor": 0.0},
+        {"batch_cases": -1},
+        {"repeats": 0},
+        {"timing": "yes"},
+    ],
+)
+def test_bad_configs_are_rejected(values):
+    with pytest.raises(ValidationError):
+        WorkPrecisionStudy.model_validate(values)
