@@ -32,6 +32,7 @@ localrules:
 
 
 rule all:
+    default_target: True
     input:
         expand(rules.simulate_case.output.samples, case=CASE_IDS),
         expand(rules.compute_metrics.output.metrics, case=CASE_IDS),
@@ -41,4 +42,3 @@ rule all:
         rules.compute_convergence.output,
         rules.gather_design.output,
         rules.build_paper.output if BUILDS_PDF else [],
-    default_target: True

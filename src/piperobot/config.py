@@ -111,8 +111,8 @@ class ModelParams(StrictModel):
         return 2.0 * math.pi / self.omega
 
 
-def _check_one_time_step(item: BaseModel) -> None:
-    if (item.steps_per_period is None) == (item.T is None):
+def _check_one_time_step(steps_per_period: int | None, T: float | None) -> None:
+    if (steps_per_period is None) == (T is None):
         raise ValueError(
             "give exactly one of steps_per_period (a positive integer) or T (a positive time step)"
         )
@@ -143,7 +143,7 @@ class Case(StrictModel):
 
     @model_validator(mode="after")
     def _bounded(self) -> Case:
-        _check_one_time_step(self)
+        _check_one_time_step(self.steps_per_period, self.T)
         steps = full_steps(self.t_end, self.time_step)
         if steps > MAX_STEPS:
             raise ValueError(
@@ -157,6 +157,7 @@ class Case(StrictModel):
         """The time step T."""
         if self.T is not None:
             return self.T
+        assert self.steps_per_period is not None  # one of the two is given
         return self.model.period / self.steps_per_period
 
     @property
@@ -232,7 +233,7 @@ class ExtraCase(StrictModel):
 
     @model_validator(mode="after")
     def _one_time_step(self) -> ExtraCase:
-        _check_one_time_step(self)
+        _check_one_time_step(self.steps_per_period, self.T)
         if self.T is not None and self.name is None:
             raise ValueError("a case given by T needs a name (letters, digits, '_', '-', '.')")
         if self.name is not None and (repeat := _PERIODIC_SUFFIX.search(self.name)):

@@ -2,23 +2,21 @@
 
 
 rule simulate_case:
-    group:
-        "cases"
     input:
         code=script_code("simulate_case"),
     output:
         samples=outputs.SAMPLES,
-    params:
-        case=case_json,
     log:
         "results/logs/simulate_case/{case}.log",
+    group:
+        "cases"
+    params:
+        case=case_json,
     script:
         "../scripts/simulate_case.py"
 
 
 rule compute_metrics:
-    group:
-        "cases"
     input:
         samples=rules.simulate_case.output.samples,
         code=script_code("compute_metrics"),
@@ -26,13 +24,13 @@ rule compute_metrics:
         metrics=outputs.METRICS,
     log:
         "results/logs/compute_metrics/{case}.log",
+    group:
+        "cases"
     script:
         "../scripts/compute_metrics.py"
 
 
 rule plot_case:
-    group:
-        "cases"
     input:
         samples=rules.simulate_case.output.samples,
         code=script_code("plot_case"),
@@ -41,5 +39,7 @@ rule plot_case:
         **case_figures("png"),
     log:
         "results/logs/plot_case/{case}.log",
+    group:
+        "cases"
     script:
         "../scripts/plot_case.py"

@@ -81,16 +81,18 @@ def case_figures(ext):
     paths = {}
     for kind in outputs.FIGURE_KINDS:
         path = outputs.case_figure(kind, ext)
-        paths[f"{kind}_{ext}"] = path if ext == "pdf" else report(
-            path,
-            caption=f"../report/{kind}.rst",
-            category="Figures",
-            subcategory="{case}",
-            labels=lambda wildcards, kind=kind: {
-                "case": wildcards.case,
-                "figure": report_figure_number(wildcards.case, kind),
-            },
-        )
+        if ext == "png":
+            path = report(
+                path,
+                caption=f"../report/{kind}.rst",
+                category="Figures",
+                subcategory="{case}",
+                labels=lambda wildcards, kind=kind: {
+                    "case": wildcards.case,
+                    "figure": report_figure_number(wildcards.case, kind),
+                },
+            )
+        paths[f"{kind}_{ext}"] = path
     return paths
 
 

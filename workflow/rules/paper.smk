@@ -12,13 +12,13 @@ rule make_tables:
         figures="results/tables/figures.tex",
         appendix="results/tables/appendix.tex",
         studyfigures="results/tables/studyfigures.tex",
+    log:
+        "results/logs/make_tables.log",
     params:
         cases={case_id: case.model_dump_json() for case_id, case in CASES.items()},
         drawn=DRAWN,
         grid_steps=GRID_STEPS,
         model=SETTINGS.model.model_dump_json(),
-    log:
-        "results/logs/make_tables.log",
     script:
         "../scripts/make_tables.py"
 

@@ -24,10 +24,10 @@ rule plot_force_residuals:
         code=script_code("plot_force_residuals"),
     output:
         **study_figures("force-residuals"),
-    params:
-        cases=GRID_CASES,
     log:
         "results/logs/plot_force_residuals.log",
+    params:
+        cases=GRID_CASES,
     script:
         "../scripts/plot_force_residuals.py"
 
@@ -40,11 +40,11 @@ rule compute_convergence:
         orders="results/studies/convergence/orders.csv",
         table="results/studies/convergence/orders.tex",
         macros="results/studies/convergence/macros.tex",
+    log:
+        "results/logs/compute_convergence.log",
     params:
         study=SETTINGS.studies.convergence.model_dump_json(),
         model=SETTINGS.model.model_dump_json(),
-    log:
-        "results/logs/compute_convergence.log",
     script:
         "../scripts/compute_convergence.py"
 
@@ -62,17 +62,17 @@ rule plot_convergence:
 
 
 rule compute_design_chunk:
-    group:
-        "design"
     input:
         code=script_code("compute_design_chunk"),
     output:
         chunk="results/studies/design/chunks/{chunk}.parquet",
+    log:
+        "results/logs/compute_design_chunk/{chunk}.log",
+    group:
+        "design"
     params:
         study=SETTINGS.studies.design.model_dump_json(),
         model=SETTINGS.model.model_dump_json(),
-    log:
-        "results/logs/compute_design_chunk/{chunk}.log",
     script:
         "../scripts/compute_design_chunk.py"
 
@@ -88,10 +88,10 @@ rule gather_design:
         table="results/studies/design/design.parquet",
         largest="results/studies/design/largest-errors.csv",
         macros="results/studies/design/macros.tex",
-    params:
-        study=SETTINGS.studies.design.model_dump_json(),
     log:
         "results/logs/gather_design.log",
+    params:
+        study=SETTINGS.studies.design.model_dump_json(),
     script:
         "../scripts/gather_design.py"
 

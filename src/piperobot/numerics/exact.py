@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 import pandas as pd
@@ -126,7 +127,7 @@ class ExactSolution:
         """Times where the velocity changes sign, shape (m - 1,)."""
         return self.starts[1:]
 
-    def phase_index(self, t, side: str = "right") -> np.ndarray:
+    def phase_index(self, t, side: Literal["left", "right"] = "right") -> np.ndarray:
         """Index of the phase in force at ``t``.
 
         ``side="right"`` picks the phase that starts at a switch time,

@@ -7,6 +7,7 @@ build on these definitions.
 from __future__ import annotations
 
 import math
+from typing import overload
 
 import numpy as np
 
@@ -28,7 +29,11 @@ def forward_phase(v: Value, a: Value) -> Value:
     return (v > 0.0) | ((v == 0.0) & (a > 0.0))
 
 
-def friction_coefficient(p: ModelParams, v: Value, a: Value) -> Value:
+@overload
+def friction_coefficient(p: ModelParams, v: float, a: float) -> float: ...
+@overload
+def friction_coefficient(p: ModelParams, v: np.ndarray, a: np.ndarray) -> np.ndarray: ...
+def friction_coefficient(p, v, a):
     """Coefficient 2h of law (4) at one state (a float) or at arrays of states (an array).
 
     2*h2 where :func:`forward_phase` holds, 2*h1 elsewhere.

@@ -127,7 +127,7 @@ def drift_steady_exact(p: ModelParams, v_start: float | None = None) -> float:
 
 def _unmoved(gap: float, scale: float) -> bool:
     """Whether F moved v by no more than its own rounding."""
-    return abs(gap) <= ROUNDING_ULPS * EPS * scale
+    return bool(abs(gap) <= ROUNDING_ULPS * EPS * scale)
 
 
 def _near_end_of_fixed_range(

@@ -76,7 +76,9 @@ def time_errors(runs: Sequence[tuple[pd.DataFrame, Case]]) -> TimeErrors:
     """Errors against the exact solution in time of runs that share model and time step."""
     cases = [case for _, case in runs]
     exact = solve_exact(cases[0].model, max(c.t_end for c in cases))
-    by_method = {case.method: errors_in_time(samples, exact) for samples, case in runs}
+    by_method: dict[str, pd.DataFrame] = {
+        case.method: errors_in_time(samples, exact) for samples, case in runs
+    }
     return TimeErrors(by_method, exact.switch_times, cases[0])
 
 

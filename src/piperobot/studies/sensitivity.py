@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from piperobot.config import Case, ModelParams, SensitivityStudy
+from piperobot.config import METHODS, Case, ModelParams, SensitivityStudy
 from piperobot.metrics import compute_metrics
 from piperobot.numerics.batch import simulate_batch
 from piperobot.numerics.exact import solve_exact
@@ -28,7 +28,6 @@ RATIO_METRICS = (
     "drift_per_period_error",
     "crossing_time_error",
 )
-METHODS = ("conventional", "improved")
 #: A logarithmically spaced step within this relative distance of an integer
 #: is that integer up to the rounding of ``np.geomspace``: a commensurate step.
 INTEGER_TOLERANCE = 1e-9

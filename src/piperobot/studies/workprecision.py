@@ -37,12 +37,13 @@ import statistics
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
-from piperobot.config import Case, ModelParams, WorkPrecisionStudy
+from piperobot.config import METHODS, Case, Method, ModelParams, WorkPrecisionStudy
 from piperobot.metrics import compute_metrics, crossing_times
 from piperobot.numerics.batch import drift_last_period_batch
 from piperobot.numerics.exact import ExactSolution, solve_exact
@@ -260,8 +261,9 @@ def _counted_event(counts: dict, t0: float, start: float):
         counts["event"] += 1
         return y[1] if t != t0 else start
 
-    at_rest.terminal = True
-    at_rest.direction = 0.0
+    # solve_ivp reads these attributes of the event function
+    at_rest.terminal = True  # type: ignore[attr-defined]
+    at_rest.direction = 0.0  # type: ignore[attr-defined]
     return at_rest
 
 
@@ -287,7 +289,7 @@ class Setting:
         return Case(
             model=model,
             steps_per_period=int(self.steps_per_period),
-            method=self.method,
+            method=cast(Method, self.method),  # a Newmark setting's method
             periods=periods,
         )
 
@@ -302,7 +304,7 @@ def workprecision_settings(study: WorkPrecisionStudy) -> list[Setting]:
     steps = sorted(study.steps_per_period)
     rows = [
         Setting(f"{method} Newmark", method, "newmark", steps_per_period=float(n))
-        for method in ("conventional", "improved")
+        for method in METHODS
         for n in steps
     ]
     if study.batch_cases:
