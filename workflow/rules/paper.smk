@@ -23,18 +23,16 @@ rule make_tables:
         "../scripts/make_tables.py"
 
 
-def _pdfs(paths):
-    return [path for path in paths if path.endswith(".pdf")]
-
-
 rule build_paper:
     input:
         tex="paper/main.tex",
         tables=rules.make_tables.output,
         convergence=rules.compute_convergence.output,
         design=rules.gather_design.output,
-        figures=_pdfs(expand(rules.plot_case.output, case=DRAWN)),
-        study_figures=_pdfs(STUDY_FIGURE_FILES),
+        figures=expand(
+            [rules.plot_case.output[f"{kind}_pdf"] for kind in outputs.FIGURE_KINDS], case=DRAWN
+        ),
+        study_figures=[path for path in STUDY_FIGURE_FILES if path.endswith(".pdf")],
     output:
         pdf=report("results/paper/main.pdf", caption="../report/paper.rst", category="Paper"),
     log:
