@@ -75,6 +75,14 @@ def two_builds(tmp_path_factory):
     return roots
 
 
+def built_copy(two_builds, dest: Path) -> Path:
+    """A fresh checkout with the results of a finished build: only what a change touches reruns."""
+    root = checkout(dest)
+    shutil.copytree(two_builds[1] / "results", root / "results")
+    shutil.copytree(two_builds[1] / ".snakemake", root / ".snakemake")
+    return root
+
+
 def test_config_yaml_is_the_models_default():
     assert load_config_files([REPO / "config.yaml"]) == PipelineConfig()
 
@@ -194,7 +202,8 @@ def test_a_new_case_is_a_config_edit(two_builds):
     assert (results / "simulations" / "n160-improved.parquet").is_file()
     metrics = pd.read_csv(results / "metrics.csv")
     assert list(metrics.case)[-1] == "n160-improved"
-    assert metrics.set_index("case").at["n160-improved", "n_crossings"] == 19
+    extra = metrics.set_index("case").loc["n160-improved"]
+    assert extra["n_crossings"] == extra["n_crossings_exact"]
     for kind in ("dynamics", "phase", "force"):
         assert (results / "figures" / "n160-improved" / f"{kind}.pdf").is_file()
     assert r"\texttt{n160-improved}" in (results / "tables" / "tables.tex").read_text()
@@ -218,9 +227,7 @@ def test_editing_one_case_reruns_only_that_case(two_builds):
 
 
 def test_a_case_in_front_of_the_grid_redraws_no_other_figure(tmp_path, two_builds):
-    root = checkout(tmp_path / "piperobot")
-    shutil.copytree(two_builds[1] / "results", root / "results")
-    shutil.copytree(two_builds[1] / ".snakemake", root / ".snakemake")
+    root = built_copy(two_builds, tmp_path / "piperobot")
     figures = root / "results" / "figures"
     before = {p: p.stat().st_mtime_ns for p in figures.glob("n*/*")}
     (root / "front.yaml").write_text(NO_PDF + "cases: {grid: {steps_per_period: [20, 40, 80]}}\n")
@@ -284,7 +291,7 @@ def test_a_failing_job_logs_its_traceback_and_says_where(tmp_path):
     assert len(plot_log.splitlines()) == 4 and "done in" in plot_log, plot_log
 
 
-def test_another_grid_is_refused_before_any_job_unless_the_pdf_is_off(tmp_path):
+def test_another_grid_is_refused_before_any_job_unless_the_pdf_is_off(tmp_path, two_builds):
     root = checkout(tmp_path / "piperobot")
     (root / "grid.yaml").write_text("cases: {grid: {steps_per_period: [20, 40]}}\n")
     refused = snakemake(root, "-n", "--configfile", "grid.yaml", check=False)
@@ -293,13 +300,14 @@ def test_another_grid_is_refused_before_any_job_unless_the_pdf_is_off(tmp_path):
     assert "needs case n80-conventional" in line and "pdf: never" in line
     assert not (root / "results").exists()
     assert main(["check-config", str(root / "grid.yaml")]) == 2
+    root = built_copy(two_builds, tmp_path / "built")
     (root / "grid.yaml").write_text("cases: {grid: {steps_per_period: [20, 40]}}\n" + NO_PDF)
     snakemake(root, "--configfile", "grid.yaml")
     assert (root / "results" / "figures" / "studies" / "errors-n20.png").is_file()
 
 
-def test_thirty_extra_cases_build_the_pdf(tmp_path):
-    root = checkout(tmp_path / "piperobot")
+def test_thirty_extra_cases_build_the_pdf(tmp_path, two_builds):
+    root = built_copy(two_builds, tmp_path / "piperobot")
     extra = [
         f"    - {{name: extra_{k:02d}, steps_per_period: {20 + 4 * k}, method: "
         f"{'improved' if k % 2 else 'conventional'}, figures: {str(k < 3).lower()}}}"
