@@ -33,11 +33,36 @@ studies:
     periods: 10
     fit_from: 160
   # steady drift over frequency and friction asymmetry (h2 = h_ratio * h1),
-  # and each method's error there; chunk_size points make one job
+  # and each method's error there; chunk_size points make one job. omega is
+  # spaced evenly in log(omega) (spacing: linear for even steps); forcing
+  # constant keeps f, unbalance uses f * omega^2
   design:
-    omega: {start: 0.1, stop: 5.0, num: 60}
+    omega: {start: 0.1, stop: 5.0, num: 400, spacing: log}
     h_ratio: [0.05, 0.1, 0.2, 0.5]
     steps_per_period: [40, 80]
     method: [conventional, improved]
+    forcing: [constant, unbalance]
     periods: 100
     chunk_size: 2000
+  # both methods at every integer steps per period from start to stop and at
+  # `incommensurate` non-integer ones between them (logarithmic); the
+  # conventional/improved ratio of each error, and its spread
+  sensitivity:
+    steps_per_period: {start: 30, stop: 160}
+    incommensurate: 50
+    periods: 10
+  # error against cost: both Newmark methods over a ladder of steps (the
+  # improved one also in a batch of batch_cases identical cases, up to
+  # batch_max_steps_per_period), scipy's solve_ivp solvers over rtol with
+  # atol = rtol * atol_factor, with and without events at v = 0. timing: true
+  # adds CPU times (median of `repeats`), which differ from machine to machine
+  workprecision:
+    periods: 10
+    steps_per_period: [20, 40, 80, 160, 320, 640, 1280, 2560, 5120]
+    rtol: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7, 1.0e-8, 1.0e-9, 1.0e-10]
+    atol_factor: 1.0e-3
+    solvers: [RK45, DOP853, LSODA, Radau]
+    batch_cases: 10000
+    batch_max_steps_per_period: 1280
+    timing: false
+    repeats: 3

@@ -52,6 +52,10 @@ def test_time_step_given_directly():
         ({"chunk_size": 0}, "chunk_size"),
         ({"h_ratio": []}, ""),
         ({"steps_per_period": [True]}, "steps_per_period.0"),
+        ({"omega": {"spacing": "geometric"}}, "omega.spacing"),
+        ({"forcing": ["constant", "constant"]}, ""),
+        ({"forcing": []}, ""),
+        ({"forcing": ["rotor"]}, "forcing.0"),
     ],
 )
 def test_bad_design_sections_are_refused_with_their_path(values, path):
@@ -63,9 +67,11 @@ def test_bad_design_sections_are_refused_with_their_path(values, path):
 
 def test_the_default_config_holds_the_specs_design_study():
     study = PipelineConfig().studies.design
-    assert (study.omega.start, study.omega.stop, study.omega.num) == (0.1, 5.0, 60)
+    omega = study.omega
+    assert (omega.start, omega.stop, omega.num, omega.spacing) == (0.1, 5.0, 400, "log")
     assert study.h_ratio == [0.05, 0.1, 0.2, 0.5]
+    assert study.forcing == ["constant", "unbalance"]
     assert (study.steps_per_period, study.periods) == ([40, 80], 100)
-    assert study.n_points == 240 and study.n_chunks == 1
+    assert study.n_points == 1600 and study.n_chunks == 1
     big = DesignStudy(omega={"num": 25_000}, chunk_size=2_500)
     assert big.n_points == 100_000 and big.n_chunks == 40  # tens of jobs, not 10^5

@@ -37,6 +37,8 @@ from piperobot.config_errors import format_validation_error
 
 Method = Literal["conventional", "improved"]
 PdfMode = Literal["auto", "always", "never"]
+#: How the design map's force amplitude depends on omega: fixed, or f * omega^2.
+Forcing = Literal["constant", "unbalance"]
 
 #: Full steps one case may take (see the module docstring).
 MAX_STEPS = 2_000_000
@@ -320,11 +322,16 @@ class ConvergenceStudy(StrictModel):
 
 
 class OmegaRange(StrictModel):
-    """``num`` frequencies evenly spaced from ``start`` to ``stop``."""
+    """``num`` frequencies from ``start`` to ``stop``, both included.
+
+    ``spacing: log`` (the default) spaces them evenly in log(omega), as the
+    figures draw them; ``linear`` evenly in omega.
+    """
 
     start: Frequency = 0.1
     stop: Frequency = 5.0
-    num: Annotated[int, Field(ge=1, le=MAX_DESIGN_POINTS)] = 60
+    num: Annotated[int, Field(ge=1, le=MAX_DESIGN_POINTS)] = 400
+    spacing: Literal["log", "linear"] = "log"
 
     @model_validator(mode="after")
     def _ordered(self) -> OmegaRange:
@@ -340,20 +347,27 @@ class DesignStudy(StrictModel):
     """Steady drift over frequency and friction asymmetry (spec section 9).
 
     Each point (omega, h_ratio) takes h1 and f from the model and
-    h2 = h_ratio * h1; ``chunk_size`` points make one job.
+    h2 = h_ratio * h1; ``chunk_size`` points make one job. Each ``forcing``
+    gives the map its own rows: ``constant`` keeps the model's f at every
+    omega, ``unbalance`` uses f * omega^2 (an unbalanced rotor's force).
     """
 
     omega: OmegaRange = OmegaRange()
     h_ratio: list[HRatio] = [0.05, 0.1, 0.2, 0.5]
     steps_per_period: list[StepsPerPeriod] = [40, 80]
     method: list[Method] = ["conventional", "improved"]
+    forcing: list[Forcing] = ["constant", "unbalance"]
     periods: Annotated[int, Field(ge=1, le=MAX_PERIODS)] = 100
     chunk_size: Annotated[int, Field(ge=1)] = 2000
 
     @model_validator(mode="after")
     def _bounded(self) -> DesignStudy:
-        if not (self.h_ratio and self.steps_per_period and self.method):
-            raise ValueError("h_ratio, steps_per_period and method need one value each at least")
+        if not (self.h_ratio and self.steps_per_period and self.method and self.forcing):
+            raise ValueError(
+                "h_ratio, steps_per_period, method and forcing need one value each at least"
+            )
+        if len(set(self.forcing)) < len(self.forcing):
+            raise ValueError("forcing: give each of constant and unbalance at most once")
         points = self.omega.num * len(self.h_ratio)
         if points > MAX_DESIGN_POINTS:
             raise ValueError(f"{points} points exceed the limit of {MAX_DESIGN_POINTS}")
@@ -363,7 +377,14 @@ class DesignStudy(StrictModel):
                 f"periods x steps_per_period = {steps} time steps exceed the limit of "
                 f"{MAX_STEPS} per case"
             )
-        batch = min(self.chunk_size, points) * len(self.steps_per_period) * len(self.method)
+        # with v0 = 0 the unbalance rows are scaled from the constant ones; the
+        # bound counts both as runs, as they are where v0 is not zero
+        batch = (
+            min(self.chunk_size, points)
+            * len(self.steps_per_period)
+            * len(self.method)
+            * len(self.forcing)
+        )
         if batch > MAX_BATCH_CASES:
             raise ValueError(
                 f"a chunk of {min(self.chunk_size, points)} points makes {batch} cases, over "
@@ -554,6 +575,18 @@ class PipelineConfig(StrictModel):
                     f"paper.pdf: the paper's text compares both methods in studies.{name}; "
                     f"set studies.{name}.method: [conventional, improved] or paper: {{pdf: never}}"
                 )
+        if set(self.studies.design.forcing) != {"constant", "unbalance"}:
+            return (
+                "paper.pdf: the paper's text compares both forcings of studies.design; set "
+                "studies.design.forcing: [constant, unbalance] or paper: {pdf: never}"
+            )
+        steps = self.studies.sensitivity.steps_per_period
+        if not steps.start <= min(PAPER_STEPS) <= max(PAPER_STEPS) <= steps.stop:
+            return (
+                "paper.pdf: the paper's text places the steps 2 pi/40 and 2 pi/80 in "
+                "studies.sensitivity; let its steps_per_period span 40 to 80 or set "
+                "paper: {pdf: never}"
+            )
         return None
 
 

@@ -6,29 +6,41 @@ exact solution gives the steady drift per period (the fixed point of the
 period map) and the drift over the last of ``periods`` periods; each
 numerical method and step size gives its own drift over that same last
 period, computed for all points at once by the batch solver. The table has
-one row per (omega, h_ratio, steps_per_period, method).
+one row per (omega, h_ratio, forcing, steps_per_period, method).
+
+Two forcings share the map: ``constant`` keeps the amplitude f at every
+omega, ``unbalance`` uses f * omega^2, the force of an unbalanced rotor.
+From rest the second needs no runs of its own (:func:`scales_from_constant`).
+
+Beyond the table: each largest error refined in omega
+(:func:`refine_largest_errors`), the position of the last period's switches
+inside the conventional steps (:func:`switch_offsets`, which explains the
+sawtooth of the conventional error), and whether the mean velocity has an
+interior maximum in omega (:func:`velocity_trends`).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import pandas as pd
 
-from piperobot.config import Case, DesignStudy, ModelParams
+from piperobot.config import Case, DesignStudy, Forcing, Method, ModelParams
 from piperobot.numerics.batch import drift_last_period_batch
+from piperobot.numerics.exact import solve_exact
 from piperobot.numerics.model import quasi_static_velocity
 from piperobot.numerics.steady import exact_drifts
 
-#: Columns of the design table, in order (spec section 9).
+#: Columns of the design table, in order (spec section 9, and ``forcing``).
 DESIGN_COLUMNS = (
     "omega",
     "h_ratio",
     "h1",
     "h2",
     "f",
+    "forcing",
     "steps_per_period",
     "method",
     "periods",
@@ -38,14 +50,29 @@ DESIGN_COLUMNS = (
     "drift_steady_exact",
     "mean_velocity_exact",
 )
+#: Columns that scale with the force amplitude (the others do not change with it).
+SCALED_COLUMNS = ("f", "drift", "drift_exact", "drift_steady_exact", "mean_velocity_exact")
 #: Points handed to the batch solver at once when progress is reported.
 PROGRESS_BLOCK = 64
+#: The local refinement of a largest error: the grid's largest local maxima
+#: of |error| that are refined (over all friction ratios), the rounds of the
+#: search, and the frequencies evaluated per round between the neighbours of
+#: the best point so far. Each round narrows the bracket by (points - 1) / 2.
+REFINE_CANDIDATES = 3
+REFINE_ROUNDS = 4
+REFINE_POINTS = 16
+
+
+def design_omegas(study: DesignStudy) -> np.ndarray:
+    """Return the map's frequencies: ``num`` from start to stop, spaced as ``spacing`` says."""
+    w = study.omega
+    space = np.geomspace if w.spacing == "log" else np.linspace
+    return space(w.start, w.stop, w.num)
 
 
 def design_points(study: DesignStudy) -> list[tuple[float, float]]:
     """All (omega, h_ratio) points of the map, omega outer, in table order."""
-    omegas = np.linspace(study.omega.start, study.omega.stop, study.omega.num)
-    return [(float(w), float(r)) for w in omegas for r in study.h_ratio]
+    return [(float(w), float(r)) for w in design_omegas(study) for r in study.h_ratio]
 
 
 def chunk_points(study: DesignStudy, chunk: int) -> list[tuple[float, float]]:
@@ -54,9 +81,32 @@ def chunk_points(study: DesignStudy, chunk: int) -> list[tuple[float, float]]:
     return design_points(study)[start : start + study.chunk_size]
 
 
-def point_model(model: ModelParams, omega: float, h_ratio: float) -> ModelParams:
-    """Return the model at one point of the map: omega given, h2 = h_ratio * h1."""
-    return model.model_copy(update={"omega": omega, "h2": h_ratio * model.h1})
+def forcing_amplitude(f: float, omega: float, forcing: Forcing) -> float:
+    """Force amplitude at ``omega``: ``f`` (constant) or ``f * omega**2`` (unbalance)."""
+    return f if forcing == "constant" else f * omega**2
+
+
+def point_model(
+    model: ModelParams, omega: float, h_ratio: float, forcing: Forcing = "constant"
+) -> ModelParams:
+    """Return the model at one point of the map: omega, h2 = h_ratio * h1, f by ``forcing``."""
+    update = {"omega": omega, "h2": h_ratio * model.h1}
+    return model.model_copy(update=update | {"f": forcing_amplitude(model.f, omega, forcing)})
+
+
+def scales_from_constant(model: ModelParams) -> bool:
+    """Whether the unbalance rows follow from the constant ones by scaling (x0 = v0 = 0).
+
+    With the signs of v fixed, eqs (1)-(4) and (9)-(12), Newmark's step and
+    the exact phases are linear in (f, x0, v0, x, v, a), and law (4) and the
+    reduced step look only at signs and at ratios of velocities. From
+    x0 = v0 = 0, multiplying f by lam = omega^2 > 0 multiplies every state of
+    every run, exact or numerical, by lam and keeps every switch time: the
+    drifts and the mean velocity scale by omega^2 and each relative error is
+    unchanged. A non-zero v0 would have to be scaled too, so the rows are
+    computed directly then.
+    """
+    return model.x0 == 0.0 and model.v0 == 0.0
 
 
 def design_table(
@@ -65,12 +115,12 @@ def design_table(
     points: list[tuple[float, float]],
     progress: Callable[[int, int], None] | None = None,
 ) -> pd.DataFrame:
-    """Compute the design table at ``points``: one row per point, step size and method.
+    """Compute the design table at ``points``: one row per point, forcing, step size and method.
 
     Parameters
     ----------
     study : DesignStudy
-        Step sizes, methods and periods.
+        Step sizes, methods, forcings and periods.
     model : ModelParams
         The config's model (h1, f, x0, v0).
     points : list of (omega, h_ratio)
@@ -81,7 +131,11 @@ def design_table(
     Returns
     -------
     pandas.DataFrame
-        Columns :data:`DESIGN_COLUMNS`.
+        Columns :data:`DESIGN_COLUMNS`; points in the order given, then the
+        forcings of ``study.forcing``, then step sizes, then methods. Where
+        :func:`scales_from_constant` holds, the unbalance rows are the
+        constant ones with :data:`SCALED_COLUMNS` times omega^2 and the same
+        relative error; otherwise they are runs of their own.
     """
     blocks = []
     step = PROGRESS_BLOCK if progress else max(len(points), 1)
@@ -95,17 +149,35 @@ def design_table(
 
 
 def _block(study: DesignStudy, model: ModelParams, points: list) -> pd.DataFrame:
-    models = [point_model(model, w, r) for w, r in points]
-    exact = np.array([exact_drifts(p, study.periods) for p in models])
+    """Rows of ``points`` for every forcing, in table order."""
+    if scales_from_constant(model):
+        constant = _forcing_rows(study, model, points, "constant")
+        frames = {"constant": constant, "unbalance": scale_to_unbalance(constant)}
+    else:
+        frames = {f: _forcing_rows(study, model, points, f) for f in study.forcing}
+    per_point = len(study.steps_per_period) * len(study.method)
+    parts = [frames[f] for f in study.forcing]
+    rows = np.arange(len(points) * per_point)
+    # point outer, then forcing, then the variants of the point
+    order = np.lexsort(
+        (
+            np.tile(rows % per_point, len(parts)),
+            np.repeat(np.arange(len(parts)), len(rows)),
+            np.tile(rows // per_point, len(parts)),
+        )
+    )
+    return pd.concat(parts, ignore_index=True).iloc[order].reset_index(drop=True)
+
+
+def _forcing_rows(
+    study: DesignStudy, model: ModelParams, points: list, forcing: Forcing
+) -> pd.DataFrame:
+    """Rows of ``points`` for one forcing, computed: point outer, then step size, then method."""
+    models = [point_model(model, w, r, forcing) for w, r in points]
     variants = [(n, m) for n in study.steps_per_period for m in study.method]
-    cases = [
-        Case(model=p, steps_per_period=n, method=m, periods=study.periods)
-        for p in models
-        for n, m in variants
-    ]
-    drift = drift_last_period_batch(cases)
+    runs = [(p, n, m) for p in models for n, m in variants]
+    drift, last, steady = drift_runs(runs, study.periods)
     k = len(variants)
-    last, steady = np.repeat(exact[:, 0], k), np.repeat(exact[:, 1], k)
     omega = np.repeat([w for w, _ in points], k)
     return pd.DataFrame(
         {
@@ -113,7 +185,8 @@ def _block(study: DesignStudy, model: ModelParams, points: list) -> pd.DataFrame
             "h_ratio": np.repeat([r for _, r in points], k),
             "h1": model.h1,
             "h2": np.repeat([p.h2 for p in models], k),
-            "f": model.f,
+            "f": np.repeat([p.f for p in models], k),
+            "forcing": forcing,
             "steps_per_period": np.tile([n for n, _ in variants], len(points)).astype(np.int64),
             "method": np.tile([m for _, m in variants], len(points)),
             "periods": np.int64(study.periods),
@@ -127,13 +200,59 @@ def _block(study: DesignStudy, model: ModelParams, points: list) -> pd.DataFrame
     )
 
 
+def drift_runs(
+    runs: Sequence[tuple[ModelParams, int, Method]], periods: int, steady: bool = True
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Numerical and exact drifts over the last period of many runs at once.
+
+    Parameters
+    ----------
+    runs : sequence of (model, steps_per_period, method)
+        One numerical run each, all advanced together by the batch solver.
+    periods : int
+        Length of every run, in periods.
+    steady : bool, optional
+        Whether to compute the exact steady drift too (NaN otherwise).
+
+    Returns
+    -------
+    drift, drift_exact, drift_steady_exact : ndarray, shape (len(runs),)
+        The run's drift over its last period, the exact drift over the same
+        period, and the exact steady drift (each exact value computed once
+        per distinct model).
+    """
+    models = list(dict.fromkeys(p for p, _, _ in runs))
+    exact = dict(zip(models, (exact_drifts(p, periods, steady) for p in models), strict=True))
+    cases = [Case(model=p, steps_per_period=n, method=m, periods=periods) for p, n, m in runs]
+    drift = drift_last_period_batch(cases)
+    last = np.array([exact[p][0] for p, _, _ in runs], dtype=np.float64)
+    settled = np.array([exact[p][1] for p, _, _ in runs], dtype=np.float64)
+    return drift, last, settled
+
+
+def scale_to_unbalance(constant: pd.DataFrame) -> pd.DataFrame:
+    """Derive the unbalance rows from the constant ones (where :func:`scales_from_constant`).
+
+    Every column of :data:`SCALED_COLUMNS` is multiplied by omega^2; the
+    relative error is kept as it is, being the same number.
+    """
+    scaled = constant.copy()
+    factor = scaled["omega"].to_numpy() ** 2
+    for name in SCALED_COLUMNS:
+        scaled[name] = scaled[name].to_numpy() * factor
+    scaled["forcing"] = "unbalance"
+    return scaled
+
+
 def largest_errors(table: pd.DataFrame) -> pd.DataFrame:
-    """Per method and step size: the largest |drift_rel_error| and where it occurs."""
+    """Per forcing, method and step size: the largest |drift_rel_error| of the grid, and where."""
     rows = []
-    for (method, steps), group in table.groupby(["method", "steps_per_period"], sort=False):
+    keys = ["forcing", "method", "steps_per_period"]
+    for (forcing, method, steps), group in table.groupby(keys, sort=False):
         i = group["drift_rel_error"].abs().idxmax()
         rows.append(
             {
+                "forcing": forcing,
                 "method": method,
                 "steps_per_period": steps,
                 "drift_rel_error": float(table.at[i, "drift_rel_error"]),
@@ -144,8 +263,205 @@ def largest_errors(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def refine_largest_errors(
+    table: pd.DataFrame, study: DesignStudy, model: ModelParams
+) -> pd.DataFrame:
+    """Each largest error of the grid, refined locally in omega.
+
+    For each (forcing, method, step size), the :data:`REFINE_CANDIDATES`
+    largest local maxima of |drift_rel_error| along omega (over all friction
+    ratios; an end of the range counts) are each searched between their two
+    grid neighbours: :data:`REFINE_ROUNDS` rounds, each evaluating
+    :data:`REFINE_POINTS` evenly spaced frequencies of the bracket and
+    keeping the neighbours of the largest as the next bracket. Every
+    evaluation of a round goes through one call of :func:`drift_runs`. The
+    largest of the refined values is the result; from rest the unbalance
+    rows repeat the constant ones, whose relative errors they share. Where
+    the error jumps (the
+    conventional method's sawtooth) the search closes in on the jump from
+    the side of the larger values, so the result is the supremum there.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The design table (:data:`DESIGN_COLUMNS`).
+    study : DesignStudy
+        Its settings (periods).
+    model : ModelParams
+        The config's model.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (forcing, method, steps_per_period), in the order of
+        :func:`largest_errors`: ``forcing``, ``method``,
+        ``steps_per_period``, ``h_ratio``, ``omega`` and
+        ``drift_rel_error`` (refined), ``omega_grid`` and
+        ``drift_rel_error_grid`` (the grid's largest), and
+        ``evaluations`` (runs the search took for this row).
+    """
+    # from rest the unbalance errors are the constant ones (scales_from_constant)
+    copied = scales_from_constant(model) and {"constant", "unbalance"} <= set(table["forcing"])
+    searched = table[table["forcing"] == "constant"] if copied else table
+    searches = []  # per candidate: [key, h_ratio, lo, hi, best omega, best error]
+    for key, group in searched.groupby(["forcing", "method", "steps_per_period"], sort=False):
+        found = []
+        for ratio, line in group.groupby("h_ratio", sort=False):
+            line = line.sort_values("omega")
+            w = line["omega"].to_numpy()
+            e = line["drift_rel_error"].to_numpy()
+            size = np.abs(e)
+            padded = np.concatenate(([-np.inf], size, [-np.inf]))
+            peaks = np.flatnonzero((size >= padded[:-2]) & (size >= padded[2:]))
+            for i in peaks:
+                lo, hi = w[max(i - 1, 0)], w[min(i + 1, len(w) - 1)]
+                found.append([key, float(ratio), lo, hi, float(w[i]), float(e[i])])
+        found.sort(key=lambda item: -abs(item[5]))
+        searches += found[:REFINE_CANDIDATES]
+    evaluations = dict.fromkeys([item[0] for item in searches], 0)
+    for _ in range(REFINE_ROUNDS):
+        grids = [np.linspace(item[2], item[3], REFINE_POINTS) for item in searches]
+        runs = [
+            (point_model(model, float(w), item[1], item[0][0]), int(item[0][2]), item[0][1])
+            for item, grid in zip(searches, grids, strict=True)
+            for w in grid
+        ]
+        drift, last, _ = drift_runs(runs, study.periods, steady=False)
+        errors = ((drift - last) / last).reshape(len(searches), REFINE_POINTS)
+        for item, grid, error in zip(searches, grids, errors, strict=True):
+            evaluations[item[0]] += REFINE_POINTS
+            j = int(np.argmax(np.abs(error)))
+            if abs(error[j]) > abs(item[5]):
+                item[4], item[5] = float(grid[j]), float(error[j])
+            # the next bracket: the neighbours of the best point of the round
+            item[2], item[3] = grid[max(j - 1, 0)], grid[min(j + 1, REFINE_POINTS - 1)]
+    grid_largest = largest_errors(table)
+    rows = []
+    for row in grid_largest.itertuples():
+        key = ("constant" if copied else row.forcing, row.method, row.steps_per_period)
+        best = max((item for item in searches if item[0] == key), key=lambda item: abs(item[5]))
+        rows.append(
+            {
+                "forcing": row.forcing,
+                "method": row.method,
+                "steps_per_period": row.steps_per_period,
+                "h_ratio": best[1],
+                "omega": best[4],
+                "drift_rel_error": best[5],
+                "omega_grid": row.omega,
+                "drift_rel_error_grid": row.drift_rel_error,
+                "evaluations": evaluations[key],
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def switch_offsets(
+    table: pd.DataFrame, study: DesignStudy, model: ModelParams, h_ratio: float
+) -> pd.DataFrame:
+    """Where the last period's switches fall inside the conventional steps, along omega.
+
+    The conventional method's steps end at the multiples of T = 2 pi / (N
+    omega). A step that holds a switch uses the old coefficient from the
+    switch to the step's end, a time (1 - offset) T with offset the
+    switch's position in its step as a fraction of T; the error this leaves
+    in the drift grows with that time, and jumps back when a switch passes
+    a step's end as omega changes: the sawtooth of the conventional error.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The design table; its constant-forcing rows at ``h_ratio`` are used.
+    study : DesignStudy
+        Its settings (periods).
+    model : ModelParams
+        The config's model.
+    h_ratio : float
+        The friction ratio to show (one of the map's).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (omega, steps_per_period), omega ascending: ``omega``,
+        ``h_ratio``, ``steps_per_period``, ``offset_backward`` and
+        ``offset_forward`` (offset in [0, 1) of the last switch of the run
+        into the backward phase, and into the forward one), and
+        ``conventional_error`` and ``improved_error`` (drift_rel_error of
+        each method where the map has it, else NaN).
+    """
+    part = table[(table["h_ratio"] == h_ratio) & (table["forcing"] == "constant")]
+    rows = []
+    for omega, at_omega in part.groupby("omega", sort=True):
+        p = point_model(model, float(omega), h_ratio)
+        t_end = study.periods * p.period
+        exact = solve_exact(p, t_end)
+        switches = exact.switch_times
+        # the phase that starts at a switch: coefficient 2 h1 means backward
+        backward = exact.coefs[1:] == 2.0 * p.h1
+        last_backward = switches[backward][-1] if backward.any() else math.nan
+        last_forward = switches[~backward][-1] if (~backward).any() else math.nan
+        for n, runs in at_omega.groupby("steps_per_period", sort=True):
+            T = p.period / n
+            errors = runs.set_index("method")["drift_rel_error"]
+            rows.append(
+                {
+                    "omega": float(omega),
+                    "h_ratio": h_ratio,
+                    "steps_per_period": int(n),
+                    "offset_backward": _offset(last_backward, T),
+                    "offset_forward": _offset(last_forward, T),
+                    "conventional_error": float(errors.get("conventional", math.nan)),
+                    "improved_error": float(errors.get("improved", math.nan)),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def _offset(t: float, T: float) -> float:
+    """Position of ``t`` inside its step of length ``T``, as a fraction in [0, 1)."""
+    return float(t / T - math.floor(t / T))
+
+
+def velocity_trends(table: pd.DataFrame) -> pd.DataFrame:
+    """How the exact mean velocity changes with omega, per forcing and friction ratio.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (forcing, h_ratio): ``trend`` (``falls`` or ``rises``
+        where the velocity is monotonic over the map's omegas, else
+        ``peaks``), ``omega_best`` and ``velocity_best`` (where the mean
+        velocity is largest on the map, an end of the range included), and
+        ``velocity_low`` and ``velocity_high`` at the two ends.
+    """
+    points = table.drop_duplicates(["forcing", "h_ratio", "omega"])
+    rows = []
+    for (forcing, ratio), group in points.groupby(["forcing", "h_ratio"], sort=False):
+        group = group.sort_values("omega")
+        velocity = group["mean_velocity_exact"].to_numpy()
+        steps = np.diff(velocity)
+        trend = "falls" if np.all(steps < 0) else "rises" if np.all(steps > 0) else "peaks"
+        best = int(np.argmax(velocity))
+        rows.append(
+            {
+                "forcing": forcing,
+                "h_ratio": float(ratio),
+                "trend": trend,
+                "omega_best": float(group["omega"].iloc[best]),
+                "velocity_best": float(velocity[best]),
+                "velocity_low": float(velocity[0]),
+                "velocity_high": float(velocity[-1]),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
 def quasi_static_ratios(table: pd.DataFrame) -> np.ndarray:
-    """Exact mean velocity at the lowest omega over its quasi-static limit, per h_ratio."""
+    """Exact mean velocity at the lowest omega over its quasi-static limit, per h_ratio.
+
+    Constant forcing only: under unbalance forcing the limit is zero.
+    """
+    table = table[table["forcing"] == "constant"]
     lowest = table[table["omega"] == table["omega"].min()].drop_duplicates("h_ratio")
     limits = [quasi_static_velocity(r.f, r.h1, r.h2) for r in lowest.itertuples()]
     return lowest["mean_velocity_exact"].to_numpy() / np.array(limits)
