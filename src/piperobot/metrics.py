@@ -142,6 +142,40 @@ def crossing_times(samples: pd.DataFrame) -> np.ndarray:
     return np.sort(np.concatenate((inserted, between)))
 
 
+def last_switch_offsets(exact: ExactSolution, T: float) -> tuple[float, float]:
+    """Where the last switches of the exact solution fall inside steps of length ``T`` from 0.
+
+    A conventional run's steps end at the multiples of T (the last one
+    aside). A step that holds a switch keeps the old coefficient from the
+    switch to its end, for (1 - offset) T, with offset the switch's position
+    in its step as a fraction of T.
+
+    Parameters
+    ----------
+    exact : ExactSolution
+        The exact solution of the run.
+    T : float
+        The time step.
+
+    Returns
+    -------
+    tuple of float
+        The offset in [0, 1) of the last switch into the backward phase
+        (v turns negative, 2h = 2 h1) and of the last one into the forward
+        phase; NaN where there is none.
+    """
+    switches = exact.switch_times
+    backward = exact.coefs[1:] == 2.0 * exact.params.h1
+    offsets = []
+    for times in (switches[backward], switches[~backward]):
+        if not times.size:
+            offsets.append(math.nan)
+            continue
+        steps = times[-1] / T
+        offsets.append(float(steps - math.floor(steps)))
+    return offsets[0], offsets[1]
+
+
 #: A sample lies on the friction law when |P - 2h v| is at most this fraction
 #: of the largest |P| of its run: rounding leaves about 1e-16 of it, the
 #: smallest defect of a switch in the studies is about 1e-6.

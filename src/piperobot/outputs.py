@@ -34,12 +34,16 @@ class StudyFigure:
         Its caption file in the HTML report, ``workflow/report/<report>.rst``.
     group : str
         Its heading among the studies of the HTML report.
+    needs : str
+        ``"grid"`` for a figure of the grid's cases, ``"timing"`` for one
+        drawn only with ``studies.workprecision.timing``, else empty.
     """
 
     name: str
     rule: str
     report: str
     group: str
+    needs: str = ""
 
     @property
     def label(self) -> str:
@@ -49,11 +53,23 @@ class StudyFigure:
 
 #: The study figures, in the order the paper first cites them.
 STUDY_FIGURES = (
-    StudyFigure("force-residuals", "plot_force_residuals", "residuals", "Force-law residual"),
-    StudyFigure("errors-n{steps}", "plot_errors", "errors", "Errors in time"),
+    StudyFigure(
+        "force-residuals", "plot_force_residuals", "residuals", "Force-law residual", "grid"
+    ),
+    StudyFigure("errors-n{steps}", "plot_errors", "errors", "Errors in time", "grid"),
+    StudyFigure("sensitivity", "plot_sensitivity", "sensitivity", "Step sensitivity"),
     StudyFigure("convergence", "plot_convergence", "convergence", "Convergence"),
+    StudyFigure("workprecision", "plot_workprecision", "workprecision", "Work-precision"),
+    StudyFigure(
+        "workprecision-time",
+        "plot_workprecision",
+        "workprecision-time",
+        "Work-precision",
+        "timing",
+    ),
     StudyFigure("design-velocity", "plot_design", "design-velocity", "Design map"),
     StudyFigure("design-errors", "plot_design", "design-errors", "Design map"),
+    StudyFigure("design-sawtooth", "plot_design", "design-sawtooth", "Design map"),
 )
 
 
@@ -67,13 +83,16 @@ def study_figure(name: str, ext: str) -> str:
     return f"{RESULTS}/figures/studies/{name}.{ext}"
 
 
-def study_figure_names(grid_steps: list[int], has_grid: bool) -> list[str]:
-    """File stems of every study figure a config makes, in the paper's order."""
+def study_figure_names(grid_steps: list[int], has_grid: bool, timed: bool = False) -> list[str]:
+    """File stems of every study figure a config makes, in the paper's order.
+
+    ``timed`` says whether the work-precision study measures CPU times.
+    """
     names = []
     for figure in STUDY_FIGURES:
         if "{steps}" in figure.name:
             names += [figure.name.format(steps=n) for n in grid_steps]
-        elif figure.rule != "plot_force_residuals" or has_grid:
+        elif {"grid": has_grid, "timing": timed}.get(figure.needs, True):
             names.append(figure.name)
     return names
 

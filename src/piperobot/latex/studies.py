@@ -13,10 +13,18 @@ import math
 import numpy as np
 import pandas as pd
 
-from piperobot.config import ConvergenceStudy, DesignStudy
-from piperobot.latex.text import format_number
+from piperobot.config import (
+    PAPER_STEPS,
+    ConvergenceStudy,
+    DesignStudy,
+    SensitivityStudy,
+    WorkPrecisionStudy,
+)
+from piperobot.latex.text import format_number, macros_tex
 from piperobot.outputs import STUDY_FIGURES, in_results, study_figure, study_figure_names
 from piperobot.studies.convergence import ORDER_METRICS
+from piperobot.studies.design import REFINE_CANDIDATES, REFINE_POINTS, REFINE_ROUNDS
+from piperobot.studies.sensitivity import RATIO_METRICS
 
 #: Width and caption of each study figure, by the name in :data:`piperobot.outputs.STUDY_FIGURES`
 #: (``{steps}`` stands for the step size of a grid figure).
@@ -39,27 +47,67 @@ STUDY_CAPTIONS = {
         r"Errors against the time step $T$ for both methods, with reference "
         r"slopes 1 (dotted) and 2 (dashed).",
     ),
+    "sensitivity": (
+        r"\textwidth",
+        r"Ratio of the conventional to the improved method's error against the time "
+        r"step $T$, one panel per metric: filled circles, the commensurate steps "
+        r"$T = 2\pi/(N\omega)$ with integer $N$ from \pr{sens}{start} to \pr{sens}{stop}; "
+        r"open triangles, \pr{sens}{count_incommensurate} steps with non-integer $N$ "
+        r"between them. Dashed lines mark the original study's steps $2\pi/40$ and "
+        r"$2\pi/80$.",
+    ),
+    "workprecision": (
+        r"\textwidth",
+        r"Error against cost over \pr{wp}{periods} periods: the largest displacement "
+        r"error (left) and the size of the relative error of the drift over the last "
+        r"period (right) against the calls of the right-hand side (for Newmark, one "
+        r"force evaluation a step). Orange and blue: conventional and improved Newmark "
+        r"over the ladder of steps; each other colour a solver of \texttt{solve\_ivp} "
+        r"over the ladder of tolerances, solid with an event at $\dot{x} = 0$, dashed "
+        r"without. The batch runs of the improved method cost the same per case in "
+        r"calls and lie on its curve.",
+    ),
+    "workprecision-time": (
+        r"\textwidth",
+        r"As Figure~\ref{fig:workprecision}, against the CPU time of one run (for the "
+        r"batch solver, per case), the median of \pr{wp}{repeats} runs on "
+        r"\pr{wp}{cpu}.",
+    ),
     "design-velocity": (
-        r"0.62\textwidth",
+        r"\textwidth",
         r"Exact mean velocity against the excitation frequency, one curve per "
-        r"friction ratio $h_2/h_1$; dashed, the quasi-static limit of each.",
+        r"friction ratio $h_2/h_1$: left, at constant force amplitude $f$, with "
+        r"the quasi-static limit of each curve dashed; right, under the force "
+        r"$f\omega^2$ of an unbalanced rotor.",
     ),
     "design-errors": (
         r"\textwidth",
         r"Size of the relative error of the drift over the last period, "
         r"numerical against exact, in per cent, for each method (colour) and number "
-        r"of steps per period $N$ (line style), against the excitation frequency; "
-        r"one panel per friction ratio. A dip to small values marks a change of "
-        r"sign of the error.",
+        r"of steps per period $N$ (line style), against the excitation frequency, "
+        r"at constant force amplitude (under the unbalance forcing from rest the "
+        r"relative errors are the same); one panel per friction ratio. A sharp dip "
+        r"to small values is a change of sign: \pr{design}{sign_caption}.",
+    ),
+    "design-sawtooth": (
+        r"\textwidth",
+        r"Why the conventional drift error is a sawtooth in $\omega$, at "
+        r"$h_2/h_1 = \pr{design}{sawtooth_h_ratio}$. Top: the relative drift error of "
+        r"both methods in per cent. Bottom: where the run's last switch into the "
+        r"backward phase (squares) and into the forward phase (circles) falls inside "
+        r"its conventional step, as a fraction of the step. Each jump of the "
+        r"conventional error comes where a switch passes the end of a step.",
     ),
 }
 
 
-def study_figures_tex(grid_steps: list[int], has_grid: bool) -> str:
+def study_figures_tex(grid_steps: list[int], has_grid: bool, timed: bool = False) -> str:
     r"""Define ``\studyfloat{<name>}`` for every study figure, and ``\errorfigures``.
 
     ``\studyfloat{errors}`` places the floats of every grid step size;
-    ``\errorfigures`` is a reference to them for the text.
+    ``\errorfigures`` is a reference to them for the text. A figure the
+    config does not make (the timed work-precision figure without
+    ``timing``) is defined empty, so that the text may place it anyway.
     """
     lines = [
         "% The study figures; written by piperobot, do not edit.",
@@ -68,7 +116,7 @@ def study_figures_tex(grid_steps: list[int], has_grid: bool) -> str:
         r"\csname studyfig@#1\endcsname\else"
         r"\PackageError{piperobot}{No study figure #1}{}\fi}",
     ]
-    made = set(study_figure_names(grid_steps, has_grid))
+    made = set(study_figure_names(grid_steps, has_grid, timed))
     for figure in STUDY_FIGURES:
         width, caption = STUDY_CAPTIONS[figure.name]
         per_step = "{steps}" in figure.name
@@ -150,22 +198,318 @@ def convergence_macros(
     return values
 
 
-def design_macros(
-    largest: pd.DataFrame, quasi_static: np.ndarray, study: DesignStudy
-) -> dict[tuple[str, str], str]:
-    """Numbers of the design map for the text: key ``design``.
+#: Short names of the sensitivity ratios in the macros, by metric.
+SENSITIVITY_NAMES = {
+    "force_error_origin": "origin",
+    "force_error_later": "later",
+    "max_abs_x_error": "x",
+    "drift_per_period_error": "drift",
+    "crossing_time_error": "switch",
+}
+#: Short names of the two sets of steps of the sensitivity study.
+SENSITIVITY_SETS = {"commensurate": "comm", "incommensurate": "incomm"}
 
-    Names: ``points``, ``omega_start``, ``omega_stop``, ``periods``,
-    ``h_ratios``; for each method and step size ``<method>_n<N>`` (the
-    largest relative drift error, in per cent) and ``<method>_n<N>_where``;
-    ``largest``, all of them as one phrase; ``qs_lowest`` and ``qs_highest``,
-    the smallest and largest ratio of the exact mean velocity at the lowest
-    omega to its quasi-static limit over the h_ratio values.
+
+def sensitivity_macros(
+    ratios: pd.DataFrame, summary: pd.DataFrame, study: SensitivityStudy
+) -> dict[tuple[str, str], str]:
+    """Numbers of the step sensitivity study for the text: key ``sens``.
+
+    Names: ``start``, ``stop``, ``periods``, ``count_commensurate`` and
+    ``count_incommensurate`` (steps in each set); for each ratio (short
+    name ``origin``, ``later``, ``x``, ``drift`` or ``switch``, see
+    :data:`SENSITIVITY_NAMES`) and set (``comm``, ``incomm``):
+    ``<ratio>_<set>_<stat>`` with stat ``min``, ``p10``, ``median``,
+    ``p90``, ``max``, ``at_min`` and ``at_max`` (the steps per period
+    there); for each of the original study's steps N: ``<ratio>_n<N>`` (its
+    ratio) and ``<ratio>_n<N>_rank`` (the per cent of the commensurate
+    steps with a smaller ratio), and ``held_backward_n<N>`` and
+    ``held_forward_n<N>``: how long the conventional step that holds the
+    run's last switch into each phase keeps the old coefficient, (1 -
+    offset) T, in units of time.
 
     Parameters
     ----------
-    largest : pandas.DataFrame
-        :func:`piperobot.studies.design.largest_errors`.
+    ratios, summary : pandas.DataFrame
+        :func:`piperobot.studies.sensitivity.sensitivity_ratios` and its
+        :func:`~piperobot.studies.sensitivity.sensitivity_summary`.
+    study : SensitivityStudy
+        The study's settings.
+    """
+    commensurate = ratios[ratios["commensurate"]]
+    values = {
+        ("sens", "start"): str(study.steps_per_period.start),
+        ("sens", "stop"): str(study.steps_per_period.stop),
+        ("sens", "periods"): f"{study.periods:g}",
+        ("sens", "count_commensurate"): str(len(commensurate)),
+        ("sens", "count_incommensurate"): str(len(ratios) - len(commensurate)),
+    }
+    for row in summary.itertuples():
+        name = f"{SENSITIVITY_NAMES[row.metric]}_{SENSITIVITY_SETS[row.set]}"
+        for stat in ("min", "p10", "median", "p90", "max"):
+            values["sens", f"{name}_{stat}"] = format_number(getattr(row, stat), "num3")
+        for stat in ("at_min", "at_max"):
+            values["sens", f"{name}_{stat}"] = _steps(getattr(row, f"steps_per_period_{stat}"))
+    by_steps = ratios.set_index("steps_per_period")
+    for n in PAPER_STEPS:
+        if float(n) not in by_steps.index:
+            continue
+        row = by_steps.loc[float(n)]
+        for metric in RATIO_METRICS:
+            name = f"{SENSITIVITY_NAMES[metric]}_n{n}"
+            ratio = float(row[f"{metric}_ratio"])
+            below = (commensurate[f"{metric}_ratio"] < ratio).mean()
+            values["sens", name] = format_number(ratio, "num3")
+            values["sens", f"{name}_rank"] = f"{100.0 * below:.0f}"
+        for phase in ("backward", "forward"):
+            held = (1.0 - float(row[f"offset_{phase}"])) * float(row["T"])
+            values["sens", f"held_{phase}_n{n}"] = format_number(held, "num3")
+    return values
+
+
+#: Names of the error targets of the work-precision macros.
+TARGET_NAMES = {1e-2: "t2", 1e-3: "t3", 1e-4: "t4", 1e-5: "t5", 1e-6: "t6", 1e-8: "t8"}
+
+
+def workprecision_macros(
+    cost: pd.DataFrame,
+    reach: pd.DataFrame,
+    study: WorkPrecisionStudy,
+    timings: pd.DataFrame | None = None,
+    reach_time: pd.DataFrame | None = None,
+) -> dict[tuple[str, str], str]:
+    """Numbers and statements of the work-precision study for the text: key ``wp``.
+
+    Names: ``periods``, ``solvers`` (a list in words), ``rtol_loosest``,
+    ``rtol_tightest``, ``atol_factor``, ``coarsest``, ``finest``,
+    ``batch_cases``, ``batch_finest``, ``fewest_settings`` (the fewest
+    settings of any series); ``who_wins``, a sentence saying which series
+    reaches each error target of ``reach`` with the fewest right-hand-side
+    calls and by how much; for each target name of :data:`TARGET_NAMES`,
+    ``best_<t>``, ``best_<t>_calls``, ``improved_<t>_calls`` and
+    ``factor_<t>`` (the improved Newmark's calls over the best); ``x_ratios``,
+    ``x_ratio_min`` and ``x_ratio_max`` (conventional over improved Newmark
+    displacement error at each step of the ladder); ``event_share_min``
+    and ``event_share_max`` (event-function calls per right-hand-side call,
+    in per cent); ``events_smallest`` (each event-located solver's smallest
+    displacement error, a list) and ``events_smallest_worst`` (the largest
+    of them); ``events_loosest`` and ``events_tightest``, phrases comparing
+    each solver's error with and without events at the loosest and the
+    tightest rtol. With ``timings``: ``cpu``, ``repeats`` and
+    ``time_who_wins``, the same sentence in CPU time.
+
+    Parameters
+    ----------
+    cost, reach : pandas.DataFrame
+        The frames ``cost`` and ``reach`` of
+        :func:`piperobot.studies.workprecision.workprecision_study`.
+    study : WorkPrecisionStudy
+        The study's settings.
+    timings, reach_time : pandas.DataFrame, optional
+        Its frames ``timings`` and ``reach_time``, when it was timed.
+    """
+    solvers = list(study.solvers)
+    values = {
+        ("wp", "periods"): f"{study.periods:g}",
+        ("wp", "solvers"): _words(solvers),
+        ("wp", "rtol_loosest"): format_number(max(study.rtol), "sci"),
+        ("wp", "rtol_tightest"): format_number(min(study.rtol), "sci"),
+        ("wp", "atol_factor"): format_number(study.atol_factor, "sci"),
+        ("wp", "coarsest"): str(min(study.steps_per_period)),
+        ("wp", "finest"): str(max(study.steps_per_period)),
+        ("wp", "batch_cases"): f"{study.batch_cases:,}".replace(",", "{,}"),
+        ("wp", "batch_finest"): str(
+            max(
+                (n for n in study.steps_per_period if n <= study.batch_max_steps_per_period),
+                default=0,
+            )
+        ),
+        ("wp", "fewest_settings"): str(int(cost.groupby("label", sort=False).size().min())),
+        ("wp", "who_wins"): _who_wins(reach, _calls),
+    }
+    improved_label = "improved Newmark"
+    for target, name in TARGET_NAMES.items():
+        at = reach[(reach["target"] == target) & reach["reached"]]
+        if at.empty:
+            continue
+        best = at.loc[at["cost"].idxmin()]
+        values["wp", f"best_{name}"] = _series_tex(str(best["label"]))
+        values["wp", f"best_{name}_calls"] = _calls(float(best["cost"]))
+        mine = at[at["label"] == improved_label]
+        values["wp", f"improved_{name}_calls"] = (
+            _calls(float(mine["cost"].iloc[0])) if len(mine) else "not reached"
+        )
+        values["wp", f"factor_{name}"] = (
+            format_number(float(mine["cost"].iloc[0]) / float(best["cost"]), "num3")
+            if len(mine)
+            else "---"
+        )
+    newmark = cost[cost["integrator"] == "newmark"]
+    by_step = newmark.pivot(index="steps_per_period", columns="method", values="max_abs_x_error")
+    if {"conventional", "improved"} <= set(by_step.columns):
+        ratio = (by_step["conventional"] / by_step["improved"]).to_numpy()
+        values["wp", "x_ratios"] = ", ".join(format_number(r, "num3") for r in ratio)
+        values["wp", "x_ratio_min"] = format_number(float(np.min(ratio)), "num3")
+        values["wp", "x_ratio_max"] = format_number(float(np.max(ratio)), "num3")
+    ivp = cost[cost["integrator"] == "solve_ivp"]
+    located = ivp[ivp["events"]]
+    if len(located):
+        share = 100.0 * located["n_event_calls"] / located["rhs_calls"]
+        values["wp", "event_share_min"] = f"{share.min():.0f}"
+        values["wp", "event_share_max"] = f"{share.max():.0f}"
+        smallest = located.groupby("method", sort=False)["max_abs_x_error"].min()
+        values["wp", "events_smallest"] = _words(
+            [f"{format_number(e, 'sci')} ({m})" for m, e in smallest.items()]
+        )
+        values["wp", "events_smallest_worst"] = format_number(float(smallest.max()), "sci")
+    for name, rtol in (("loosest", max(study.rtol)), ("tightest", min(study.rtol))):
+        at = ivp[ivp["rtol"] == rtol].set_index(["method", "events"])["max_abs_x_error"]
+        pairs = [
+            f"{format_number(at[(m, True)], 'sci')} against {format_number(at[(m, False)], 'sci')}"
+            f" ({m})"
+            for m in solvers
+            if (m, True) in at.index and (m, False) in at.index
+        ]
+        values["wp", f"events_{name}"] = _words(pairs)
+    if timings is not None and reach_time is not None:
+        values["wp", "cpu"] = str(timings["cpu"].iloc[0])
+        values["wp", "repeats"] = str(int(timings["repeats"].iloc[0]))
+        values["wp", "time_who_wins"] = _who_wins(reach_time, _milliseconds)
+    return values
+
+
+def workprecision_tex(values: dict[tuple[str, str], str], timed: bool) -> str:
+    r"""Write the macros file of the work-precision study, with the switch ``\ifwptimed``.
+
+    The text reads ``\ifwptimed ... \else ... \fi`` to say the measured CPU
+    times only when the build measured them.
+    """
+    switch = r"\newif\ifwptimed" + ("\n" + r"\wptimedtrue" if timed else "") + "\n"
+    return macros_tex(values, "Numbers of the work-precision study") + switch
+
+
+def reach_table_tex(reach: pd.DataFrame) -> str:
+    """Booktabs table: right-hand-side calls of each series to reach each error target.
+
+    One row per series, one column per target; a cell is the fewest calls
+    of a setting at or below the target, with the setting under it, or a
+    dash where no setting of the series reaches it. The fewest calls of a
+    column are set in bold.
+    """
+    targets = list(dict.fromkeys(reach["target"]))
+    labels = list(dict.fromkeys(reach["label"]))
+    table = reach.set_index(["label", "target"])
+    best = {t: reach[(reach["target"] == t) & reach["reached"]]["cost"].min() for t in targets}
+    lines = [
+        r"\begin{tabular}{@{}l" + "r" * len(targets) + "@{}}",
+        r"\toprule",
+        " & ".join(["series", *[f"$\\le {format_number(t, 'sci')}$" for t in targets]]) + r" \\",
+        r"\midrule",
+    ]
+    for label in labels:
+        cells = [_series_tex(label)]
+        for t in targets:
+            row = table.loc[(label, t)]
+            if not row["reached"]:
+                cells.append("---")
+                continue
+            calls = f"{float(row['cost']):,.0f}".replace(",", "{,}")
+            cells.append(rf"\textbf{{{calls}}}" if row["cost"] == best[t] else calls)
+        lines.append(" & ".join(cells) + r" \\")
+    lines += [r"\bottomrule", r"\end{tabular}", ""]
+    return "\n".join(lines)
+
+
+def _who_wins(reach: pd.DataFrame, show) -> str:
+    """One sentence: per target, the cheapest series and the improved Newmark's cost."""
+    parts = []
+    for target in dict.fromkeys(reach["target"]):
+        at = reach[(reach["target"] == target) & reach["reached"]]
+        if at.empty:
+            continue
+        best = at.loc[at["cost"].idxmin()]
+        mine = at[at["label"] == "improved Newmark"]
+        bound = rf"$\le {format_number(target, 'sci')}$"
+        text = rf"{bound}: {_series_tex(str(best['label']))}, {show(float(best['cost']))}"
+        if best["label"] == "improved Newmark":
+            others = at[at["integrator"] == "solve_ivp"]
+            if len(others):
+                runner = others.loc[others["cost"].idxmin()]
+                factor = float(runner["cost"]) / float(best["cost"])
+                text += (
+                    rf" ({format_number(factor, 'num3')} times fewer than "
+                    rf"{_series_tex(str(runner['label']))})"
+                )
+        elif len(mine):
+            factor = float(mine["cost"].iloc[0]) / float(best["cost"])
+            text += (
+                rf" (the improved Newmark {show(float(mine['cost'].iloc[0]))}, "
+                rf"{format_number(factor, 'num3')} times as much)"
+            )
+        else:
+            text += " (the improved Newmark does not reach it on its ladder)"
+        parts.append(text)
+    return "; ".join(parts) if parts else "no series reaches any target"
+
+
+def _series_tex(label: str) -> str:
+    """Write a series label for the text: ``RK45, events`` as RK45 (typewriter) with events."""
+    solver, _, events = label.partition(", ")
+    if events in ("events", "no events"):
+        return rf"\texttt{{{solver}}} {'with' if events == 'events' else 'without'} events"
+    return label
+
+
+def _steps(value: float) -> str:
+    """Write steps per period: an integer as such, another number to three digits."""
+    return str(int(value)) if float(value).is_integer() else format_number(value, "num3")
+
+
+def _calls(value: float) -> str:
+    return f"{value:,.0f}".replace(",", "{,}") + " calls"
+
+
+def _milliseconds(value: float) -> str:
+    return f"{format_number(1e3 * value, 'num3')} ms"
+
+
+def _words(items: list[str]) -> str:
+    """Join words as ``a``, ``a and b``, ``a, b and c``."""
+    if len(items) <= 1:
+        return "".join(items)
+    return ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def design_macros(
+    summary: dict[str, pd.DataFrame], quasi_static: np.ndarray, study: DesignStudy
+) -> dict[tuple[str, str], str]:
+    """Numbers and statements of the design map for the text: key ``design``.
+
+    Names: ``points``, ``num``, ``spacing`` (``logarithmically`` or
+    ``evenly``), ``omega_start``, ``omega_stop``, ``periods``, ``h_ratios``,
+    ``steps`` (the numbers of steps per period, in words); for each method
+    and step size at constant forcing, ``<method>_n<N>`` (the largest
+    relative drift error after refinement, in per cent),
+    ``<method>_n<N>_where``, ``<method>_n<N>_grid`` (the grid's largest,
+    before refinement) and ``<method>_n<N>_grid_where``; ``largest`` and
+    ``largest_grid``, each set as one phrase; ``half_shift`` (the largest
+    relative change, in per cent, of a refined value when it is refined
+    from every other frequency instead); ``unbalance_same`` (whether the
+    unbalance maxima equal the constant ones); ``refine_rounds``,
+    ``refine_points``, ``refine_candidates``; ``sign_caption`` and
+    ``sign_text`` (where each method's error changes sign);
+    ``constant_trend``, ``unbalance_trend`` and ``best_frequency``; for the
+    sawtooth, ``sawtooth_h_ratio`` and, per step size,
+    ``wraps_backward_n<N>`` and ``wraps_forward_n<N>`` (how often each
+    switch passes a step end across the map); ``qs_lowest`` and
+    ``qs_highest``, the smallest and largest ratio of the exact mean
+    velocity at the lowest omega to its quasi-static limit (constant
+    forcing) over the h_ratio values.
+
+    Parameters
+    ----------
+    summary : dict of str to pandas.DataFrame
+        :func:`piperobot.studies.design.design_summary`.
     quasi_static : ndarray
         :func:`piperobot.studies.design.quasi_static_ratios`.
     study : DesignStudy
@@ -173,30 +517,134 @@ def design_macros(
     """
     values = {
         ("design", "points"): str(study.n_points),
+        ("design", "num"): str(study.omega.num),
+        ("design", "spacing"): "logarithmically" if study.omega.spacing == "log" else "evenly",
         ("design", "omega_start"): format_number(study.omega.start),
         ("design", "omega_stop"): format_number(study.omega.stop),
         ("design", "periods"): str(study.periods),
         ("design", "h_ratios"): ", ".join(format_number(r) for r in study.h_ratio),
+        ("design", "steps"): _words([str(n) for n in study.steps_per_period]),
+        ("design", "refine_rounds"): str(REFINE_ROUNDS),
+        ("design", "refine_points"): str(REFINE_POINTS),
+        ("design", "refine_candidates"): str(REFINE_CANDIDATES),
     }
-    phrases: dict[str, list[str]] = {}
-    for row in largest.itertuples():
+    largest = summary["largest"]
+    shown = largest[largest["forcing"] == "constant"]
+    if shown.empty:
+        shown = largest[largest["forcing"] == largest["forcing"].iloc[0]]
+    phrases: dict[str, dict[str, list[str]]] = {"refined": {}, "grid": {}}
+    for row in shown.itertuples():
         name = f"{row.method}_n{row.steps_per_period}"
-        percent = format_number(100.0 * row.drift_rel_error, "num3")
-        where = (
-            rf"$\omega = {format_number(row.omega, 'num3')}$, "
-            rf"$h_2/h_1 = {format_number(row.h_ratio, 'num3')}$"
+        for kind, error, omega in (
+            ("refined", row.drift_rel_error, row.omega),
+            ("grid", row.drift_rel_error_grid, row.omega_grid),
+        ):
+            percent = format_number(100.0 * error, "num3")
+            where = (
+                rf"$\omega = {format_number(omega, 'num3')}$, "
+                rf"$h_2/h_1 = {format_number(row.h_ratio, 'num3')}$"
+            )
+            suffix = "" if kind == "refined" else "_grid"
+            values["design", f"{name}{suffix}"] = percent
+            values["design", f"{name}{suffix}_where"] = where
+            phrases[kind].setdefault(str(row.method), []).append(
+                rf"{percent}\,\% at $N = {row.steps_per_period}$ ({where})"
+            )
+    for kind, suffix in (("refined", ""), ("grid", "_grid")):
+        values["design", f"largest{suffix}"] = "; ".join(
+            f"{method}: " + ", ".join(items) for method, items in phrases[kind].items()
         )
-        values["design", name] = percent
-        values["design", f"{name}_where"] = where
-        phrases.setdefault(str(row.method), []).append(
-            rf"{percent}\,\% at $N = {row.steps_per_period}$ ({where})"
+    half = summary["largest_half"].set_index(["forcing", "method", "steps_per_period"])
+    full = largest.set_index(["forcing", "method", "steps_per_period"])
+    shift = (half["drift_rel_error"] / full["drift_rel_error"] - 1.0).abs().max()
+    values["design", "half_shift"] = format_number(100.0 * float(shift), "num3")
+    by_forcing = {
+        f: g.set_index(["method", "steps_per_period"]) for f, g in largest.groupby("forcing")
+    }
+    if {"constant", "unbalance"} <= set(by_forcing):
+        same = np.array_equal(
+            by_forcing["constant"]["drift_rel_error"].to_numpy(),
+            by_forcing["unbalance"]["drift_rel_error"].to_numpy(),
         )
-    values["design", "largest"] = "; ".join(
-        f"{method}: " + ", ".join(items) for method, items in phrases.items()
+        values["design", "unbalance_same"] = "the same" if same else "not the same"
+    signs = summary["signs"]
+    sizes = dict(zip(shown["method"], shown["drift_rel_error"], strict=True))
+    values["design", "sign_caption"] = _sign_phrase(signs, sizes, study, short=True)
+    values["design", "sign_text"] = _sign_phrase(signs, sizes, study, short=False)
+    trends = summary["trends"]
+    for forcing in ("constant", "unbalance"):
+        part = trends[trends["forcing"] == forcing]
+        if len(part):
+            values["design", f"{forcing}_trend"] = _trend_phrase(part)
+    interior = trends[trends["trend"] == "peaks"]
+    values["design", "best_frequency"] = (
+        "neither forcing has a best frequency on the map"
+        if interior.empty
+        else "the mean velocity peaks inside the map at "
+        + _words(
+            [
+                rf"$\omega = {format_number(r.omega_best, 'num3')}$ ({r.forcing}, "
+                rf"$h_2/h_1 = {format_number(r.h_ratio, 'num3')}$)"
+                for r in interior.itertuples()
+            ]
+        )
     )
+    offsets = summary["offsets"]
+    if len(offsets):
+        values["design", "sawtooth_h_ratio"] = format_number(float(offsets["h_ratio"].iloc[0]))
+        for n, group in offsets.groupby("steps_per_period"):
+            for phase in ("backward", "forward"):
+                jumps = np.abs(np.diff(group[f"offset_{phase}"].to_numpy())) > 0.5
+                values["design", f"wraps_{phase}_n{n}"] = str(int(jumps.sum()))
     values["design", "qs_lowest"] = format_number(float(np.min(quasi_static)), "num3")
     values["design", "qs_highest"] = format_number(float(np.max(quasi_static)), "num3")
     return values
+
+
+def _sign_phrase(
+    signs: pd.DataFrame, largest: dict[str, float], study: DesignStudy, short: bool
+) -> str:
+    """Where the errors of the map change sign, per method (constant forcing).
+
+    ``largest`` holds each method's largest error, whose sign a method that
+    never changes sign has everywhere.
+    """
+    signs = signs[signs["forcing"] == "constant"] if len(signs) else signs
+    parts = []
+    for method in study.method:
+        part = signs[signs["method"] == method] if len(signs) else signs
+        if part.empty:
+            sign = "negative" if largest.get(method, 0.0) < 0 else "positive"
+            parts.append(f"the {method} error is {sign} everywhere")
+            continue
+        places = [
+            rf"$\omega = {format_number(r.omega, 'num3')}$ ($N = {r.steps_per_period}$, "
+            rf"$h_2/h_1 = {format_number(r.h_ratio, 'num3')}$)"
+            for r in part.itertuples()
+        ]
+        if short and len(places) > 3:
+            places = [*places[:3], f"{len(places) - 3} more"]
+        parts.append(f"the {method} error changes sign at " + _words(places))
+    return "; ".join(parts)
+
+
+def _trend_phrase(part: pd.DataFrame) -> str:
+    """How the mean velocity of one forcing changes with omega over the friction ratios."""
+    trends = set(part["trend"])
+    if trends == {"falls"}:
+        return "falls monotonically with $\\omega$ for every friction ratio"
+    if trends == {"rises"}:
+        return "rises monotonically with $\\omega$ for every friction ratio"
+    pieces = [
+        rf"{r.trend} for $h_2/h_1 = {format_number(r.h_ratio, 'num3')}$"
+        + (
+            rf" (largest at $\omega = {format_number(r.omega_best, 'num3')}$)"
+            if r.trend == "peaks"
+            else ""
+        )
+        for r in part.itertuples()
+    ]
+    return _words(pieces)
 
 
 def _order(value: float) -> str:

@@ -28,6 +28,7 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import Case, DesignStudy, Forcing, Method, ModelParams
+from piperobot.metrics import last_switch_offsets
 from piperobot.numerics.batch import drift_last_period_batch
 from piperobot.numerics.exact import solve_exact
 from piperobot.numerics.model import quasi_static_velocity
@@ -359,14 +360,14 @@ def refine_largest_errors(
 def switch_offsets(
     table: pd.DataFrame, study: DesignStudy, model: ModelParams, h_ratio: float
 ) -> pd.DataFrame:
-    """Where the last period's switches fall inside the conventional steps, along omega.
+    """Where the last switches of each run fall inside the conventional steps, along omega.
 
     The conventional method's steps end at the multiples of T = 2 pi / (N
-    omega). A step that holds a switch uses the old coefficient from the
-    switch to the step's end, a time (1 - offset) T with offset the
-    switch's position in its step as a fraction of T; the error this leaves
-    in the drift grows with that time, and jumps back when a switch passes
-    a step's end as omega changes: the sawtooth of the conventional error.
+    omega); a step that holds a switch keeps the old coefficient for
+    (1 - offset) T (:func:`piperobot.metrics.last_switch_offsets`). The
+    error this leaves in the drift grows with that time and jumps back when
+    a switch passes a step's end as omega changes: the sawtooth of the
+    conventional error.
 
     Parameters
     ----------
@@ -393,33 +394,22 @@ def switch_offsets(
     rows = []
     for omega, at_omega in part.groupby("omega", sort=True):
         p = point_model(model, float(omega), h_ratio)
-        t_end = study.periods * p.period
-        exact = solve_exact(p, t_end)
-        switches = exact.switch_times
-        # the phase that starts at a switch: coefficient 2 h1 means backward
-        backward = exact.coefs[1:] == 2.0 * p.h1
-        last_backward = switches[backward][-1] if backward.any() else math.nan
-        last_forward = switches[~backward][-1] if (~backward).any() else math.nan
+        exact = solve_exact(p, study.periods * p.period)
         for n, runs in at_omega.groupby("steps_per_period", sort=True):
-            T = p.period / n
+            backward, forward = last_switch_offsets(exact, p.period / n)
             errors = runs.set_index("method")["drift_rel_error"]
             rows.append(
                 {
                     "omega": float(omega),
                     "h_ratio": h_ratio,
                     "steps_per_period": int(n),
-                    "offset_backward": _offset(last_backward, T),
-                    "offset_forward": _offset(last_forward, T),
+                    "offset_backward": backward,
+                    "offset_forward": forward,
                     "conventional_error": float(errors.get("conventional", math.nan)),
                     "improved_error": float(errors.get("improved", math.nan)),
                 }
             )
     return pd.DataFrame(rows)
-
-
-def _offset(t: float, T: float) -> float:
-    """Position of ``t`` inside its step of length ``T``, as a fraction in [0, 1)."""
-    return float(t / T - math.floor(t / T))
 
 
 def velocity_trends(table: pd.DataFrame) -> pd.DataFrame:
@@ -454,6 +444,60 @@ def velocity_trends(table: pd.DataFrame) -> pd.DataFrame:
             }
         )
     return pd.DataFrame(rows)
+
+
+def sign_changes(table: pd.DataFrame) -> pd.DataFrame:
+    """Where the relative drift error changes sign along omega, per series of the map.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per change: ``forcing``, ``method``, ``steps_per_period``,
+        ``h_ratio`` and ``omega``, the zero of the error by linear
+        interpolation between the two grid frequencies around it.
+    """
+    rows = []
+    keys = ["forcing", "method", "steps_per_period", "h_ratio"]
+    for key, group in table.groupby(keys, sort=False):
+        group = group.sort_values("omega")
+        w = group["omega"].to_numpy()
+        e = group["drift_rel_error"].to_numpy()
+        for i in np.flatnonzero(np.sign(e[:-1]) * np.sign(e[1:]) < 0):
+            zero = w[i] - e[i] * (w[i + 1] - w[i]) / (e[i + 1] - e[i])
+            rows.append(dict(zip(keys, key, strict=True)) | {"omega": float(zero)})
+    return pd.DataFrame(rows, columns=[*keys, "omega"])
+
+
+def every_other_frequency(table: pd.DataFrame) -> pd.DataFrame:
+    """Keep the rows of the map at every other frequency of its grid (the first one kept)."""
+    omegas = np.sort(table["omega"].unique())
+    return table[table["omega"].isin(omegas[::2])].reset_index(drop=True)
+
+
+def design_summary(
+    table: pd.DataFrame, study: DesignStudy, model: ModelParams
+) -> dict[str, pd.DataFrame]:
+    """Compute what the text and the figures take from the map beyond the table itself.
+
+    Returns
+    -------
+    dict of str to pandas.DataFrame
+        ``largest`` (:func:`refine_largest_errors` on the map),
+        ``largest_half`` (the same refined from :func:`every_other_frequency`,
+        the grid with half the frequencies), ``offsets``
+        (:func:`switch_offsets` at the model's own h2/h1 where the map has
+        it, else at its first friction ratio), ``trends``
+        (:func:`velocity_trends`) and ``signs`` (:func:`sign_changes`).
+    """
+    own = model.h2 / model.h1 if model.h1 else math.nan
+    ratio = own if own in study.h_ratio else study.h_ratio[0]
+    return {
+        "largest": refine_largest_errors(table, study, model),
+        "largest_half": refine_largest_errors(every_other_frequency(table), study, model),
+        "offsets": switch_offsets(table, study, model, ratio),
+        "trends": velocity_trends(table),
+        "signs": sign_changes(table),
+    }
 
 
 def quasi_static_ratios(table: pd.DataFrame) -> np.ndarray:

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import METHODS, Case, ModelParams, SensitivityStudy
-from piperobot.metrics import compute_metrics
+from piperobot.metrics import compute_metrics, last_switch_offsets
 from piperobot.numerics.batch import simulate_batch
 from piperobot.numerics.exact import solve_exact
 
@@ -99,7 +99,11 @@ def sensitivity_ratios(study: SensitivityStudy, model: ModelParams) -> pd.DataFr
         metric m of :data:`RATIO_METRICS` the ratio ``m_ratio`` =
         |conventional m| / |improved m|, then ``conventional_m`` and
         ``improved_m``, each method's value (``drift_per_period_error``
-        signed, numerical minus exact).
+        signed, numerical minus exact), then ``offset_backward`` and
+        ``offset_forward``: where the run's last switch into each phase
+        falls inside its conventional step, as a fraction of T
+        (:func:`piperobot.metrics.last_switch_offsets`). On a commensurate
+        step the settled switches fall there every period.
     """
     listed = sensitivity_cases(study, model)
     cases = [case for _, _, case in listed]
@@ -127,6 +131,9 @@ def sensitivity_ratios(study: SensitivityStudy, model: ModelParams) -> pd.DataFr
     for method in METHODS:
         for metric in RATIO_METRICS:
             frame[f"{method}_{metric}"] = by_method[method][metric].to_numpy()
+    offsets = [last_switch_offsets(exact, T) for T in frame["T"]]
+    frame["offset_backward"] = [backward for backward, _ in offsets]
+    frame["offset_forward"] = [forward for _, forward in offsets]
     return frame
 
 
@@ -174,3 +181,9 @@ def sensitivity_summary(ratios: pd.DataFrame) -> pd.DataFrame:
     columns = ["metric", "set", "count", "min", "p10", "median", "p90", "max"]
     columns += ["steps_per_period_at_min", "steps_per_period_at_max"]
     return pd.DataFrame(rows, columns=columns)
+
+
+def sensitivity_study(study: SensitivityStudy, model: ModelParams) -> dict[str, pd.DataFrame]:
+    """Run the study: frames ``ratios`` (:func:`sensitivity_ratios`) and ``summary``."""
+    ratios = sensitivity_ratios(study, model)
+    return {"ratios": ratios, "summary": sensitivity_summary(ratios)}

@@ -522,10 +522,86 @@ def workprecision_timings(
     return frame[list(TIMING_COLUMNS)]
 
 
+#: Targets of max |x - x_exact| at which the series are compared.
+REACH_TARGETS = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-8)
+REACH_COLUMNS = (
+    "target",
+    "label",
+    "integrator",
+    "reached",
+    "steps_per_period",
+    "rtol",
+    "max_abs_x_error",
+    "cost",
+    "n_event_calls",
+)
+
+
+def cheapest_to_reach(
+    frame: pd.DataFrame, cost: str, targets: tuple[float, ...] = REACH_TARGETS
+) -> pd.DataFrame:
+    """Find the cheapest setting of each series whose max |x error| is at or below a target.
+
+    No interpolation between settings: a series reaches a target only
+    through a setting it ran, and a target below its whole ladder is not
+    reached.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The cost frame (:func:`workprecision_cost`) or the timings frame
+        (:func:`workprecision_timings`).
+    cost : str
+        The column to minimise: ``rhs_calls`` or ``cpu_seconds_per_case``.
+    targets : tuple of float
+        Error targets, in units of x.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (target, series), targets as given and series in the
+        frame's order, columns :data:`REACH_COLUMNS`: ``reached`` (bool)
+        and, where reached, the chosen setting (``steps_per_period`` or
+        ``rtol``), its ``max_abs_x_error``, its ``cost`` and its
+        ``n_event_calls`` (NaN or 0 elsewhere).
+    """
+    rows = []
+    for target in targets:
+        for label, series in frame.groupby("label", sort=False):
+            good = series[series["max_abs_x_error"] <= target]
+            row = {"target": target, "label": label, "integrator": series["integrator"].iloc[0]}
+            if good.empty:
+                row |= {"reached": False, "steps_per_period": math.nan, "rtol": math.nan}
+                row |= {"max_abs_x_error": math.nan, "cost": math.nan, "n_event_calls": 0}
+            else:
+                best = good.loc[good[cost].idxmin()]
+                row |= {
+                    "reached": True,
+                    "steps_per_period": best["steps_per_period"],
+                    "rtol": best["rtol"],
+                    "max_abs_x_error": best["max_abs_x_error"],
+                    "cost": best[cost],
+                    "n_event_calls": best.get("n_event_calls", 0),
+                }
+            rows.append(row)
+    return pd.DataFrame(rows, columns=list(REACH_COLUMNS))
+
+
 def workprecision_study(study: WorkPrecisionStudy, model: ModelParams) -> dict[str, pd.DataFrame]:
-    """Run the study: frames ``cost``, and ``timings`` when ``study.timing`` is set."""
+    """Run the study.
+
+    Returns
+    -------
+    dict of str to pandas.DataFrame
+        ``cost`` (:func:`workprecision_cost`) and ``reach`` (its
+        :func:`cheapest_to_reach` in right-hand-side calls); with
+        ``study.timing`` also ``timings`` (:func:`workprecision_timings`)
+        and ``reach_time`` (the same in CPU seconds per case).
+    """
     cost = workprecision_cost(study, model)
-    frames = {"cost": cost}
+    frames = {"cost": cost, "reach": cheapest_to_reach(cost, "rhs_calls")}
     if study.timing:
-        frames["timings"] = workprecision_timings(study, model, cost)
+        timings = workprecision_timings(study, model, cost)
+        frames["timings"] = timings
+        frames["reach_time"] = cheapest_to_reach(timings, "cpu_seconds_per_case")
     return frames
