@@ -39,9 +39,10 @@ CASE_IDS = list(CASES)
 DRAWN = SETTINGS.cases.with_figures()
 GRID_STEPS = SETTINGS.cases.grid_steps()
 GRID_CASES = SETTINGS.cases.grid_ids()
+TIMED = SETTINGS.studies.workprecision.timing
 STUDY_FIGURE_FILES = [
     outputs.study_figure(name, ext)
-    for name in outputs.study_figure_names(GRID_STEPS, bool(GRID_CASES))
+    for name in outputs.study_figure_names(GRID_STEPS, bool(GRID_CASES), TIMED)
     for ext in outputs.FIGURE_FORMATS
 ]
 

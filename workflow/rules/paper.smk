@@ -18,6 +18,7 @@ rule make_tables:
         cases={case_id: case.model_dump_json() for case_id, case in CASES.items()},
         drawn=DRAWN,
         grid_steps=GRID_STEPS,
+        timed=TIMED,
         model=SETTINGS.model.model_dump_json(),
     script:
         "../scripts/make_tables.py"
@@ -28,7 +29,9 @@ rule build_paper:
         tex="paper/main.tex",
         tables=rules.make_tables.output,
         convergence=rules.compute_convergence.output,
-        design=rules.gather_design.output,
+        sensitivity=rules.compute_sensitivity.output,
+        workprecision=rules.compute_workprecision.output,
+        design=rules.summarise_design.output,
         figures=expand(
             [rules.plot_case.output[f"{kind}_pdf"] for kind in outputs.FIGURE_KINDS], case=DRAWN
         ),

@@ -1,6 +1,6 @@
 # Studies beyond the paper: errors in time at each grid step size, the
-# force-law residual of every grid sample, the convergence study and the
-# design map.
+# force-law residual of every grid sample, the step sensitivity, the
+# convergence study, work-precision against solve_ivp and the design map.
 
 
 rule plot_errors:
@@ -30,6 +30,66 @@ rule plot_force_residuals:
         cases=GRID_CASES,
     script:
         "../scripts/plot_force_residuals.py"
+
+
+rule compute_sensitivity:
+    input:
+        code=script_code("compute_sensitivity"),
+    output:
+        ratios="results/studies/sensitivity/ratios.csv",
+        summary="results/studies/sensitivity/summary.csv",
+        macros="results/studies/sensitivity/macros.tex",
+    log:
+        "results/logs/compute_sensitivity.log",
+    params:
+        study=SETTINGS.studies.sensitivity.model_dump_json(),
+        model=SETTINGS.model.model_dump_json(),
+    script:
+        "../scripts/compute_sensitivity.py"
+
+
+rule plot_sensitivity:
+    input:
+        ratios=rules.compute_sensitivity.output.ratios,
+        code=script_code("plot_sensitivity"),
+    output:
+        **study_figures("sensitivity"),
+    log:
+        "results/logs/plot_sensitivity.log",
+    script:
+        "../scripts/plot_sensitivity.py"
+
+
+rule compute_workprecision:
+    input:
+        code=script_code("compute_workprecision"),
+    output:
+        **({"timings": "results/studies/workprecision/timings.csv"} if TIMED else {}),
+        cost="results/studies/workprecision/cost.csv",
+        reach="results/studies/workprecision/reach.csv",
+        table="results/studies/workprecision/reach.tex",
+        macros="results/studies/workprecision/macros.tex",
+    log:
+        "results/logs/compute_workprecision.log",
+    params:
+        study=SETTINGS.studies.workprecision.model_dump_json(),
+        model=SETTINGS.model.model_dump_json(),
+    script:
+        "../scripts/compute_workprecision.py"
+
+
+rule plot_workprecision:
+    input:
+        **({"timings": rules.compute_workprecision.output.timings} if TIMED else {}),
+        cost=rules.compute_workprecision.output.cost,
+        code=script_code("plot_workprecision"),
+    output:
+        **study_figures("workprecision", "cost"),
+        **(study_figures("workprecision-time", "time") if TIMED else {}),
+    log:
+        "results/logs/plot_workprecision.log",
+    script:
+        "../scripts/plot_workprecision.py"
 
 
 rule compute_convergence:
@@ -86,8 +146,6 @@ rule gather_design:
         code=script_code("gather_design"),
     output:
         table="results/studies/design/design.parquet",
-        largest="results/studies/design/largest-errors.csv",
-        macros="results/studies/design/macros.tex",
     log:
         "results/logs/gather_design.log",
     params:
@@ -96,13 +154,32 @@ rule gather_design:
         "../scripts/gather_design.py"
 
 
+rule summarise_design:
+    input:
+        table=rules.gather_design.output.table,
+        code=script_code("summarise_design"),
+    output:
+        largest="results/studies/design/largest-errors.csv",
+        offsets="results/studies/design/switch-offsets.csv",
+        macros="results/studies/design/macros.tex",
+    log:
+        "results/logs/summarise_design.log",
+    params:
+        study=SETTINGS.studies.design.model_dump_json(),
+        model=SETTINGS.model.model_dump_json(),
+    script:
+        "../scripts/summarise_design.py"
+
+
 rule plot_design:
     input:
         table=rules.gather_design.output.table,
+        offsets=rules.summarise_design.output.offsets,
         code=script_code("plot_design"),
     output:
         **study_figures("design-velocity", "velocity"),
         **study_figures("design-errors", "errors"),
+        **study_figures("design-sawtooth", "sawtooth"),
     log:
         "results/logs/plot_design.log",
     script:

@@ -23,7 +23,7 @@ with job_log(snakemake.log[0], "make_tables") as log:
     write_text(metrics.to_csv(index=False), snakemake.output.csv)
     texts = case_texts(metrics, cases, model, list(params.drawn), first_switch_times(model))
     grid_steps = list(params.grid_steps)
-    texts["studyfigures"] = study_figures_tex(grid_steps, bool(grid_steps))
+    texts["studyfigures"] = study_figures_tex(grid_steps, bool(grid_steps), bool(params.timed))
     for name, text in texts.items():
         write_text(text, snakemake.output[name])
     log.info("%d cases tabulated", len(cases))

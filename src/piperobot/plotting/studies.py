@@ -1,4 +1,4 @@
-"""The study figures: errors in time, force-law residuals, convergence, the design map.
+"""The study figures: errors in time, residuals, convergence, sensitivity, work-precision, design.
 
 Each function takes the frames a study computed and returns a
 :class:`matplotlib.figure.Figure`; nothing is computed here but the layout.
@@ -24,6 +24,7 @@ from piperobot.plotting.style import (
     ORANGE,
     PINK,
     PURPLE,
+    SOLVER_COLORS,
     STYLE,
     TEXT_WIDTH,
     log_axes,
@@ -222,56 +223,224 @@ def convergence_figure(errors: pd.DataFrame, metrics: Sequence[tuple[str, str]])
     return fig
 
 
+#: Panel titles of the sensitivity figure, by metric.
+SENSITIVITY_TITLES = {
+    "force_error_origin": "force-law residual at the switches",
+    "force_error_later": "force-law residual after the first period",
+    "max_abs_x_error": r"largest $|x - x_\mathrm{exact}|$",
+    "drift_per_period_error": "drift over the last period, |error|",
+    "crossing_time_error": "switch-time error",
+}
+
+
+def sensitivity_figure(ratios: pd.DataFrame, marked: Sequence[int]) -> Figure:
+    """Conventional/improved ratio of each metric against T, log-log, a panel each.
+
+    Parameters
+    ----------
+    ratios : pandas.DataFrame
+        One row per step (:func:`piperobot.studies.sensitivity.sensitivity_ratios`):
+        ``T``, ``steps_per_period``, ``commensurate`` and ``<metric>_ratio``.
+    marked : sequence of int
+        Steps per period marked by vertical dashed lines (the paper's).
+    """
+    metrics = list(SENSITIVITY_TITLES)
+    period = float((ratios["T"] * ratios["steps_per_period"]).iloc[0])
+    with mpl.rc_context(STYLE):
+        fig, axes = panels(
+            TEXT_WIDTH,
+            0.95 * TEXT_WIDTH,
+            3,
+            2,
+            dict(left=0.09, right=0.985, bottom=0.07, top=0.96, wspace=0.25, hspace=0.42),
+        )
+        for ax, metric in zip(axes, metrics, strict=False):
+            log_axes(ax)
+            for commensurate, style in (
+                (True, dict(marker="o", color=GREEN, markerfacecolor=GREEN)),
+                (False, dict(marker="^", color=PURPLE, markerfacecolor="none")),
+            ):
+                part = ratios[ratios["commensurate"] == commensurate]
+                ax.plot(
+                    part["T"],
+                    part[f"{metric}_ratio"],
+                    linestyle="none",
+                    markersize=2.6,
+                    markeredgewidth=0.6,
+                    label="integer $N$" if commensurate else "non-integer $N$",
+                    **style,
+                )
+            for n in marked:
+                ax.axvline(period / n, color="0.35", linewidth=0.6, linestyle="--", zorder=0)
+                ax.annotate(
+                    rf"$2\pi/{n}$",
+                    xy=(period / n, 1.0),
+                    xycoords=("data", "axes fraction"),
+                    xytext=(2, -3),
+                    textcoords="offset points",
+                    ha="left",
+                    va="top",
+                    fontsize=6.0,
+                    color="0.35",
+                )
+            # a ratio may span less than a decade: label 1, 2 and 5 of each
+            ax.yaxis.set_major_locator(mpl.ticker.LogLocator(subs=(1.0, 2.0, 5.0)))
+            ax.yaxis.set_major_formatter(mpl.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+            ax.set_xlabel("$T$", labelpad=1)
+            ax.set_ylabel("conventional / improved")
+            title_above(ax, SENSITIVITY_TITLES[metric])
+        legend_axis = axes[len(metrics)]
+        legend_axis.set_axis_off()
+        handles, labels = axes[0].get_legend_handles_labels()
+        legend_axis.legend(handles, labels, loc="center")
+    return fig
+
+
+def _series_style(integrator: str, method: str, events: bool) -> dict:
+    """Style one work-precision series: colour by method or solver, dashed without events."""
+    if integrator == "newmark":
+        return dict(
+            color=METHOD_COLORS[method],
+            linestyle="-",
+            marker="s" if method == "conventional" else "o",
+            markerfacecolor=METHOD_COLORS[method],
+        )
+    if integrator == "newmark-batch":
+        return dict(color=METHOD_COLORS[method], linestyle=":", marker="o", markerfacecolor="none")
+    color = SOLVER_COLORS.get(method, GREY)
+    return dict(
+        color=color,
+        linestyle="-" if events else "--",
+        marker="^" if events else "v",
+        markerfacecolor=color if events else "none",
+    )
+
+
+def workprecision_figure(frame: pd.DataFrame, cost: str, cost_label: str) -> Figure:
+    """Error against cost of every series, log-log: max |x error| and |drift error|.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The cost or the timings frame of the work-precision study: columns
+        ``label``, ``integrator``, ``method``, ``events``,
+        ``max_abs_x_error``, ``drift_rel_error`` and ``cost``.
+    cost : str
+        The column on the horizontal axis (``rhs_calls``,
+        ``cpu_seconds_per_case``).
+    cost_label : str
+        Its axis label.
+    """
+    with mpl.rc_context(STYLE):
+        fig, axes = panels(
+            TEXT_WIDTH,
+            0.5 * TEXT_WIDTH,
+            1,
+            2,
+            dict(left=0.09, right=0.985, bottom=0.12, top=0.78, wspace=0.25),
+        )
+        for ax, column, label in zip(
+            axes,
+            ("max_abs_x_error", "drift_rel_error"),
+            (r"largest $|x - x_\mathrm{exact}|$", "drift over the last period, |relative error|"),
+            strict=True,
+        ):
+            log_axes(ax)
+            for name, series in frame.groupby("label", sort=False):
+                first = series.iloc[0]
+                style = _series_style(first["integrator"], first["method"], bool(first["events"]))
+                order = series.sort_values(cost)
+                y = order[column].abs().to_numpy()
+                keep = y > 0
+                ax.plot(
+                    order[cost].to_numpy()[keep],
+                    y[keep],
+                    markersize=2.4,
+                    markeredgewidth=0.5,
+                    linewidth=0.7,
+                    label=str(name),
+                    **style,
+                )
+            ax.set_xlabel(cost_label, labelpad=1)
+            title_above(ax, label)
+        handles, labels = axes[0].get_legend_handles_labels()
+        fig.legend(
+            handles,
+            labels,
+            loc="upper center",
+            ncols=4,
+            bbox_to_anchor=(0.5, 1.0),
+            handlelength=2.4,
+            fontsize=6.0,
+        )
+    return fig
+
+
 def design_velocity_figure(table: pd.DataFrame) -> Figure:
-    """Exact mean velocity against omega, one curve per h_ratio, quasi-static limits drawn.
+    """Exact mean velocity against omega, a panel per forcing, one curve per h_ratio.
+
+    The constant-forcing panel also draws each curve's quasi-static limit.
 
     Parameters
     ----------
     table : pandas.DataFrame
         The design table (:data:`piperobot.studies.design.DESIGN_COLUMNS`).
     """
-    points = table.drop_duplicates(["omega", "h_ratio"])
+    points = table.drop_duplicates(["forcing", "omega", "h_ratio"])
+    forcings = list(dict.fromkeys(points["forcing"]))
     colors = [BLUE, ORANGE, GREEN, PURPLE, PINK, GREY]
+    titles = {"constant": "constant amplitude $f$", "unbalance": r"unbalance, $f\omega^2$"}
     with mpl.rc_context(STYLE):
-        fig, (ax,) = panels(
-            0.62 * TEXT_WIDTH,
-            0.45 * TEXT_WIDTH,
+        fig, axes = panels(
+            TEXT_WIDTH,
+            0.42 * TEXT_WIDTH,
             1,
-            1,
-            dict(left=0.14, right=0.97, bottom=0.13, top=0.97),
+            len(forcings),
+            dict(left=0.09, right=0.985, bottom=0.14, top=0.92, wspace=0.25),
         )
-        log_axes(ax)
-        for k, (ratio, group) in enumerate(points.groupby("h_ratio", sort=True)):
-            color = colors[k % len(colors)]
-            ax.plot(
-                group["omega"],
-                group["mean_velocity_exact"],
-                color=color,
-                marker="o",
-                markersize=1.6,
-                label=rf"$h_2/h_1 = {ratio:g}$",
-            )
-            first = group.iloc[0]
-            limit = quasi_static_velocity(first.f, first.h1, first.h2)
-            if math.isfinite(limit) and limit > 0:
-                ax.axhline(limit, color=color, linewidth=0.6, linestyle="--", alpha=0.8)
-        ax.set_xlabel(r"$\omega$", labelpad=1)
-        ax.set_ylabel(r"mean velocity (drift per period $\times\,\omega/2\pi$)")
-        handles, labels = ax.get_legend_handles_labels()
-        handles.append(mpl.lines.Line2D([], [], color="0.4", linewidth=0.6, linestyle="--"))
-        labels.append(r"quasi-static limit, $\omega \to 0$")
-        ax.legend(handles, labels, loc="upper right", handlelength=1.8)
+        for ax, forcing in zip(axes, forcings, strict=True):
+            log_axes(ax)
+            part = points[points["forcing"] == forcing]
+            for k, (ratio, group) in enumerate(part.groupby("h_ratio", sort=True)):
+                color = colors[k % len(colors)]
+                group = group.sort_values("omega")
+                ax.plot(
+                    group["omega"],
+                    group["mean_velocity_exact"],
+                    color=color,
+                    label=rf"$h_2/h_1 = {ratio:g}$",
+                )
+                first = group.iloc[0]
+                limit = quasi_static_velocity(first.f, first.h1, first.h2)
+                if forcing == "constant" and math.isfinite(limit) and limit > 0:
+                    ax.axhline(limit, color=color, linewidth=0.6, linestyle="--", alpha=0.8)
+            ax.set_xlabel(r"$\omega$", labelpad=1)
+            ax.set_ylabel(r"mean velocity (drift per period $\times\,\omega/2\pi$)")
+            title_above(ax, titles.get(forcing, forcing))
+        handles, labels = axes[0].get_legend_handles_labels()
+        if "constant" in forcings:
+            handles.append(mpl.lines.Line2D([], [], color="0.4", linewidth=0.6, linestyle="--"))
+            labels.append(r"quasi-static limit, $\omega \to 0$")
+        axes[-1].legend(handles, labels, loc="lower right", handlelength=1.8)
     return fig
 
 
 def design_error_figure(table: pd.DataFrame) -> Figure:
-    """Relative error of the drift over the last period against omega, a panel per h_ratio."""
+    """Relative error of the drift over the last period against omega, a panel per h_ratio.
+
+    The constant-forcing rows are drawn where the table has them (from rest
+    the unbalance rows have the same relative errors); markers only on a
+    grid of at most 100 frequencies.
+    """
+    forcing = "constant" if (table["forcing"] == "constant").any() else table["forcing"].iloc[0]
+    table = table[table["forcing"] == forcing]
     ratios = sorted(table["h_ratio"].unique())
     cols = 2 if len(ratios) > 1 else 1
     rows = -(-len(ratios) // cols)
     height = 2.0 * rows + 0.55
     styles = ["-", "--", ":", "-."]
     markers = {"conventional": "s", "improved": "o"}
+    dense = table["omega"].nunique() > 100
     with mpl.rc_context(STYLE):
         fig, axes = panels(
             TEXT_WIDTH,
@@ -293,12 +462,13 @@ def design_error_figure(table: pd.DataFrame) -> Figure:
             log_axes(ax)
             # colour: the method, as in the other figures; line style: the step
             for (method, n), group in part.groupby(["method", "steps_per_period"], sort=False):
+                group = group.sort_values("omega")
                 ax.plot(
                     group["omega"],
                     100.0 * group["drift_rel_error"].abs(),
                     color=METHOD_COLORS.get(method, "k"),
                     linestyle=styles[steps.index(n) % len(styles)],
-                    marker=markers.get(method, "o"),
+                    marker="none" if dense else markers.get(method, "o"),
                     markersize=1.6,
                     linewidth=0.6,
                     label=f"{method}, $N = {n}$",
@@ -316,5 +486,75 @@ def design_error_figure(table: pd.DataFrame) -> Figure:
             ncols=min(len(labels), 4),
             bbox_to_anchor=(0.5, 1.0),
             handlelength=2.4,
+        )
+    return fig
+
+
+def sawtooth_figure(offsets: pd.DataFrame) -> Figure:
+    """Draw the drift errors and the switches' places in their steps against omega.
+
+    A column per number of steps per period: on top the relative drift
+    error of both methods (per cent), below the offsets of the last switch
+    into each phase inside its conventional step.
+
+    Parameters
+    ----------
+    offsets : pandas.DataFrame
+        :func:`piperobot.studies.design.switch_offsets`.
+    """
+    steps = sorted(offsets["steps_per_period"].unique())
+    with mpl.rc_context(STYLE):
+        fig = Figure(figsize=(TEXT_WIDTH, 0.62 * TEXT_WIDTH))
+        grid = fig.add_gridspec(
+            2,
+            len(steps),
+            left=0.09,
+            right=0.985,
+            bottom=0.09,
+            top=0.86,
+            wspace=0.25,
+            hspace=0.12,
+            height_ratios=(1.3, 1.0),
+        )
+        for k, n in enumerate(steps):
+            part = offsets[offsets["steps_per_period"] == n].sort_values("omega")
+            top = fig.add_subplot(grid[0, k])
+            bottom = fig.add_subplot(grid[1, k], sharex=top)
+            for method in ("conventional", "improved"):
+                top.plot(
+                    part["omega"],
+                    100.0 * part[f"{method}_error"],
+                    color=METHOD_COLORS[method],
+                    linewidth=0.7,
+                    label=method,
+                )
+            top.axhline(0.0, color="0.5", linewidth=0.4)
+            top.set_xscale("log")
+            top.minorticks_off()
+            top.tick_params(labelbottom=False)
+            top.set_ylabel("drift error (%)")
+            title_above(top, f"$N = {n}$")
+            for phase, marker in (("backward", "s"), ("forward", "o")):
+                bottom.plot(
+                    part["omega"],
+                    part[f"offset_{phase}"],
+                    linestyle="none",
+                    marker=marker,
+                    markersize=1.4,
+                    color=GREY if phase == "backward" else OCHRE,
+                    label=f"switch into the {phase} phase",
+                )
+            bottom.set_ylim(0.0, 1.0)
+            bottom.set_xlabel(r"$\omega$", labelpad=1)
+            bottom.set_ylabel("offset in its step")
+            if k == 0:
+                handles = [*top.get_legend_handles_labels()[0]]
+                handles += bottom.get_legend_handles_labels()[0]
+        fig.legend(
+            handles=handles,
+            loc="upper center",
+            ncols=len(handles),
+            bbox_to_anchor=(0.5, 1.0),
+            markerscale=2.0,
         )
     return fig

@@ -62,6 +62,15 @@ LAW_COLOR = "#e8a0a0"
 OFF_LAW_COLOR = "#a50f15"
 #: One colour per friction method, in every figure.
 METHOD_COLORS = {"conventional": ORANGE, "improved": BLUE}
+#: One colour per solver of scipy's solve_ivp in the work-precision figures.
+SOLVER_COLORS = {
+    "RK45": GREEN,
+    "DOP853": PURPLE,
+    "LSODA": PINK,
+    "Radau": OCHRE,
+    "RK23": GREY,
+    "BDF": OFF_LAW_COLOR,
+}
 LINE_COLOR = METHOD_COLORS["improved"]
 CROSSING_COLOR = METHOD_COLORS["conventional"]
 
