@@ -144,7 +144,7 @@ def test_design_command_writes_the_pipelines_table(tmp_path):
         omega={"start": 0.3, "stop": 4.0, "num": 5}, h_ratio=[0.0, 0.1, 0.5], periods=12
     )
     expected = design_table(study, ModelParams(), design_points(study))
-    pd.testing.assert_frame_equal(read_table(out), expected, check_exact=True)
+    pd.testing.assert_frame_equal(read_table(out)[0], expected, check_exact=True)
 
 
 def test_design_command_refuses_bad_options_in_one_line(tmp_path):

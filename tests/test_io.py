@@ -74,7 +74,12 @@ def test_metadata_holds_nothing_that_varies(tmp_path, samples):
     path = tmp_path / "a.parquet"
     write_samples(samples, CASE, path)
     metadata = read_metadata(path)
-    assert set(metadata) == {"piperobot.kind", "piperobot.run", "piperobot.versions"}
+    assert set(metadata) == {
+        "piperobot.kind",
+        "piperobot.run",
+        "piperobot.digest",
+        "piperobot.versions",
+    }
     assert "T" in json.loads(metadata["piperobot.run"])
 
 

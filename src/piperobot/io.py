@@ -13,6 +13,7 @@ non-finite numbers, times that go backwards, or an end other than the run's.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 from importlib.metadata import version
@@ -43,17 +44,39 @@ def library_versions() -> dict[str, str]:
     return {name: version(name) for name in ("piperobot", *_LIBRARIES)}
 
 
+def content_digest(frame: pd.DataFrame) -> str:
+    """SHA-256 of a frame's content: its column names, kinds, length and values.
+
+    Written by this module into every file and recomputed by the readers, so
+    that a file is trusted only with the content our writer gave it: a file
+    rewritten by other means (rescaled, with rows added, without page
+    checksums) has another digest or none. Numbers are hashed as their
+    bytes, one pass over each column without a copy; text as UTF-8.
+    """
+    digest = hashlib.sha256(f"{len(frame)} rows".encode())
+    for name in frame.columns:
+        values = frame[name].to_numpy()
+        if values.dtype.kind in "biuf":
+            digest.update(f"\0{name}:{values.dtype.str}\0".encode())
+            digest.update(np.ascontiguousarray(values).data.cast("B"))
+        else:  # text (the design table's method, say): the dtype varies with pandas
+            digest.update(f"\0{name}:text\0".encode())
+            digest.update("\0".join(map(str, values)).encode("utf-8", "surrogateescape"))
+    return digest.hexdigest()
+
+
 def samples_bytes(samples: pd.DataFrame, run: Case | ExactRun) -> bytes:
     """Serialize ``samples`` and their run description to Parquet bytes."""
     table = pa.Table.from_pandas(samples, schema=SCHEMA, preserve_index=False)
-    return _parquet_bytes(table, _KIND[type(run)], run.model_dump_json())
+    return _parquet_bytes(table, content_digest(samples), _KIND[type(run)], run.model_dump_json())
 
 
-def _parquet_bytes(table: pa.Table, kind: str, description: str) -> bytes:
+def _parquet_bytes(table: pa.Table, digest: str, kind: str, description: str) -> bytes:
     """Parquet bytes with page checksums and the metadata that does not vary."""
     metadata = {
         "piperobot.kind": kind,
         "piperobot.run": description,
+        "piperobot.digest": digest,
         "piperobot.versions": json.dumps(library_versions(), sort_keys=True),
     }
     sink = pa.BufferOutputStream()
@@ -97,20 +120,39 @@ def read_samples(path: str | Path) -> tuple[pd.DataFrame, Case | ExactRun]:
         One line saying what is wrong with the file.
     """
     table = _read_checked(path)
-    raw = table.schema.metadata or {}
-    metadata = {k.decode(): v.decode() for k, v in raw.items() if k.startswith(b"piperobot.")}
-    if "piperobot.run" not in metadata:
+    metadata = _metadata(table.schema)
+    if metadata.get("piperobot.kind") not in ("simulation", "exact"):
         raise SamplesError("not a piperobot samples file (no run metadata)")
     if not table.schema.remove_metadata().equals(SCHEMA):
         raise SamplesError(f"columns are not those of piperobot samples: {table.schema.names}")
-    model = Case if metadata.get("piperobot.kind") == "simulation" else ExactRun
+    if table.column("crossing").null_count:
+        raise SamplesError("the crossing column has missing values")
+    model = Case if metadata["piperobot.kind"] == "simulation" else ExactRun
     try:
-        run = model.model_validate_json(metadata["piperobot.run"])
+        run = model.model_validate_json(metadata.get("piperobot.run", ""))
     except ValueError:
         raise SamplesError("its run description is not valid") from None
     samples = table.replace_schema_metadata(None).to_pandas()
+    _check_digest(samples, metadata)
     _check_values(samples, run)
     return samples, run
+
+
+def _metadata(schema: pa.Schema) -> dict[str, str]:
+    """Return the ``piperobot.*`` key-value metadata of a schema; refuse it if not text."""
+    raw = schema.metadata or {}
+    try:
+        return {k.decode(): v.decode() for k, v in raw.items() if k.startswith(b"piperobot.")}
+    except UnicodeDecodeError:
+        raise SamplesError("its piperobot metadata is not UTF-8 text") from None
+
+
+def _check_digest(frame: pd.DataFrame, metadata: dict[str, str]) -> None:
+    stored = metadata.get("piperobot.digest")
+    if stored is None:
+        raise SamplesError("it carries no content digest: piperobot did not write it")
+    if stored != content_digest(frame):
+        raise SamplesError("its content does not match the digest piperobot wrote with it")
 
 
 def _read_checked(path: str | Path) -> pa.Table:
@@ -151,17 +193,25 @@ def write_table(frame: pd.DataFrame, description: str, path: str | Path) -> None
     frame : pandas.DataFrame
         The table; its column types are kept.
     description : str
-        JSON of what produced it (the study's settings), stored in the
-        metadata with the library versions and nothing that varies.
+        JSON of what produced it (the study's settings, and for a chunk its
+        number), stored in the metadata with the library versions and
+        nothing that varies.
     path : str or Path
         Destination.
     """
     table = pa.Table.from_pandas(frame, preserve_index=False)
-    write_output(_parquet_bytes(table, "table", description), path)
+    write_output(_parquet_bytes(table, content_digest(frame), "table", description), path)
 
 
-def read_table(path: str | Path) -> pd.DataFrame:
-    """Read a table written by :func:`write_table`, verifying its checksums.
+def read_table(path: str | Path) -> tuple[pd.DataFrame, str]:
+    """Read a table written by :func:`write_table`, verifying its checksums and digest.
+
+    Returns
+    -------
+    frame : pandas.DataFrame
+        The table.
+    description : str
+        The JSON it was written with.
 
     Raises
     ------
@@ -169,12 +219,14 @@ def read_table(path: str | Path) -> pd.DataFrame:
         One line, when the file is missing, corrupt or not such a table.
     """
     table = _read_checked(path)
-    if (table.schema.metadata or {}).get(b"piperobot.kind") != b"table":
+    metadata = _metadata(table.schema)
+    if metadata.get("piperobot.kind") != "table":
         raise SamplesError("not a piperobot table")
-    return table.replace_schema_metadata(None).to_pandas()
+    frame = table.replace_schema_metadata(None).to_pandas()
+    _check_digest(frame, metadata)
+    return frame, metadata.get("piperobot.run", "")
 
 
 def read_metadata(path: str | Path) -> dict[str, str]:
     """Return the piperobot key-value metadata of a samples file."""
-    raw = pq.read_schema(path).metadata or {}
-    return {k.decode(): v.decode() for k, v in raw.items() if k.startswith(b"piperobot.")}
+    return _metadata(pq.read_schema(path))

@@ -9,6 +9,7 @@ subsets at INFO).
 
 from __future__ import annotations
 
+import json
 import logging
 import sys
 import time
@@ -16,6 +17,12 @@ import traceback
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from typing import TYPE_CHECKING, NoReturn
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from piperobot.config import Case, ExactRun
 
 
 @contextmanager
@@ -67,30 +74,72 @@ class InputError(RuntimeError):
     """An input file of a job that cannot be used; the message says what to do."""
 
 
-def read_input_samples(path: str | Path):
-    """Read a samples file that an earlier job wrote, or say which file to delete.
+def read_input_samples(path: str | Path, expected: Case) -> pd.DataFrame:
+    """Read the samples file of ``expected`` that an earlier job wrote, or say what to do.
 
-    Returns
-    -------
-    tuple
-        ``(samples, run)`` as :func:`piperobot.io.read_samples` gives them.
+    The file records the case it was computed for; it is refused unless
+    that record is ``expected`` in every field (model, step, duration,
+    method), so a file of another case, or the exact solution, copied into
+    its place never reaches the tables.
 
     Raises
     ------
     InputError
-        When the file is corrupt: its message names the file and asks for
-        it to be deleted, so that the next run simulates it again.
+        When the file is corrupt or another case's: its message names the
+        file and asks for it to be deleted, so that the next run simulates
+        it again.
     """
     from piperobot.io import read_samples
 
-    return _read_input(read_samples, path)
+    samples, run = _read_input(read_samples, path)
+    if run != expected:
+        _refuse(path, f"it was computed for {_difference(run, expected)}")
+    return samples
 
 
-def read_input_table(path: str | Path):
-    """Read a study table that an earlier job wrote, or say which file to delete."""
+def read_input_table(path: str | Path, description: str) -> pd.DataFrame:
+    """Read a study table that an earlier job wrote for ``description``, or say what to do."""
     from piperobot.io import read_table
 
-    return _read_input(read_table, path)
+    frame, written_for = _read_input(read_table, path)
+    if _canonical(written_for) != _canonical(description):
+        _refuse(path, "it was computed for another study or chunk")
+    return frame
+
+
+def read_input_metrics(path: str | Path) -> dict:
+    """Read a metrics file that an earlier job wrote, checked against :class:`CaseMetrics`.
+
+    Raises
+    ------
+    InputError
+        Naming the file and what is wrong: not UTF-8 JSON, a key given twice,
+        an unknown or missing metric, a value of the wrong type or sign.
+    """
+    from pydantic import ValidationError
+
+    from piperobot.config_errors import format_validation_error
+    from piperobot.metrics import CaseMetrics
+
+    try:
+        values = json.loads(Path(path).read_text(encoding="utf-8"), object_pairs_hook=_unique)
+    except (OSError, UnicodeDecodeError, ValueError) as error:
+        _refuse(path, f"not a metrics file: {' '.join(str(error).split())[:120]}")
+    try:
+        return CaseMetrics.model_validate(values).model_dump()
+    except ValidationError as error:
+        _refuse(path, format_validation_error(error, CaseMetrics).splitlines()[0])
+
+
+def input_error(path: str | Path, problem: str) -> InputError:
+    """Make the error of an input file that cannot be used: it names the file and the way out."""
+    return InputError(
+        f"{path} cannot be used ({problem}); delete it and run again to recompute it"
+    )
+
+
+def _refuse(path: str | Path, problem: str) -> NoReturn:
+    raise input_error(path, problem) from None
 
 
 def _read_input(read, path: str | Path):
@@ -99,9 +148,41 @@ def _read_input(read, path: str | Path):
     try:
         return read(path)
     except SamplesError as error:
-        raise InputError(
-            f"{path} cannot be used ({error}); delete it and run again to recompute it"
-        ) from None
+        _refuse(path, str(error))
+
+
+def _unique(pairs: list[tuple[str, object]]) -> dict:
+    keys = [key for key, _ in pairs]
+    if repeated := sorted({key for key in keys if keys.count(key) > 1}):
+        raise ValueError(f"key {repeated[0]!r} appears more than once")
+    return dict(pairs)
+
+
+def _canonical(text: str) -> object:
+    try:
+        return json.loads(text)
+    except ValueError:
+        return text
+
+
+def _difference(run: Case | ExactRun, expected: Case) -> str:
+    """Say how the case a file was computed for differs from ``expected``, in a few words."""
+    if not isinstance(run, type(expected)):
+        return "the exact solution (piperobot exact), not a simulation"
+    found, wanted = _flat(run.model_dump()), _flat(expected.model_dump())
+    differing = [k for k in wanted if found.get(k) != wanted[k]]
+    shown = ", ".join(f"{k} {found.get(k)!r} (this case: {wanted[k]!r})" for k in differing[:3])
+    return "another case: " + shown + (", ..." if len(differing) > 3 else "")
+
+
+def _flat(values: dict, prefix: str = "") -> dict:
+    flat: dict[str, object] = {}
+    for key, value in values.items():
+        if isinstance(value, dict):
+            flat |= _flat(value, f"{prefix}{key}.")
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat
 
 
 #: Scratch folder of the LaTeX build, below the PDF's folder. Snakemake's lock

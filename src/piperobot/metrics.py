@@ -4,36 +4,53 @@ from __future__ import annotations
 
 import json
 import math
+from typing import Annotated
 
 import numpy as np
 import pandas as pd
+from pydantic import Field
 
-from piperobot.config import Case, ExactRun, ModelParams
+from piperobot.config import Case, ExactRun, ModelParams, StrictModel
 from piperobot.numerics.exact import ExactSolution, solve_exact
 from piperobot.numerics.interpolation import hermite_displacement
 from piperobot.numerics.model import friction_coefficient
 
+Count = Annotated[int, Field(ge=0)]
+Value = Annotated[float, Field(allow_inf_nan=False)]
+Size = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
+
+
+class CaseMetrics(StrictModel):
+    """The metrics of one case as a metrics file holds them: names, types and signs.
+
+    ``None`` (``null`` in the file) is a value the case does not have: a
+    drift for a run shorter than a period, a switch-time error where either
+    solution has no switch, a residual after the first step or period for a
+    run of one step or one period. Every other metric is always there.
+    """
+
+    n_steps: Annotated[int, Field(ge=1)]
+    n_crossings: Count
+    n_crossings_exact: Count
+    x_end: Value
+    x_end_exact: Value
+    x_end_error: Value
+    v_end: Value
+    v_end_exact: Value
+    drift_per_period: Value | None
+    drift_per_period_exact: Value | None
+    drift_per_period_error: Value | None
+    max_abs_x_error: Size
+    max_abs_v_error: Size
+    crossing_time_error: Size | None
+    force_error_origin: Size | None
+    force_error_startup: Size
+    force_error_max: Size
+    force_error_later: Size | None
+
+
 #: Names of the metrics, in the order they are reported.
-METRIC_NAMES = (
-    "n_steps",
-    "n_crossings",
-    "n_crossings_exact",
-    "x_end",
-    "x_end_exact",
-    "x_end_error",
-    "v_end",
-    "v_end_exact",
-    "drift_per_period",
-    "drift_per_period_exact",
-    "drift_per_period_error",
-    "max_abs_x_error",
-    "max_abs_v_error",
-    "crossing_time_error",
-    "force_error_origin",
-    "force_error_startup",
-    "force_error_max",
-    "force_error_later",
-)
+METRIC_NAMES = tuple(CaseMetrics.model_fields)
 
 
 def compute_metrics(

@@ -26,6 +26,8 @@ rule compute_metrics:
         "results/logs/compute_metrics/{case}.log",
     group:
         "cases"
+    params:
+        case=case_json,
     script:
         "../scripts/compute_metrics.py"
 
@@ -41,5 +43,7 @@ rule plot_case:
         "results/logs/plot_case/{case}.log",
     group:
         "cases"
+    params:
+        case=case_json,
     script:
         "../scripts/plot_case.py"

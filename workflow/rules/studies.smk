@@ -14,6 +14,10 @@ rule plot_errors:
         **study_figures("errors-n{steps}", step="2 pi / {steps}"),
     log:
         "results/logs/plot_errors/n{steps}.log",
+    params:
+        cases=lambda wildcards: [
+            CASES[i].model_dump_json() for i in SETTINGS.cases.grid_ids(int(wildcards.steps))
+        ],
     script:
         "../scripts/plot_errors.py"
 
@@ -27,7 +31,7 @@ rule plot_force_residuals:
     log:
         "results/logs/plot_force_residuals.log",
     params:
-        cases=GRID_CASES,
+        cases={case_id: CASES[case_id].model_dump_json() for case_id in GRID_CASES},
     script:
         "../scripts/plot_force_residuals.py"
 
@@ -105,5 +109,7 @@ rule plot_design:
         **study_figures("design-errors", "errors"),
     log:
         "results/logs/plot_design.log",
+    params:
+        study=SETTINGS.studies.design.model_dump_json(),
     script:
         "../scripts/plot_design.py"

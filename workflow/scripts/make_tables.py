@@ -1,11 +1,8 @@
 """Collect the metrics of every case: the CSV, the LaTeX tables, numbers and figure lists."""
 
-import json
-from pathlib import Path
-
 from piperobot.atomic import write_text
 from piperobot.config import Case, ModelParams
-from piperobot.jobs import job_log
+from piperobot.jobs import job_log, read_input_metrics
 from piperobot.latex.cases import case_texts
 from piperobot.latex.studies import study_figures_tex
 from piperobot.metrics import metrics_frame
@@ -15,8 +12,7 @@ with job_log(snakemake.log[0], "make_tables") as log:
     params = snakemake.params
     cases = {i: Case.model_validate_json(text) for i, text in params.cases.items()}
     rows = {
-        i: json.loads(Path(p).read_text())
-        for i, p in zip(cases, snakemake.input.metrics, strict=True)
+        i: read_input_metrics(path) for i, path in zip(cases, snakemake.input.metrics, strict=True)
     }
     model = ModelParams.model_validate_json(params.model)
     metrics = metrics_frame(rows)

@@ -1,12 +1,14 @@
 """Draw the three figures of one case: dynamics, phase trajectories, force."""
 
+from piperobot.config import Case
 from piperobot.jobs import job_log, read_input_samples
 from piperobot.plotting.cases import case_figures
 from piperobot.plotting.style import save_figure
 from piperobot.studies.cases import case_figure_data
 
 with job_log(snakemake.log[0], f"plot_case {snakemake.wildcards.case}") as log:
-    samples, case = read_input_samples(snakemake.input.samples)
+    case = Case.model_validate_json(snakemake.params.case)
+    samples = read_input_samples(snakemake.input.samples, case)
     out = snakemake.output
     for kind, figure in case_figures(case_figure_data(samples, case), case.model).items():
         save_figure(figure, out[f"{kind}_pdf"], out[f"{kind}_png"])

@@ -5,7 +5,7 @@ from piperobot.plotting.studies import design_error_figure, design_velocity_figu
 from piperobot.plotting.style import save_figure
 
 with job_log(snakemake.log[0], "plot_design"):
-    table = read_input_table(snakemake.input.table)
+    table = read_input_table(snakemake.input.table, snakemake.params.study)
     out = snakemake.output
     save_figure(design_velocity_figure(table), out.velocity_pdf, out.velocity_png)
     save_figure(design_error_figure(table), out.errors_pdf, out.errors_png)

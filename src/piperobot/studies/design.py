@@ -11,6 +11,7 @@ one row per (omega, h_ratio, steps_per_period, method).
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable
 
@@ -52,6 +53,31 @@ def chunk_points(study: DesignStudy, chunk: int) -> list[tuple[float, float]]:
     """Return the points of chunk number ``chunk`` (0-based), ``chunk_size`` at a time."""
     start = chunk * study.chunk_size
     return design_points(study)[start : start + study.chunk_size]
+
+
+def chunk_description(study: DesignStudy, chunk: int) -> str:
+    """Describe a chunk for its file: the study's settings and the chunk's number."""
+    return json.dumps({"study": study.model_dump(mode="json"), "chunk": chunk}, sort_keys=True)
+
+
+def chunk_problem(frame: pd.DataFrame, study: DesignStudy, chunk: int) -> str | None:
+    """Say why ``frame`` is not chunk ``chunk`` of the map, or return None if it is.
+
+    A chunk holds one row per point of :func:`chunk_points`, step size and
+    method, in that order: the chunks of a map together cover it exactly.
+    """
+    points = chunk_points(study, chunk)
+    variants = len(study.steps_per_period) * len(study.method)
+    if len(frame) != len(points) * variants:
+        return f"{len(frame)} rows; chunk {chunk} has {len(points) * variants}"
+    omega = np.repeat([w for w, _ in points], variants)
+    h_ratio = np.repeat([r for _, r in points], variants)
+    if not (
+        np.array_equal(frame["omega"].to_numpy(), omega)
+        and np.array_equal(frame["h_ratio"].to_numpy(), h_ratio)
+    ):
+        return f"its points are not those of chunk {chunk} of the map"
+    return None
 
 
 def point_model(model: ModelParams, omega: float, h_ratio: float) -> ModelParams:
