@@ -56,26 +56,38 @@ def _expm1_ratio(c, tau, lib=np):
 
 
 def phase_velocity(p: ModelParams, t0, v0, c, t, lib=np):
-    """Velocity at times ``t`` of a phase; ``lib`` is ``numpy`` or ``math``.
+    """Velocity at times ``t`` of a phase of the model ``p``: :func:`velocity_of_phase`."""
+    return velocity_of_phase(p.omega, p.f, t0, v0, c, t, lib)
 
-    Written so that ``t = t0`` returns ``v0`` without rounding. The ``math``
-    version serves the scalar root finder, where it is several times faster.
+
+def phase_state(p: ModelParams, t0, x0, v0, c, t, lib=np):
+    """Displacement and velocity at times ``t`` of phases of ``p``: :func:`state_of_phase`."""
+    return state_of_phase(p.omega, p.f, t0, x0, v0, c, t, lib)
+
+
+def velocity_of_phase(omega, f, t0, v0, c, t, lib=np):
+    """Velocity at times ``t`` of phases; ``lib`` is ``numpy`` or ``math``.
+
+    Every argument may be an array (broadcast together), so that many
+    models are evaluated at once. Written so that ``t = t0`` returns ``v0``
+    without rounding. The ``math`` version serves the scalar root finder,
+    where it is several times faster.
     """
-    w = p.omega
-    k = p.f / (c * c + w * w)
+    w = omega
+    k = f / (c * c + w * w)
     decay = lib.exp(-c * (t - t0))
     vp_t = k * (c * lib.sin(w * t) - w * lib.cos(w * t))
     vp_0 = k * (c * lib.sin(w * t0) - w * lib.cos(w * t0))
     return v0 * decay + (vp_t - vp_0 * decay)
 
 
-def phase_state(p: ModelParams, t0, x0, v0, c, t, lib=np):
+def state_of_phase(omega, f, t0, x0, v0, c, t, lib=np):
     """Displacement and velocity at times ``t`` of phases (vectorised).
 
     Parameters
     ----------
-    p : ModelParams
-        Forcing amplitude and frequency.
+    omega, f : float or ndarray
+        Forcing frequency and amplitude of each phase's model.
     t0, x0, v0, c : float or ndarray
         Start time, start state and coefficient of the phase of each time.
     t : float or ndarray
@@ -89,15 +101,20 @@ def phase_state(p: ModelParams, t0, x0, v0, c, t, lib=np):
     x, v : ndarray or float
         State at ``t``.
     """
-    w = p.omega
-    k = p.f / (c * c + w * w)
+    x = displacement_of_phase(omega, f, t0, x0, v0, c, t, lib)
+    return x, velocity_of_phase(omega, f, t0, v0, c, t, lib)
+
+
+def displacement_of_phase(omega, f, t0, x0, v0, c, t, lib=np):
+    """Displacement at times ``t`` of phases: the x of :func:`state_of_phase`."""
+    w = omega
+    k = f / (c * c + w * w)
     vp_0 = k * (c * lib.sin(w * t0) - w * lib.cos(w * t0))
-    x = (
+    return (
         x0
         + (v0 - vp_0) * _expm1_ratio(c, t - t0, lib)
         - k * ((c / w) * (lib.cos(w * t) - lib.cos(w * t0)) + (lib.sin(w * t) - lib.sin(w * t0)))
     )
-    return x, phase_velocity(p, t0, v0, c, t, lib)
 
 
 @dataclass(frozen=True)
@@ -264,10 +281,10 @@ def _next_switch(p: ModelParams, phase: Phase, t_end: float) -> float | None:
     noise = NOISE_ULPS * EPS * max(v_scale, np.finfo(np.float64).tiny)
 
     def g_grid_at(t):  # signed velocity: >= 0 while the phase holds
-        return sign * phase_velocity(p, phase.t0, phase.v0, c, t)
+        return sign * velocity_of_phase(w, f, phase.t0, phase.v0, c, t)
 
     def g(t):
-        return sign * phase_velocity(p, phase.t0, phase.v0, c, t, lib=math)
+        return sign * velocity_of_phase(w, f, phase.t0, phase.v0, c, t, lib=math)
 
     def dg(t):  # g' = sign * a = sign * f sin(wt) - c g
         return sign * f * math.sin(w * t) - c * g(t)
