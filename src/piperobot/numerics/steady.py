@@ -10,17 +10,27 @@ cross), with slope exp(-integral of 2h over the period) in (0, 1] (the
 switches add nothing: at v = 0 the two phases share v' = f sin(wt)). Its
 fixed point, found by a bracketed Newton iteration in a few evaluations,
 is the periodic orbit; iterating F from v0 gives the transient.
+:func:`exact_drifts_batch` does the same for many models at once.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
 
 from piperobot.config import ModelParams
-from piperobot.numerics.exact import iter_phases, phase_state, solve_exact
+from piperobot.numerics.exact import (
+    NOISE_ULPS,
+    displacement_of_phase,
+    iter_phases,
+    phase_state,
+    solve_exact,
+    state_of_phase,
+    velocity_of_phase,
+)
 
 #: The fixed point is accepted once the Newton correction is below this
 #: fraction of the velocity scale (rounding in F is about 1e-16 of it, and
@@ -34,6 +44,14 @@ ROUNDING_ULPS = 4
 #: 1/3 per step.
 MAX_ITERATIONS = 200
 EPS = np.finfo(np.float64).eps
+#: exact_drifts_batch leaves a point to exact_drifts when min(h1, h2) * P is
+#: below this: its steady drift depends on the rounding of F (measured: the
+#: batch and the single-point code differ by more than 1e-12 up to 6e-4,
+#: by at most 2e-13 above 1e-3).
+WEAK_DAMPING = 1e-2
+#: The batch code keeps this many switch times of a period as first guesses
+#: for the next (a settled motion switches twice a period).
+GUESSED_SWITCHES = 4
 
 
 class PeriodStep(NamedTuple):
@@ -225,3 +243,361 @@ def _iterate(p: ModelParams, v: float, count: int) -> tuple[float, bool]:
 def _velocity_scale(p: ModelParams) -> float:
     """Size of the velocities the motion reaches: |v0| plus the forced amplitude bound |f|/w."""
     return abs(p.v0) + abs(p.f) / p.omega
+
+
+# ---------------------------------------------------------------------------
+# Many models at once: the steps above on arrays of points, each loop
+# running until its last point is done (a point that is done drops out).
+
+
+class _Points(NamedTuple):
+    """Constants of the models of a chunk, one entry per point."""
+
+    omega: np.ndarray
+    f: np.ndarray
+    c_forward: np.ndarray  # 2 h2, while v > 0
+    c_backward: np.ndarray  # 2 h1
+    period: np.ndarray
+    scale: np.ndarray  # _velocity_scale
+
+    @classmethod
+    def of(cls, models: Sequence[ModelParams]) -> _Points:
+        omega, f, h1, h2, v0 = (
+            np.array([getattr(p, name) for p in models], dtype=np.float64)
+            for name in ("omega", "f", "h1", "h2", "v0")
+        )
+        return cls(omega, f, 2.0 * h2, 2.0 * h1, 2.0 * math.pi / omega, abs(v0) + abs(f) / omega)
+
+    def take(self, rows) -> _Points:
+        return _Points(*(a[rows] for a in self))
+
+
+def exact_drifts_batch(
+    models: Sequence[ModelParams], periods: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Compute :func:`exact_drifts` for many models at once, as arrays.
+
+    The period maps of all points advance together as arrays, each switch
+    bracketed between multiples of P/2 and located by a safeguarded Newton
+    iteration that stops point by point. Points with a weakly damped phase,
+    ``min(h1, h2) * P <`` WEAK_DAMPING, are computed by :func:`exact_drifts`
+    itself: their steady drift is only known to the rounding of F divided
+    by 1 - slope, so only the same arithmetic reproduces it to 1e-12.
+
+    Parameters
+    ----------
+    models : sequence of ModelParams
+        The models and their initial states.
+    periods : float
+        Duration in periods, t_end = periods * P, the same for all.
+
+    Returns
+    -------
+    last, steady : ndarray, shape (len(models),)
+        Drift over the last period (NaN when ``periods`` < 1) and steady
+        drift of each model, as :func:`exact_drifts` gives them.
+    """
+    points = _Points.of(models)
+    v0 = np.array([p.v0 for p in models], dtype=np.float64)
+    last, steady = np.full(len(v0), math.nan), np.full(len(v0), math.nan)
+    weak = 0.5 * np.minimum(points.c_forward, points.c_backward) * points.period < WEAK_DAMPING
+    for i in np.flatnonzero(weak):
+        last[i], steady[i] = exact_drifts(models[i], periods)
+    batch = np.flatnonzero(~weak)
+    points, v0 = points.take(batch), v0[batch]
+    if periods < 1.0:
+        steady[batch] = _steady_drifts(points, v0)
+        return last, steady
+    whole = math.floor(periods - 1.0)
+    v, settled, switches = _iterate_batch(points, v0, whole)
+    window = (periods - whole) * points.period
+    full = window == points.period
+    # the period after the whole ones: the last one, the steady one where settled
+    rows = np.flatnonzero(full | settled)
+    dx = _period_maps(points.take(rows), v[rows], switches[rows])[0].dx
+    last[batch[rows[full[rows]]]] = dx[full[rows]]
+    steady[batch[rows[settled[rows]]]] = dx[settled[rows]]
+    rows = np.flatnonzero(~full)
+    x_end, _, _, x_back, _ = _walk_phases(
+        points.take(rows), v[rows], window[rows], window[rows] - points.period[rows]
+    )
+    last[batch[rows]] = x_end - x_back
+    rows = np.flatnonzero(~settled)
+    steady[batch[rows]] = _steady_drifts(points.take(rows), v[rows], switches[rows])
+    return last, steady
+
+
+def _iterate_batch(
+    points: _Points, v: np.ndarray, count: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_iterate` for each point: F applied up to ``count`` times, and whether settled.
+
+    Also returns the switch times of each point's last period.
+    """
+    v, settled = v.copy(), np.zeros(len(v), dtype=bool)
+    switches = np.full((len(v), GUESSED_SWITCHES), math.nan)
+    rows = np.arange(len(v))
+    for _ in range(count):
+        if not rows.size:
+            break
+        (v_end, _, slope), switches[rows] = _period_maps(points, v[rows], switches[rows])
+        step = np.abs(v_end - v[rows])
+        v[rows] = v_end
+        # slope < 1: F contracts, there being no weakly damped points here
+        done = _unmoved(step, points.scale) & (step * slope / (1.0 - slope) <= EPS * points.scale)
+        if done.any():
+            settled[rows[done]] = True
+            rows, points = rows[~done], points.take(~done)
+    return v, settled, switches
+
+
+def _steady_drifts(
+    points: _Points, v: np.ndarray, switches: np.ndarray | None = None
+) -> np.ndarray:
+    """:func:`drift_steady_exact` from velocity ``v`` of each point.
+
+    ``switches`` are first guesses of the switch times, as :func:`_period_maps`
+    takes them. F contracts (there are no weakly damped points here), so
+    the search never meets a range of fixed points.
+    """
+    drift = np.full(len(v), math.nan)
+    if switches is None:
+        switches = np.full((len(v), GUESSED_SWITCHES), math.nan)
+    rows = np.arange(len(v))
+    lo, hi = np.full(len(v), -math.inf), np.full(len(v), math.inf)
+    for _ in range(MAX_ITERATIONS):
+        if not rows.size:
+            return drift
+        (v_end, dx, slope), switches = _period_maps(points, v, switches)
+        gap = v_end - v
+        correction = gap / (1.0 - slope)
+        done = (np.abs(correction) <= FIXED_POINT_RTOL * points.scale) | _unmoved(
+            gap, points.scale
+        )
+        drift[rows[done]] = dx[done]
+        lo, hi = np.where(gap > 0.0, v, lo), np.where(gap > 0.0, hi, v)
+        newton = v + correction
+        v = np.where((lo < newton) & (newton < hi), newton, v_end)
+        keep = ~done
+        points = points.take(keep)
+        rows, v, lo, hi, switches = (a[keep] for a in (rows, v, lo, hi, switches))
+    raise RuntimeError(f"period map: no fixed point within {MAX_ITERATIONS} periods")
+
+
+def _period_maps(
+    points: _Points, v_start: np.ndarray, guess: np.ndarray | None = None
+) -> tuple[PeriodStep, np.ndarray]:
+    """:func:`period_map` for each point: arrays of F(v), dx and slope.
+
+    Also returns the switch times in the period, as :func:`_walk_phases`
+    does, which make good first guesses for the next period.
+    """
+    x_end, v_end, damping, _, switches = _walk_phases(points, v_start, points.period, guess=guess)
+    return PeriodStep(v_end, x_end, np.exp(-damping)), switches
+
+
+class _Walk(NamedTuple):
+    """Points walking through their phases, with the current phase of each."""
+
+    index: np.ndarray  # position of the point in the arrays the walk returns
+    omega: np.ndarray
+    f: np.ndarray
+    c_forward: np.ndarray
+    c_backward: np.ndarray
+    t_end: np.ndarray
+    t_query: np.ndarray  # a time to report x at, or NaN
+    t0: np.ndarray  # the current phase: start, state, direction, coefficient
+    x0: np.ndarray
+    v0: np.ndarray
+    sign: np.ndarray
+    c: np.ndarray
+    damping: np.ndarray  # integral of c over the phases so far
+
+    def take(self, rows) -> _Walk:
+        return _Walk(*(a[rows] for a in self))
+
+
+def _walk_phases(
+    points: _Points,
+    v_start: np.ndarray,
+    t_end: np.ndarray,
+    t_query: np.ndarray | None = None,
+    guess: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Walk the phases of each point from (0, ``v_start``) at t = 0 to ``t_end``.
+
+    The phases are those of :func:`iter_phases`, one round of the loop per
+    phase. Returns x and v at ``t_end``, the integral of c over [0, t_end],
+    x at ``t_query`` (NaN where not given) and the first GUESSED_SWITCHES
+    switch times, shape (n, GUESSED_SWITCHES), NaN-padded; ``guess`` gives
+    first guesses of them in the same form.
+    """
+    n = len(v_start)
+    # at rest at t = 0 the force f sin(0) is 0 and its derivative f w
+    # gives the direction, as in exact._starts_forward
+    forward = np.where(v_start != 0.0, v_start > 0.0, points.f * points.omega > 0.0)
+    zeros = np.zeros(n)
+    walk = _Walk(
+        index=np.arange(n),
+        omega=points.omega,
+        f=points.f,
+        c_forward=points.c_forward,
+        c_backward=points.c_backward,
+        t_end=t_end,
+        t_query=np.full(n, math.nan) if t_query is None else t_query,
+        t0=zeros,
+        x0=zeros,
+        v0=v_start,
+        sign=np.where(forward, 1.0, -1.0),
+        c=np.where(forward, points.c_forward, points.c_backward),
+        damping=zeros,
+    )
+    x_end, v_end, damping, x_query = (np.full(n, math.nan) for _ in range(4))
+    switches = np.full((n, GUESSED_SWITCHES), math.nan)
+    phase = 0
+    while walk.index.size:
+        near = None
+        if guess is not None and phase < GUESSED_SWITCHES:
+            near = guess[walk.index, phase]
+        t_switch = _next_switches(walk, near)
+        if phase < GUESSED_SWITCHES:
+            switches[walk.index, phase] = t_switch
+        if (t_switch <= walk.t0).any():
+            raise RuntimeError("exact solution: a switch that makes no progress")
+        switched = ~np.isnan(t_switch)
+        t_stop = np.where(switched, t_switch, walk.t_end)
+        walk = walk._replace(damping=walk.damping + walk.c * (t_stop - walk.t0))
+        if t_query is not None:
+            # the phase in force at t_query, as ExactSolution.phase_index picks it
+            asked = (walk.t0 <= walk.t_query) & (walk.t_query < t_stop)
+            if asked.any():
+                x_query[walk.index[asked]] = _displacement(walk.take(asked), walk.t_query[asked])
+        if not switched.all():
+            ended = walk.take(~switched) if switched.any() else walk
+            x_end[ended.index], v_end[ended.index] = _state(ended, ended.t_end)
+            damping[ended.index] = ended.damping
+            if ended is walk:
+                break
+            walk, t_switch = walk.take(switched), t_switch[switched]
+        sign = -walk.sign
+        walk = walk._replace(
+            t0=t_switch,
+            x0=_displacement(walk, t_switch),
+            v0=np.zeros(len(t_switch)),
+            sign=sign,
+            c=np.where(sign > 0.0, walk.c_forward, walk.c_backward),
+        )
+        phase += 1
+    return x_end, v_end, damping, x_query, switches
+
+
+def _state(walk: _Walk, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Return x and v of each point's current phase at its time in ``t``."""
+    return state_of_phase(walk.omega, walk.f, walk.t0, walk.x0, walk.v0, walk.c, t)
+
+
+def _displacement(walk: _Walk, t: np.ndarray) -> np.ndarray:
+    """Return x of each point's current phase at its time in ``t``."""
+    return displacement_of_phase(walk.omega, walk.f, walk.t0, walk.x0, walk.v0, walk.c, t)
+
+
+def _phases(walk: _Walk) -> tuple[np.ndarray, ...]:
+    """Return what :func:`_signed_velocity` needs of the current phases."""
+    return walk.omega, walk.f, walk.t0, walk.v0, walk.c, walk.sign
+
+
+def _signed_velocity(phases: tuple[np.ndarray, ...], t: np.ndarray) -> np.ndarray:
+    """Return g = sign * v at ``t``, >= 0 while the phase holds.
+
+    ``phases`` is :func:`_phases` of a walk; ``t`` has one entry or one
+    row per point.
+    """
+    omega, f, t0, v0, c, sign = phases
+    if np.ndim(t) == 2:
+        omega, f, t0, v0, c, sign = (a[:, None] for a in (omega, f, t0, v0, c, sign))
+    return sign * velocity_of_phase(omega, f, t0, v0, c, t)
+
+
+def _signed_velocity_and_slope(
+    phases: tuple[np.ndarray, ...], t: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Return g and g' = sign * a = sign * f sin(wt) - c g at ``t`` (one entry per point)."""
+    omega, f, _, _, c, sign = phases
+    g = _signed_velocity(phases, t)
+    return g, sign * f * np.sin(omega * t) - c * g
+
+
+def _next_switches(walk: _Walk, guess: np.ndarray | None = None) -> np.ndarray:
+    """First time in (t0, t_end] where the velocity of each point's phase changes sign, or NaN.
+
+    With g = sign * v and h = g exp(c (t - t0)), h' = exp(c (t - t0)) sign
+    f sin(wt): h is monotone between consecutive multiples of P/2, where
+    sin(wt) = 0, so g changes sign at most once between them. Its values
+    there and at t_end therefore bracket the first sign change, which the
+    scan of :func:`exact._next_switch` looks for point by point; the
+    bracket is then chosen as there, with the same noise rule, and the
+    root found by the same safeguarded Newton iteration, started at
+    ``guess`` where that lies in the bracket (NaN: no guess).
+    """
+    half = math.pi / walk.omega
+    first = np.floor(walk.t0 / half) + 1.0
+    width = max(1, int((np.ceil(walk.t_end / half) - first).max()) + 1)
+    t_grid = np.minimum((first[:, None] + np.arange(width)) * half[:, None], walk.t_end[:, None])
+    g_grid = _signed_velocity(_phases(walk), t_grid)
+    t_grid = np.concatenate([walk.t0[:, None], t_grid], axis=1)
+    g_grid = np.concatenate([(walk.sign * walk.v0)[:, None], g_grid], axis=1)
+    v_scale = np.abs(walk.v0) + 2.0 * np.abs(walk.f) / np.sqrt(walk.c**2 + walk.omega**2)
+    noise = NOISE_ULPS * EPS * np.maximum(v_scale, np.finfo(np.float64).tiny)
+    bad = g_grid < -noise[:, None]
+    rows = bad.any(axis=1).nonzero()[0]
+    t_switch = np.full(len(walk.t0), math.nan)
+    if not rows.size:
+        return t_switch
+    if len(rows) < len(walk.t0):
+        walk, t_grid, g_grid, bad = walk.take(rows), t_grid[rows], g_grid[rows], bad[rows]
+        guess = None if guess is None else guess[rows]
+    # as exact._first_bracket: from the first value below the noise back
+    # to the last one >= 0 (values between -noise and 0 are a touch)
+    pick, j = np.arange(len(rows)), bad.argmax(axis=1) - 1
+    while (back := (j > 0) & (g_grid[pick, j] < 0.0)).any():
+        j = j - back
+    lo, hi = t_grid[pick, j], t_grid[pick, j + 1]
+    g_lo, g_hi = g_grid[pick, j], g_grid[pick, j + 1]
+    # regula falsi; g(lo) = 0 only for a phase at rest whose first
+    # stretch ends within the noise of zero: start inside, not at rest
+    t = np.where(g_lo > 0.0, lo + g_lo / (g_lo - g_hi) * (hi - lo), lo + 0.5 * (hi - lo))
+    if guess is not None:
+        t = np.where((lo < guess) & (guess < hi), guess, t)
+    t_switch[rows] = _locate_roots(_phases(walk), lo, hi, t)
+    return t_switch
+
+
+def _locate_roots(
+    phases: tuple[np.ndarray, ...], lo: np.ndarray, hi: np.ndarray, t: np.ndarray
+) -> np.ndarray:
+    """:func:`exact._locate_root` for each point: the zero of g in [lo, hi], from ``t``.
+
+    Newton's method on the analytic derivative, falling back to bisection
+    whenever a step leaves the bracket; each point stops by the same rules
+    and drops out.
+    """
+    root = t.copy()
+    rows = np.arange(len(t))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for _ in range(200):
+            g, dg = _signed_velocity_and_slope(phases, t)
+            lo, hi = np.where(g > 0.0, t, lo), np.where(g < 0.0, t, hi)
+            step = g / dg
+            done = (g == 0.0) | (hi - lo <= 2.0 * np.spacing(hi)) | (abs(step) <= np.spacing(t))
+            t_new = t - step
+            t_new = np.where((lo < t_new) & (t_new < hi), t_new, lo + 0.5 * (hi - lo))
+            if done.any():
+                root[rows[done]] = t[done]
+                if done.all():
+                    return root
+                keep = ~done
+                rows, lo, hi, t_new = rows[keep], lo[keep], hi[keep], t_new[keep]
+                phases = tuple(a[keep] for a in phases)
+            t = t_new
+    root[rows] = t
+    return root
