@@ -7,17 +7,23 @@
    the batch sorts them), and against the single-case loop per case-step.
 2. The exact part of the default design map (omega = linspace(0.1, 5, 60)
    x h_ratio in [0.05, 0.1, 0.2, 0.5], h1 = f = 1, 100 periods: steady drift
-   and last-period drift at every point), against scipy's solve_ivp with
-   events (tests/reference_ivp.py) on every ``--ivp-stride``-th omega, with
-   their agreement.
+   and last-period drift at every point, by exact_drifts_batch as the map
+   computes them), against scipy's solve_ivp with events
+   (tests/reference_ivp.py) on every ``--ivp-stride``-th omega, with their
+   agreement.
 3. The numerical part of the design map: the 240 points x steps per period
    [40, 80] x both methods, 100 periods, drift-only mode.
+4. The exact part of a 500-point design chunk (125 omegas in [0.1, 5] x the
+   4 h_ratios, 100 periods), today's single-point path (``exact_drifts``
+   point by point) against ``exact_drifts_batch``, with the chunk's
+   numerical part beside them (its 2000 cases in drift-only mode), on the
+   linear omega grid of ``design_points`` and on a logarithmic one.
 
 Every timing is the median of ``--repeats`` rounds; the candidates of a
 part alternate within each round, so a slow moment of the machine (it is
 shared) hits all of them.
 
-    python benchmarks/bench_batch.py [--repeats 5] [--ivp-stride 20]
+    python benchmarks/bench_batch.py [--repeats 5] [--ivp-stride 20] [--parts 1234]
 """
 
 from __future__ import annotations
@@ -41,7 +47,11 @@ from piperobot.numerics.methods import (  # noqa: E402
     simulate,
     step_loop,
 )
-from piperobot.numerics.steady import drift_steady_exact, exact_drifts  # noqa: E402
+from piperobot.numerics.steady import (  # noqa: E402
+    drift_steady_exact,
+    exact_drifts,
+    exact_drifts_batch,
+)
 
 N_CASES = 10_000
 STEPS = 1_000
@@ -49,6 +59,7 @@ SAVED_CASES = 1_000  # save-all mode keeps every sample: a tenth of the cases
 DESIGN_OMEGA = np.linspace(0.1, 5.0, 60)
 DESIGN_H_RATIO = [0.05, 0.1, 0.2, 0.5]
 DESIGN_PERIODS = 100
+CHUNK_OMEGAS = 125  # x 4 h_ratios: a 500-point chunk
 # as in bench_core: tight enough that solve_ivp agrees with the closed form
 # to about 1e-11 over 100 periods
 IVP_RTOL, IVP_ATOL = 1e-12, 1e-14
@@ -238,6 +249,11 @@ def design_points() -> list[ModelParams]:
 
 
 def exact_design_map(points: list[ModelParams]) -> np.ndarray:
+    return np.column_stack(exact_drifts_batch(points, DESIGN_PERIODS))
+
+
+def exact_single_point(points: list[ModelParams]) -> np.ndarray:
+    """Today's path: exact_drifts one point at a time."""
     return np.array([exact_drifts(p, DESIGN_PERIODS) for p in points])
 
 
@@ -299,13 +315,78 @@ def bench_design(repeats: int, ivp_stride: int) -> None:
     print(f"steady vs last-period exact drift over the map: max rel diff {settled_diff:.1e}")
 
 
+def chunk_points(omegas: np.ndarray) -> list[ModelParams]:
+    """A design chunk: the default model at every (omega, h_ratio), omega outer."""
+    return [
+        ModelParams(omega=float(w), f=1.0, h1=1.0, h2=r * 1.0)
+        for w in omegas
+        for r in DESIGN_H_RATIO
+    ]
+
+
+def bench_exact_chunk(repeats: int) -> None:
+    grids = {
+        "linear": np.linspace(0.1, 5.0, CHUNK_OMEGAS),
+        "log": np.geomspace(0.1, 5.0, CHUNK_OMEGAS),
+    }
+    for spacing, omegas in grids.items():
+        points = chunk_points(omegas)
+        candidates = {
+            "single-point exact_drifts": lambda points=points: exact_single_point(points),
+            "exact_drifts_batch": lambda points=points: exact_design_map(points),
+            f"numerical, {4 * len(points)} cases": lambda points=points: numerical_design_map(
+                points
+            ),
+        }
+        times = {name: [] for name in candidates}
+        results = {}
+        for _ in range(repeats):
+            for name, run in candidates.items():
+                dt, results[name] = timed(run)
+                times[name].append(dt)
+        single, batch = results["single-point exact_drifts"], results["exact_drifts_batch"]
+        diff = np.abs(batch - single) / np.abs(single)
+        m = {name: statistics.median(values) for name, values in times.items()}
+        paired = statistics.median(
+            a / b
+            for a, b in zip(
+                times["single-point exact_drifts"], times["exact_drifts_batch"], strict=True
+            )
+        )
+        numerical = m[f"numerical, {4 * len(points)} cases"]
+        print(
+            f"\n## Exact part of a {len(points)}-point chunk, {spacing} omega in [0.1, 5] "
+            f"x h_ratio {DESIGN_H_RATIO}, {DESIGN_PERIODS} periods (median of {repeats}, "
+            "interleaved)"
+        )
+        print(f"{'variant':28s} {'median s':>9s} {'vs batch':>9s} {'vs numerical':>13s}")
+        for name, median in m.items():
+            print(
+                f"{name:28s} {median:9.3f} {median / m['exact_drifts_batch']:8.2f}x "
+                f"{median / numerical:12.2f}x"
+            )
+        print(
+            f"single-point / batch: {paired:.1f}x paired per round (target >= 20x); "
+            f"exact part / numerical part: {m['exact_drifts_batch'] / numerical:.2f} (target < 1)"
+        )
+        print(
+            f"batch vs single-point: max rel diff {np.max(diff[:, 0]):.1e} (last-period drift), "
+            f"{np.max(diff[:, 1]):.1e} (steady drift)"
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--ivp-stride", type=int, default=20)
+    parser.add_argument("--parts", default="1234", help="which parts to run, e.g. 4")
     args = parser.parse_args()
-    bench_stepping(args.repeats)
-    bench_design(args.repeats, args.ivp_stride)
+    if "1" in args.parts:
+        bench_stepping(args.repeats)
+    if "2" in args.parts or "3" in args.parts:
+        bench_design(args.repeats, args.ivp_stride)
+    if "4" in args.parts:
+        bench_exact_chunk(args.repeats)
 
 
 if __name__ == "__main__":
