@@ -20,7 +20,7 @@ import pandas as pd
 from piperobot.config import Case, DesignStudy, ModelParams
 from piperobot.numerics.batch import drift_last_period_batch
 from piperobot.numerics.model import quasi_static_velocity
-from piperobot.numerics.steady import exact_drifts
+from piperobot.numerics.steady import exact_drifts_batch
 
 #: Columns of the design table, in order (spec section 9).
 DESIGN_COLUMNS = (
@@ -96,7 +96,7 @@ def design_table(
 
 def _block(study: DesignStudy, model: ModelParams, points: list) -> pd.DataFrame:
     models = [point_model(model, w, r) for w, r in points]
-    exact = np.array([exact_drifts(p, study.periods) for p in models])
+    exact = np.column_stack(exact_drifts_batch(models, study.periods))
     variants = [(n, m) for n in study.steps_per_period for m in study.method]
     cases = [
         Case(model=p, steps_per_period=n, method=m, periods=study.periods)
