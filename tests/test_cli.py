@@ -152,4 +152,4 @@ def test_design_command_refuses_bad_options_in_one_line(tmp_path):
     assert result.returncode == 2 and "--h-ratio" in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1 and not out.exists()
     _, result = _design_cli(tmp_path, "--periods", "100000", "--steps-per-period", "80")
-    assert result.returncode == 2 and "limit of 2000000" in result.stderr
+    assert result.returncode == 2 and "limit of 2,000,000" in result.stderr

@@ -53,7 +53,7 @@ def assert_one_line_refusal(result, *expected):
 UNBOUNDED = [
     ([*SIMULATE[:1], "--time-step", "1e-300", "--method", "improved"], "--steps-per-period"),
     ([*SIMULATE[:1], "--time-step", "5e-324", "--method", "improved"], "--steps-per-period"),
-    ([*SIMULATE[:1], "--time-step", "1e-12", "--method", "improved"], "limit of 2000000"),
+    ([*SIMULATE[:1], "--time-step", "1e-12", "--method", "improved"], "limit of 2,000,000"),
     ([*SIMULATE, "--periods", "1e9"], "--periods"),
     ([*SIMULATE, "--periods", "1e308"], "--periods"),
     (["simulate", "--steps-per-period", "10000000", "--method", "improved"], "2000000"),

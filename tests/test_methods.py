@@ -4,12 +4,14 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from piperobot.config import Case, ModelParams
+from piperobot.config import MERGE_FRACTION, Case, ModelParams, full_steps
 from piperobot.metrics import compute_metrics
 from piperobot.numerics.exact import solve_exact
 from piperobot.numerics.integrators import newmark_step
-from piperobot.numerics.methods import MERGE_FRACTION, simulate
+from piperobot.numerics.methods import simulate
 from piperobot.numerics.model import friction_coefficient
 from piperobot.numerics.samples import samples_frame
 
@@ -33,10 +35,13 @@ def test_improved_reduced_steps_follow_eqs_9_to_12():
     rows = np.flatnonzero(samples.crossing.to_numpy())
     # one reduced step at each sign change of the exact solution
     assert len(rows) == len(solve_exact(p, case.t_end).switch_times)
+    anchor_row, anchor = 0, 0.0  # full steps end at anchor + k T after each zero of v
     for i in rows:
         prev, here = samples.iloc[i - 1], samples.iloc[i]
         c = here.coef
-        force1 = p.f * math.sin(p.omega * (prev.t + T))
+        full_end = anchor + (i - anchor_row) * T  # the end of the full step it replaces
+        assert full_end == pytest.approx(prev.t + T, rel=1e-14)
+        force1 = p.f * math.sin(p.omega * full_end)
         x1, v1, a1 = newmark_step(prev.x, prev.v, prev.a, T, c, force1)
         assert prev.v * v1 < 0
         Tr = -prev.v / (v1 - prev.v) * T
@@ -48,6 +53,7 @@ def test_improved_reduced_steps_follow_eqs_9_to_12():
         after = samples.iloc[i + 1]
         assert not after.crossing
         assert after.t - here.t == pytest.approx(T, rel=1e-12)
+        anchor_row, anchor = i, here.t
 
 
 def test_no_sign_change_survives_between_improved_samples():
@@ -143,16 +149,19 @@ def reference_samples(case):
     t, x, v = 0.0, p.x0, p.v0
     a = p.f * math.sin(0.0) - friction_coefficient(p, v, p.f * math.sin(0.0)) * v
     rows = [(t, x, v, a, friction_coefficient(p, v, a), False)]
+    anchor, k = 0.0, 0  # the k-th full step after a zero of v (or the start) ends at anchor + k T
     while t < t_end:
         c = friction_coefficient(p, v, a)
         final = t > t_end - T - MERGE_FRACTION * T
         s = t_end - t if final else T
-        t1 = t + s
+        t1 = t + s if final else anchor + (k + 1) * T
         x1, v1, a1 = newmark_step(x, v, a, s, c, p.f * math.sin(p.omega * t1))
         crossed = case.method == "improved" and (v < 0 < v1 or v > 0 > v1)
+        k += 1
         if crossed:
             Tr = -v / (v1 - v) * s
             t1, x1, v1, a1 = t + Tr, x + (x1 - x) * Tr / s, 0.0, a + (a1 - a) * Tr / s
+            anchor, k = t1, 0
         elif final:
             t1 = t_end
         rows.append((t1, x1, v1, a1, c, crossed))
@@ -179,3 +188,15 @@ def test_step_loop_matches_the_spec_loop_bit_for_bit(method, overrides):
 def test_same_input_same_numbers():
     case = Case(steps_per_period=80, method="improved")
     assert simulate(case).equals(simulate(case))
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(
+    steps=st.one_of(st.integers(1, 2000), st.floats(0.5, 2000.0)),
+    periods=st.one_of(st.integers(1, 50).map(float), st.floats(0.01, 50.0)),
+)
+def test_the_step_count_of_the_limits_is_the_loops(steps, periods):
+    # the limit on steps counts them as the loop takes them, merge rule included
+    step = {"steps_per_period": steps} if isinstance(steps, int) else {"T": 2 * math.pi / steps}
+    case = Case(method="conventional", periods=periods, **step)
+    assert len(simulate(case)) - 1 == full_steps(case.t_end, case.time_step)

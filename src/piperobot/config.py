@@ -118,13 +118,24 @@ def _check_one_time_step(steps_per_period: int | None, T: float | None) -> None:
         )
 
 
-def full_steps(t_end: float, T: float) -> float:
-    """Count the steps of length T (the last one shortened) that reach ``t_end``.
+#: A full step that would stop closer than this fraction of T short of t_end
+#: is merged into the last step, so rounding in t never leaves a vanishing
+#: last step (the loops of :mod:`piperobot.numerics.methods` and the step
+#: count below follow this rule alike).
+MERGE_FRACTION = 1e-9
 
-    Infinite where t_end / T overflows.
+
+def full_steps(t_end: float, T: float) -> float:
+    """Count the steps of length T that reach ``t_end``, as the stepping loop takes them.
+
+    The last step is shortened to end at t_end, and a full step ending within
+    :data:`MERGE_FRACTION` of T of t_end is merged into it, so t_end = N T
+    takes N steps even where rounding makes t_end / T a hair above N.
+    Infinite where t_end / T overflows. (The improved method adds a reduced
+    step at each switch on top of these.)
     """
     ratio = t_end / T
-    return max(1, math.ceil(ratio)) if math.isfinite(ratio) else math.inf
+    return max(1, math.ceil(ratio - MERGE_FRACTION)) if math.isfinite(ratio) else math.inf
 
 
 class Case(StrictModel):
@@ -144,10 +155,16 @@ class Case(StrictModel):
     @model_validator(mode="after")
     def _bounded(self) -> Case:
         _check_one_time_step(self.steps_per_period, self.T)
+        if not (self.t_end > 0.0 and self.time_step > 0.0):
+            raise ValueError(
+                "periods x 2 pi/omega (or the time step) is below the smallest float; "
+                "use more periods or a lower omega"
+            )
         steps = full_steps(self.t_end, self.time_step)
         if steps > MAX_STEPS:
+            shown = f"{steps:,}" if math.isfinite(steps) else "more than 1e308"
             raise ValueError(
-                f"{steps:.3g} time steps exceed the limit of {MAX_STEPS} per case; "
+                f"{shown} time steps exceed the limit of {MAX_STEPS:,} per case; "
                 "use a larger time step or fewer periods"
             )
         return self
@@ -360,8 +377,8 @@ class DesignStudy(StrictModel):
         steps = self.periods * max(self.steps_per_period)
         if steps > MAX_STEPS:
             raise ValueError(
-                f"periods x steps_per_period = {steps} time steps exceed the limit of "
-                f"{MAX_STEPS} per case"
+                f"periods x steps_per_period = {steps:,} time steps exceed the limit of "
+                f"{MAX_STEPS:,} per case"
             )
         batch = min(self.chunk_size, points) * len(self.steps_per_period) * len(self.method)
         if batch > MAX_BATCH_CASES:
@@ -420,7 +437,7 @@ class SensitivityStudy(StrictModel):
         steps = 2 * (self.periods + 1) * per_period
         if steps > MAX_STEPS:
             raise ValueError(
-                f"about {steps:.3g} time steps over all cases exceed the limit of {MAX_STEPS}; "
+                f"about {steps:,.0f} time steps over all cases exceed the limit of {MAX_STEPS:,}; "
                 "narrow steps_per_period, or use fewer incommensurate steps or periods"
             )
         return self

@@ -111,6 +111,8 @@ class _Running:
     c_backward: np.ndarray
     improved: np.ndarray
     t_query: np.ndarray  # t_end - period until a step passes it, then +inf
+    anchor: np.ndarray  # full steps end at anchor + steps * T (see step_loop)
+    steps: np.ndarray  # full steps since anchor, as floats
 
     def keep(self, rows: np.ndarray) -> _Running:
         """Restrict every array to ``rows`` (a boolean mask or an order)."""
@@ -150,6 +152,8 @@ def _start(cases: Sequence[Case]) -> _Running:
         improved=np.array([item.method == "improved" for item in cases], dtype=bool),
         # shorter than a period: no x(t_end - period), the drift stays NaN
         t_query=np.where(t_query >= 0.0, t_query, math.inf),
+        anchor=np.zeros(len(cases)),
+        steps=np.zeros(len(cases)),
     )
     # Cases with the same phase step w*T (and method) share the phase w*t
     # of their steps, and np.sin runs about twice as fast when neighbouring
@@ -177,8 +181,13 @@ def _run(
         t, x, v, a = run.t, run.x, run.v, run.a
         final = t > run.last_full_start
         any_final = final.any()
-        s = np.where(final, run.t_end - t, run.T) if any_final else run.T
-        t1 = t + s
+        steps = run.steps + 1.0
+        t1 = run.anchor + steps * run.T
+        if any_final:
+            s = np.where(final, run.t_end - t, run.T)
+            t1 = np.where(final, t + s, t1)
+        else:
+            s = run.T
         x1, v1, a1 = newmark_stepper(s, run.c)(x, v, a, run.f * np.sin(run.omega * t1))
 
         positive, negative = v1 > 0.0, v1 < 0.0
@@ -189,6 +198,7 @@ def _run(
                 t[i], x[i], v[i], a[i], s[i], x1[i], v1[i], a1[i]
             )
             positive[i] = negative[i] = False
+            run.anchor[i], steps[i] = t1[i], 0.0
         if any_final:
             last = final & ~crossed
             t1[last] = run.t_end[last]  # t + (t_end - t) can miss t_end by one rounding
@@ -210,7 +220,7 @@ def _run(
         if flipped.any():
             k = np.flatnonzero(flipped)
             run.c[k] = np.where(forward[k], run.c_forward[k], run.c_backward[k])
-        run.t, run.x, run.v, run.a = t1, x1, v1, a1
+        run.t, run.x, run.v, run.a, run.steps = t1, x1, v1, a1, steps
         run.positive, run.negative, run.forward = positive, negative, forward
 
         # a full step ends short of t_end, so only a last step can finish a case

@@ -31,6 +31,9 @@ SCAN_POINTS_PER_PERIOD = 64
 #: rounding noise of a velocity that only touches zero.
 NOISE_ULPS = 64
 EPS = np.finfo(np.float64).eps
+#: Phases in a row that may last less than one rounding unit of t before the
+#: solution gives up: a handful happen where t cannot resolve 1/(2h).
+MAX_STALLED_PHASES = 64
 
 
 @dataclass(frozen=True)
@@ -223,9 +226,18 @@ def iter_phases(p: ModelParams, t_end: float, x0: float, v0: float) -> Iterator[
     sign = 1 if _starts_forward(p, 0.0, v0) else -1
     phase = Phase(0.0, x0, v0, sign, coefficient[sign])
     yield phase
+    stalled = 0
     while (t_switch := _next_switch(p, phase, t_end)) is not None:
         if not t_switch > phase.t0:
-            raise RuntimeError(f"exact solution: no progress past t = {phase.t0!r} ({p})")
+            # the phase is shorter than the rounding unit of t: under strong
+            # damping a switch falls within 1/(2h) of a zero of the forcing,
+            # which t cannot resolve. It ends one unit later instead.
+            stalled += 1
+            if stalled > MAX_STALLED_PHASES:
+                raise RuntimeError(f"exact solution: no progress past t = {phase.t0!r} ({p})")
+            t_switch = math.nextafter(phase.t0, math.inf)
+        else:
+            stalled = 0
         x_switch, _ = phase_state(p, phase.t0, phase.x0, phase.v0, phase.c, t_switch, lib=math)
         phase = Phase(t_switch, float(x_switch), 0.0, -phase.sign, coefficient[-phase.sign])
         yield phase
@@ -370,7 +382,11 @@ def _locate_root(g, dg, lo: float, hi: float) -> float:
             hi = t
         if hi - lo <= 2.0 * np.spacing(hi):
             break
-        step = g_t / float(dg(t))
+        slope = float(dg(t))
+        if slope == 0.0 or not math.isfinite(slope):  # no Newton step: bisect
+            t = lo + 0.5 * (hi - lo)
+            continue
+        step = g_t / slope
         if abs(step) <= np.spacing(t):
             break
         t_new = t - step

@@ -14,15 +14,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from piperobot.config import Case, ModelParams
+from piperobot.config import MERGE_FRACTION, Case, ModelParams
 from piperobot.numerics.integrators import newmark_stepper, reduced_step
 from piperobot.numerics.model import forward_phase, friction_coefficient
 from piperobot.numerics.samples import samples_frame
-
-#: A full step that would stop closer than this fraction of T short of t_end
-#: is stretched to end at t_end instead, so rounding in t never leaves a
-#: vanishing last step.
-MERGE_FRACTION = 1e-9
 
 
 class SimulationError(ArithmeticError):
@@ -160,6 +155,10 @@ def step_loop(case: Case) -> LoopRecord:
 
     t, x, v, a = 0.0, p.x0, p.v0, initial_acceleration(p)
     run = LoopRecord([t], [x], [v], [a])
+    # full steps end at anchor + k T, counted from the last sample that ended
+    # no full step (the start, a zero of v): a sum of k steps would drift by
+    # k roundings and leave a sliver of a last step on long runs
+    anchor, k = 0.0, 0
     while t < t_end:
         forward = bool(forward_phase(v, a))
         c = c_forward if forward else c_backward
@@ -167,12 +166,13 @@ def step_loop(case: Case) -> LoopRecord:
         # whose sample records the first step's coefficient
         run.coef_rows.append(len(run.t) if run.coefs else 0)
         run.coefs.append(c)
-        t, x, v, a, left = _steps_keeping_sign(
-            full_steps[forward], forward, t, x, v, a, T, last_start, f, omega, run
+        t, x, v, a, k, left = _steps_keeping_sign(
+            full_steps[forward], forward, t, x, v, a, anchor, k, T, last_start, f, omega, run
         )
         if left is not None:  # a full step that leaves the sign
             s, (x1, v1, a1) = T, left
-            t1 = t + T
+            k += 1
+            t1 = anchor + k * T
         else:  # the last step, shortened to end at t_end (the fast path stops short of it)
             s = t_end - t
             x1, v1, a1 = newmark_stepper(s, c)(x, v, a, f * math.sin(omega * (t + s)))
@@ -180,6 +180,7 @@ def step_loop(case: Case) -> LoopRecord:
         if improved and ((v < 0.0 < v1) or (v > 0.0 > v1)):
             t1, x1, v1, a1 = reduced_step(t, x, v, a, s, x1, v1, a1)
             run.crossing_rows.append(len(run.t))
+            anchor, k = t1, 0
         run.t.append(t1)
         run.x.append(x1)
         run.v.append(v1)
@@ -188,34 +189,36 @@ def step_loop(case: Case) -> LoopRecord:
     return run
 
 
-def _steps_keeping_sign(step, forward, t, x, v, a, T, last_start, f, omega, run):
+def _steps_keeping_sign(step, forward, t, x, v, a, anchor, k, T, last_start, f, omega, run):
     """Take full steps from ``(t, x, v, a)`` while each ends with the sign that chose c.
 
-    Stops before a step that would leave that sign (forward: end with
-    v <= 0; backward: v >= 0), returning its end state as ``left`` without
+    The k-th full step after ``anchor`` ends at ``anchor + k * T``. Stops
+    before a step that would leave that sign (forward: end with v <= 0;
+    backward: v >= 0), returning its end state as ``left`` without
     recording it, or once the next step is the last one (``left`` None).
 
     Returns
     -------
     tuple
-        ``(t, x, v, a, left)``: the state reached and ``(x1, v1, a1)`` or None.
+        ``(t, x, v, a, k, left)``: the state reached, the full steps since
+        ``anchor``, and ``(x1, v1, a1)`` or None.
     """
     sign = 1.0 if forward else -1.0
     sin = math.sin
     # bound once: a method lookup per append would cost a tenth of the loop
     t_append, x_append, v_append, a_append = run.t.append, run.x.append, run.v.append, run.a.append
     while t <= last_start:
-        t1 = t + T
+        t1 = anchor + (k + 1) * T
         x1, v1, a1 = step(x, v, a, f * sin(omega * t1))
         if sign * v1 <= 0.0:
-            return t, x, v, a, (x1, v1, a1)
-        t = t1
+            return t, x, v, a, k, (x1, v1, a1)
+        t, k = t1, k + 1
         x, v, a = x1, v1, a1  # (three names swap without building a tuple)
         t_append(t)
         x_append(x)
         v_append(v)
         a_append(a)
-    return t, x, v, a, None
+    return t, x, v, a, k, None
 
 
 def initial_acceleration(p: ModelParams) -> float:
