@@ -14,7 +14,9 @@ from piperobot.numerics.methods import simulate
 from piperobot.numerics.model import forcing, friction_coefficient
 from piperobot.studies.workprecision import (
     COST_COLUMNS,
+    REACH_COLUMNS,
     TIMING_COLUMNS,
+    cheapest_to_reach,
     cpu_name,
     ivp_solve,
     rest_direction,
@@ -183,15 +185,34 @@ def test_timings_only_when_asked():
     quick = WorkPrecisionStudy(
         periods=1, steps_per_period=[20], rtol=[1e-3], solvers=["RK45"], batch_cases=2
     )
-    assert set(workprecision_study(quick, P)) == {"cost"}
+    assert set(workprecision_study(quick, P)) == {"cost", "reach"}
     timed = WorkPrecisionStudy.model_validate(quick.model_dump() | {"timing": True, "repeats": 2})
     frames = workprecision_study(timed, P)
+    assert set(frames) == {"cost", "reach", "timings", "reach_time"}
     timings = frames["timings"]
     assert tuple(timings.columns) == TIMING_COLUMNS and len(timings) == len(frames["cost"])
     assert (timings["cpu_seconds"] >= 0).all() and (timings["repeats"] == 2).all()
     expected = timings["cpu_seconds"] / timings["batch_cases"]
     np.testing.assert_array_equal(timings["cpu_seconds_per_case"], expected)
     assert (timings["cpu"] == cpu_name()).all() and cpu_name()
+
+
+def test_cheapest_to_reach_takes_the_fewest_calls_among_the_settings_at_or_below(small_cost):
+    reach = cheapest_to_reach(small_cost, "rhs_calls", targets=(1e-1, 1e-12))
+    assert tuple(reach.columns) == REACH_COLUMNS
+    assert len(reach) == 2 * small_cost["label"].nunique()
+    for row in reach.itertuples():
+        series = small_cost[small_cost["label"] == row.label]
+        good = series[series["max_abs_x_error"] <= row.target]
+        assert row.reached == (not good.empty)
+        if row.reached:
+            assert row.cost == good["rhs_calls"].min()
+            chosen = good.loc[good["rhs_calls"].idxmin()]
+            assert row.max_abs_x_error == chosen["max_abs_x_error"] <= row.target
+        else:
+            assert math.isnan(row.cost)
+    # nothing of this small study reaches 1e-12
+    assert not reach[reach["target"] == 1e-12]["reached"].any()
 
 
 def test_config_defaults_and_place():

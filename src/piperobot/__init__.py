@@ -26,6 +26,7 @@ EXPORTS = {
         "drift_exact_last_period",
         "drift_steady_exact",
         "exact_drifts",
+        "exact_drifts_batch",
     ),
 }
 _HOME = {name: module for module, names in EXPORTS.items() for name in names}

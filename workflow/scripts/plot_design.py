@@ -11,7 +11,7 @@ from piperobot.plotting.studies import (
 from piperobot.plotting.style import save_figure
 
 with job_log(snakemake.log[0], "plot_design"):
-    table = read_input_table(snakemake.input.table)
+    table = read_input_table(snakemake.input.table, snakemake.params.study)
     offsets = pd.read_csv(snakemake.input.offsets)
     out = snakemake.output
     save_figure(design_velocity_figure(table), out.velocity_pdf, out.velocity_png)

@@ -10,7 +10,7 @@ from piperobot.studies.design import design_summary, quasi_static_ratios
 with job_log(snakemake.log[0], "summarise_design") as log:
     study = DesignStudy.model_validate_json(snakemake.params.study)
     model = ModelParams.model_validate_json(snakemake.params.model)
-    table = read_input_table(snakemake.input.table)
+    table = read_input_table(snakemake.input.table, snakemake.params.study)
     summary = design_summary(table, study, model)
     out = snakemake.output
     write_text(summary["largest"].to_csv(index=False), out.largest)

@@ -308,7 +308,7 @@ def workprecision_macros(
     timings, reach_time : pandas.DataFrame, optional
         Its frames ``timings`` and ``reach_time``, when it was timed.
     """
-    solvers = list(study.solvers)
+    solvers = [str(solver) for solver in study.solvers]
     values = {
         ("wp", "periods"): f"{study.periods:g}",
         ("wp", "solvers"): _words(solvers),

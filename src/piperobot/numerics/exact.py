@@ -31,6 +31,9 @@ SCAN_POINTS_PER_PERIOD = 64
 #: rounding noise of a velocity that only touches zero.
 NOISE_ULPS = 64
 EPS = np.finfo(np.float64).eps
+#: Phases in a row that may last less than one rounding unit of t before the
+#: solution gives up: a handful happen where t cannot resolve 1/(2h).
+MAX_STALLED_PHASES = 64
 
 
 @dataclass(frozen=True)
@@ -57,26 +60,38 @@ def _expm1_ratio(c, tau, lib=np):
 
 
 def phase_velocity(p: ModelParams, t0, v0, c, t, lib=np):
-    """Velocity at times ``t`` of a phase; ``lib`` is ``numpy`` or ``math``.
+    """Velocity at times ``t`` of a phase of the model ``p``: :func:`velocity_of_phase`."""
+    return velocity_of_phase(p.omega, p.f, t0, v0, c, t, lib)
 
-    Written so that ``t = t0`` returns ``v0`` without rounding. The ``math``
-    version serves the scalar root finder, where it is several times faster.
+
+def phase_state(p: ModelParams, t0, x0, v0, c, t, lib=np):
+    """Displacement and velocity at times ``t`` of phases of ``p``: :func:`state_of_phase`."""
+    return state_of_phase(p.omega, p.f, t0, x0, v0, c, t, lib)
+
+
+def velocity_of_phase(omega, f, t0, v0, c, t, lib=np):
+    """Velocity at times ``t`` of phases; ``lib`` is ``numpy`` or ``math``.
+
+    Every argument may be an array (broadcast together), so that many
+    models are evaluated at once. Written so that ``t = t0`` returns ``v0``
+    without rounding. The ``math`` version serves the scalar root finder,
+    where it is several times faster.
     """
-    w = p.omega
-    k = p.f / (c * c + w * w)
+    w = omega
+    k = f / (c * c + w * w)
     decay = lib.exp(-c * (t - t0))
     vp_t = k * (c * lib.sin(w * t) - w * lib.cos(w * t))
     vp_0 = k * (c * lib.sin(w * t0) - w * lib.cos(w * t0))
     return v0 * decay + (vp_t - vp_0 * decay)
 
 
-def phase_state(p: ModelParams, t0, x0, v0, c, t, lib=np):
+def state_of_phase(omega, f, t0, x0, v0, c, t, lib=np):
     """Displacement and velocity at times ``t`` of phases (vectorised).
 
     Parameters
     ----------
-    p : ModelParams
-        Forcing amplitude and frequency.
+    omega, f : float or ndarray
+        Forcing frequency and amplitude of each phase's model.
     t0, x0, v0, c : float or ndarray
         Start time, start state and coefficient of the phase of each time.
     t : float or ndarray
@@ -90,15 +105,20 @@ def phase_state(p: ModelParams, t0, x0, v0, c, t, lib=np):
     x, v : ndarray or float
         State at ``t``.
     """
-    w = p.omega
-    k = p.f / (c * c + w * w)
+    x = displacement_of_phase(omega, f, t0, x0, v0, c, t, lib)
+    return x, velocity_of_phase(omega, f, t0, v0, c, t, lib)
+
+
+def displacement_of_phase(omega, f, t0, x0, v0, c, t, lib=np):
+    """Displacement at times ``t`` of phases: the x of :func:`state_of_phase`."""
+    w = omega
+    k = f / (c * c + w * w)
     vp_0 = k * (c * lib.sin(w * t0) - w * lib.cos(w * t0))
-    x = (
+    return (
         x0
         + (v0 - vp_0) * _expm1_ratio(c, t - t0, lib)
         - k * ((c / w) * (lib.cos(w * t) - lib.cos(w * t0)) + (lib.sin(w * t) - lib.sin(w * t0)))
     )
-    return x, phase_velocity(p, t0, v0, c, t, lib)
 
 
 @dataclass(frozen=True)
@@ -206,9 +226,18 @@ def iter_phases(p: ModelParams, t_end: float, x0: float, v0: float) -> Iterator[
     sign = 1 if _starts_forward(p, 0.0, v0) else -1
     phase = Phase(0.0, x0, v0, sign, coefficient[sign])
     yield phase
+    stalled = 0
     while (t_switch := _next_switch(p, phase, t_end)) is not None:
         if not t_switch > phase.t0:
-            raise RuntimeError(f"exact solution: no progress past t = {phase.t0!r} ({p})")
+            # the phase is shorter than the rounding unit of t: under strong
+            # damping a switch falls within 1/(2h) of a zero of the forcing,
+            # which t cannot resolve. It ends one unit later instead.
+            stalled += 1
+            if stalled > MAX_STALLED_PHASES:
+                raise RuntimeError(f"exact solution: no progress past t = {phase.t0!r} ({p})")
+            t_switch = math.nextafter(phase.t0, math.inf)
+        else:
+            stalled = 0
         x_switch, _ = phase_state(p, phase.t0, phase.x0, phase.v0, phase.c, t_switch, lib=math)
         phase = Phase(t_switch, float(x_switch), 0.0, -phase.sign, coefficient[-phase.sign])
         yield phase
@@ -265,10 +294,10 @@ def _next_switch(p: ModelParams, phase: Phase, t_end: float) -> float | None:
     noise = NOISE_ULPS * EPS * max(v_scale, np.finfo(np.float64).tiny)
 
     def g_grid_at(t):  # signed velocity: >= 0 while the phase holds
-        return sign * phase_velocity(p, phase.t0, phase.v0, c, t)
+        return sign * velocity_of_phase(w, f, phase.t0, phase.v0, c, t)
 
     def g(t):
-        return sign * phase_velocity(p, phase.t0, phase.v0, c, t, lib=math)
+        return sign * velocity_of_phase(w, f, phase.t0, phase.v0, c, t, lib=math)
 
     def dg(t):  # g' = sign * a = sign * f sin(wt) - c g
         return sign * f * math.sin(w * t) - c * g(t)
@@ -353,7 +382,11 @@ def _locate_root(g, dg, lo: float, hi: float) -> float:
             hi = t
         if hi - lo <= 2.0 * np.spacing(hi):
             break
-        step = g_t / float(dg(t))
+        slope = float(dg(t))
+        if slope == 0.0 or not math.isfinite(slope):  # no Newton step: bisect
+            t = lo + 0.5 * (hi - lo)
+            continue
+        step = g_t / slope
         if abs(step) <= np.spacing(t):
             break
         t_new = t - step

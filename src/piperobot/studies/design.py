@@ -21,6 +21,7 @@ interior maximum in omega (:func:`velocity_trends`).
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable, Sequence
 
@@ -32,7 +33,7 @@ from piperobot.metrics import last_switch_offsets
 from piperobot.numerics.batch import drift_last_period_batch
 from piperobot.numerics.exact import solve_exact
 from piperobot.numerics.model import quasi_static_velocity
-from piperobot.numerics.steady import exact_drifts
+from piperobot.numerics.steady import exact_drifts_batch
 
 #: Columns of the design table, in order (spec section 9, and ``forcing``).
 DESIGN_COLUMNS = (
@@ -80,6 +81,34 @@ def chunk_points(study: DesignStudy, chunk: int) -> list[tuple[float, float]]:
     """Return the points of chunk number ``chunk`` (0-based), ``chunk_size`` at a time."""
     start = chunk * study.chunk_size
     return design_points(study)[start : start + study.chunk_size]
+
+
+def chunk_description(study: DesignStudy, chunk: int) -> str:
+    """Describe a chunk for its file: the study's settings and the chunk's number."""
+    return json.dumps({"study": study.model_dump(mode="json"), "chunk": chunk}, sort_keys=True)
+
+
+def chunk_problem(frame: pd.DataFrame, study: DesignStudy, chunk: int) -> str | None:
+    """Say why ``frame`` is not chunk ``chunk`` of the map, or return None if it is.
+
+    A chunk holds one row per point of :func:`chunk_points`, forcing, step
+    size and method, in that order: the chunks of a map together cover it
+    exactly.
+    """
+    points = chunk_points(study, chunk)
+    variants = len(study.forcing) * len(study.steps_per_period) * len(study.method)
+    if len(frame) != len(points) * variants:
+        return f"{len(frame)} rows; chunk {chunk} has {len(points) * variants}"
+    omega = np.repeat([w for w, _ in points], variants)
+    h_ratio = np.repeat([r for _, r in points], variants)
+    forcing = np.tile(np.repeat(study.forcing, variants // len(study.forcing)), len(points))
+    if not (
+        np.array_equal(frame["omega"].to_numpy(), omega)
+        and np.array_equal(frame["h_ratio"].to_numpy(), h_ratio)
+        and np.array_equal(frame["forcing"].to_numpy(), forcing)
+    ):
+        return f"its points are not those of chunk {chunk} of the map"
+    return None
 
 
 def forcing_amplitude(f: float, omega: float, forcing: Forcing) -> float:
@@ -202,7 +231,7 @@ def _forcing_rows(
 
 
 def drift_runs(
-    runs: Sequence[tuple[ModelParams, int, Method]], periods: int, steady: bool = True
+    runs: Sequence[tuple[ModelParams, int, Method]], periods: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Numerical and exact drifts over the last period of many runs at once.
 
@@ -212,23 +241,22 @@ def drift_runs(
         One numerical run each, all advanced together by the batch solver.
     periods : int
         Length of every run, in periods.
-    steady : bool, optional
-        Whether to compute the exact steady drift too (NaN otherwise).
 
     Returns
     -------
     drift, drift_exact, drift_steady_exact : ndarray, shape (len(runs),)
         The run's drift over its last period, the exact drift over the same
-        period, and the exact steady drift (each exact value computed once
-        per distinct model).
+        period, and the exact steady drift (each computed once per distinct
+        model, all at once by
+        :func:`~piperobot.numerics.steady.exact_drifts_batch`).
     """
     models = list(dict.fromkeys(p for p, _, _ in runs))
-    exact = dict(zip(models, (exact_drifts(p, periods, steady) for p in models), strict=True))
+    where = {p: i for i, p in enumerate(models)}
+    index = np.array([where[p] for p, _, _ in runs], dtype=np.int64)
+    last, settled = exact_drifts_batch(models, periods)
     cases = [Case(model=p, steps_per_period=n, method=m, periods=periods) for p, n, m in runs]
     drift = drift_last_period_batch(cases)
-    last = np.array([exact[p][0] for p, _, _ in runs], dtype=np.float64)
-    settled = np.array([exact[p][1] for p, _, _ in runs], dtype=np.float64)
-    return drift, last, settled
+    return drift, last[index], settled[index]
 
 
 def scale_to_unbalance(constant: pd.DataFrame) -> pd.DataFrame:
@@ -327,7 +355,7 @@ def refine_largest_errors(
             for item, grid in zip(searches, grids, strict=True)
             for w in grid
         ]
-        drift, last, _ = drift_runs(runs, study.periods, steady=False)
+        drift, last, _ = drift_runs(runs, study.periods)
         errors = ((drift - last) / last).reshape(len(searches), REFINE_POINTS)
         for item, grid, error in zip(searches, grids, errors, strict=True):
             evaluations[item[0]] += REFINE_POINTS
