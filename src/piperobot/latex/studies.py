@@ -295,8 +295,12 @@ def workprecision_macros(
     displacement error, a list) and ``events_smallest_worst`` (the largest
     of them); ``events_loosest`` and ``events_tightest``, phrases comparing
     each solver's error with and without events at the loosest and the
-    tightest rtol. With ``timings``: ``cpu``, ``repeats`` and
-    ``time_who_wins``, the same sentence in CPU time.
+    tightest rtol, and ``events_better_loosest`` and
+    ``events_better_tightest``, the solvers whose error is the smaller with
+    events there; ``improved_smallest``, the improved Newmark's smallest
+    error on its ladder; ``verdict``, which kind of method wins in calls.
+    With ``timings``: ``cpu``, ``repeats`` and ``time_who_wins``, the
+    same sentence in CPU time.
 
     Parameters
     ----------
@@ -364,13 +368,35 @@ def workprecision_macros(
         values["wp", "events_smallest_worst"] = format_number(float(smallest.max()), "sci")
     for name, rtol in (("loosest", max(study.rtol)), ("tightest", min(study.rtol))):
         at = ivp[ivp["rtol"] == rtol].set_index(["method", "events"])["max_abs_x_error"]
+        both = [m for m in solvers if (m, True) in at.index and (m, False) in at.index]
         pairs = [
             f"{format_number(at[(m, True)], 'sci')} against {format_number(at[(m, False)], 'sci')}"
             f" ({m})"
-            for m in solvers
-            if (m, True) in at.index and (m, False) in at.index
+            for m in both
         ]
         values["wp", f"events_{name}"] = _words(pairs)
+        better = [rf"\texttt{{{m}}}" for m in both if at[(m, True)] < at[(m, False)]]
+        values["wp", f"events_better_{name}"] = _words(better) if better else "none of the solvers"
+    improved = newmark[newmark["method"] == "improved"]
+    if len(improved):
+        smallest = float(improved["max_abs_x_error"].min())
+        values["wp", "improved_smallest"] = format_number(smallest, "sci")
+    winners = reach[reach["reached"]].loc[
+        lambda r: r.groupby("target")["cost"].transform("min") == r["cost"]
+    ]
+    newmark_wins = sorted(set(winners[winners["integrator"] != "solve_ivp"]["target"]))
+    if not newmark_wins:
+        values["wp", "verdict"] = (
+            r"an adaptive solver of \texttt{solve\_ivp} with an event at each switch "
+            "reaches every error target we set with fewer right-hand-side calls than "
+            "either Newmark method"
+        )
+    else:
+        places = _words([f"${format_number(t, 'sci')}$" for t in newmark_wins])
+        values["wp", "verdict"] = (
+            f"a Newmark method needs the fewest right-hand-side calls to reach {places}, "
+            r"an adaptive solver of \texttt{solve\_ivp} at the other targets we set"
+        )
     if timings is not None and reach_time is not None:
         values["wp", "cpu"] = str(timings["cpu"].iloc[0])
         values["wp", "repeats"] = str(int(timings["repeats"].iloc[0]))
