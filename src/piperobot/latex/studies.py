@@ -316,9 +316,9 @@ def workprecision_macros(
     values = {
         ("wp", "periods"): f"{study.periods:g}",
         ("wp", "solvers"): _words(solvers),
-        ("wp", "rtol_loosest"): format_number(max(study.rtol), "sci"),
-        ("wp", "rtol_tightest"): format_number(min(study.rtol), "sci"),
-        ("wp", "atol_factor"): format_number(study.atol_factor, "sci"),
+        ("wp", "rtol_loosest"): _power(max(study.rtol)),
+        ("wp", "rtol_tightest"): _power(min(study.rtol)),
+        ("wp", "atol_factor"): _power(study.atol_factor),
         ("wp", "coarsest"): str(min(study.steps_per_period)),
         ("wp", "finest"): str(max(study.steps_per_period)),
         ("wp", "batch_cases"): f"{study.batch_cases:,}".replace(",", "{,}"),
@@ -387,15 +387,14 @@ def workprecision_macros(
     newmark_wins = sorted(set(winners[winners["integrator"] != "solve_ivp"]["target"]))
     if not newmark_wins:
         values["wp", "verdict"] = (
-            r"an adaptive solver of \texttt{solve\_ivp} with an event at each switch "
-            "reaches every error target we set with fewer right-hand-side calls than "
-            "either Newmark method"
+            "an adaptive solver with an event at each switch reaches every error target "
+            "we set with fewer right-hand-side calls than either Newmark method"
         )
     else:
-        places = _words([f"${format_number(t, 'sci')}$" for t in newmark_wins])
+        places = _words([f"${_power(t)}$" for t in newmark_wins])
         values["wp", "verdict"] = (
             f"a Newmark method needs the fewest right-hand-side calls to reach {places}, "
-            r"an adaptive solver of \texttt{solve\_ivp} at the other targets we set"
+            "an event-located adaptive solver at the other targets we set"
         )
     if timings is not None and reach_time is not None:
         values["wp", "cpu"] = str(timings["cpu"].iloc[0])
@@ -429,7 +428,7 @@ def reach_table_tex(reach: pd.DataFrame) -> str:
     lines = [
         r"\begin{tabular}{@{}l" + "r" * len(targets) + "@{}}",
         r"\toprule",
-        " & ".join(["series", *[f"$\\le {format_number(t, 'sci')}$" for t in targets]]) + r" \\",
+        " & ".join(["series", *[f"$\\le {_power(t)}$" for t in targets]]) + r" \\",
         r"\midrule",
     ]
     for label in labels:
@@ -455,7 +454,7 @@ def _who_wins(reach: pd.DataFrame, show) -> str:
             continue
         best = at.loc[at["cost"].idxmin()]
         mine = at[at["label"] == "improved Newmark"]
-        bound = rf"$\le {format_number(target, 'sci')}$"
+        bound = rf"$\le {_power(target)}$"
         text = rf"{bound}: {_series_tex(str(best['label']))}, {show(float(best['cost']))}"
         if best["label"] == "improved Newmark":
             others = at[at["integrator"] == "solve_ivp"]
@@ -484,6 +483,14 @@ def _series_tex(label: str) -> str:
     if events in ("events", "no events"):
         return rf"\texttt{{{solver}}} {'with' if events == 'events' else 'without'} events"
     return label
+
+
+def _power(value: float) -> str:
+    """Write a tolerance or a target: ``10^{-3}`` for a power of ten, else as ``sci``."""
+    exponent = math.floor(math.log10(value))
+    if math.isclose(value, 10.0**exponent, rel_tol=1e-12):
+        return rf"\ensuremath{{10^{{{exponent}}}}}"
+    return format_number(value, "sci")
 
 
 def _steps(value: float) -> str:
