@@ -1,10 +1,29 @@
 """The LaTeX of the studies (latex.studies): tables, numbers, figure floats."""
 
+import math
+
+import numpy as np
+import pandas as pd
 import pytest
 
-from piperobot.config import ConvergenceStudy, ModelParams
-from piperobot.latex.studies import orders_table_tex
+from piperobot.config import (
+    ConvergenceStudy,
+    DesignStudy,
+    ModelParams,
+    SensitivityStudy,
+    WorkPrecisionStudy,
+)
+from piperobot.latex.studies import (
+    design_macros,
+    orders_table_tex,
+    reach_table_tex,
+    sensitivity_macros,
+    study_figures_tex,
+    workprecision_macros,
+    workprecision_tex,
+)
 from piperobot.studies.convergence import convergence_errors, observed_orders
+from piperobot.studies.sensitivity import RATIO_METRICS, sensitivity_summary
 
 
 @pytest.fixture(scope="module")
@@ -22,3 +41,227 @@ def test_orders_table_says_about_two_for_improved_displacement(convergence):
     conventional, improved = (float(cell) for cell in cells)
     assert abs(improved - 2.0) < 0.1
     assert 1.8 < conventional < 2.4  # about 2 by least squares, with irregular ratios
+
+
+def _ratios() -> pd.DataFrame:
+    """Steps 38..82 (integers) and three non-integers, with ratios that grow with N."""
+    steps = [float(n) for n in range(38, 83)] + [39.5, 60.5, 81.5]
+    frame = pd.DataFrame(
+        {
+            "T": [2 * math.pi / n for n in steps],
+            "steps_per_period": steps,
+            "commensurate": [float(n).is_integer() for n in steps],
+        }
+    )
+    for k, metric in enumerate(RATIO_METRICS):
+        frame[f"{metric}_ratio"] = frame["steps_per_period"] * (k + 1)
+    frame["offset_backward"] = 0.75
+    frame["offset_forward"] = 0.5
+    return frame.sort_values("steps_per_period").reset_index(drop=True)
+
+
+def test_sensitivity_macros_quote_the_summary_and_place_the_papers_steps():
+    ratios = _ratios()
+    study = SensitivityStudy(steps_per_period={"start": 38, "stop": 82})
+    values = sensitivity_macros(ratios, sensitivity_summary(ratios), study)
+    assert values["sens", "count_commensurate"] == "45"
+    assert values["sens", "count_incommensurate"] == "3"
+    # force_error_origin ratio = N: the median of 38..82 is 60
+    assert values["sens", "origin_comm_median"] == "60.0"
+    assert values["sens", "origin_comm_at_max"] == "82"
+    assert values["sens", "origin_incomm_at_min"] == "39.5"
+    # N = 40 has two integer steps below it of 45
+    assert values["sens", "origin_n40_rank"] == f"{100 * 2 / 45:.0f}"
+    assert values["sens", "later_n80"] == "160"
+    # held for (1 - offset) T
+    assert values["sens", "held_backward_n40"] == f"{0.25 * 2 * math.pi / 40:#.3g}"
+    assert values["sens", "held_forward_n80"] == f"{0.5 * 2 * math.pi / 80:#.3g}"
+
+
+def _cost() -> pd.DataFrame:
+    rows = []
+    for method, errors in (("conventional", [1e-2, 2e-3]), ("improved", [5e-3, 1e-3])):
+        for n, error in zip((20, 40), errors, strict=True):
+            rows.append(
+                {
+                    "label": f"{method} Newmark",
+                    "method": method,
+                    "integrator": "newmark",
+                    "events": False,
+                    "steps_per_period": float(n),
+                    "rtol": math.nan,
+                    "max_abs_x_error": error,
+                    "rhs_calls": 10 * n,
+                    "n_event_calls": 0,
+                }
+            )
+    for events, errors, calls in (
+        (True, [4e-3, 1e-5], [150, 300]),
+        (False, [8e-3, 1e-4], [100, 500]),
+    ):
+        for rtol, error, count in zip((1e-3, 1e-5), errors, calls, strict=True):
+            rows.append(
+                {
+                    "label": f"RK45, {'events' if events else 'no events'}",
+                    "method": "RK45",
+                    "integrator": "solve_ivp",
+                    "events": events,
+                    "steps_per_period": math.nan,
+                    "rtol": rtol,
+                    "max_abs_x_error": error,
+                    "rhs_calls": count,
+                    "n_event_calls": count // 4 if events else 0,
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def _reach(cost: pd.DataFrame, targets=(1e-2, 1e-3)) -> pd.DataFrame:
+    rows = []
+    for target in targets:
+        for label, series in cost.groupby("label", sort=False):
+            good = series[series["max_abs_x_error"] <= target]
+            best = good.loc[good["rhs_calls"].idxmin()] if len(good) else None
+            rows.append(
+                {
+                    "target": target,
+                    "label": label,
+                    "integrator": series["integrator"].iloc[0],
+                    "reached": best is not None,
+                    "cost": math.nan if best is None else float(best["rhs_calls"]),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+STUDY = WorkPrecisionStudy(steps_per_period=[20, 40], rtol=[1e-3, 1e-5], solvers=["RK45"])
+
+
+def test_workprecision_macros_say_who_wins_as_the_rows_show():
+    cost = _cost()
+    values = workprecision_macros(cost, _reach(cost), STUDY)
+    # at 1e-2: RK45 without events, 100 calls, against the improved Newmark's 200
+    assert values["wp", "best_t2"] == r"\texttt{RK45} without events"
+    assert values["wp", "factor_t2"] == "2.00"
+    # at 1e-3: RK45 with events (300 calls) against the improved Newmark's 400
+    assert values["wp", "best_t3_calls"] == "300 calls"
+    assert values["wp", "improved_t3_calls"] == "400 calls"
+    assert "fewer right-hand-side calls than either Newmark method" in values["wp", "verdict"]
+    assert values["wp", "x_ratios"] == "2.00, 2.00"
+    assert values["wp", "rtol_tightest"] == r"\ensuremath{10^{-5}}"
+    # loosest rtol: 4e-3 with events against 8e-3 without; tightest 1e-5 against 1e-4
+    assert values["wp", "events_better_loosest"] == r"\texttt{RK45}"
+    assert values["wp", "event_share_min"] == "25"
+    # a target no series reaches still has its macros
+    assert values["wp", "best_t8"] == "no series"
+    assert "time_who_wins" not in {name for _, name in values}
+
+
+def test_the_verdict_names_the_newmark_targets_when_newmark_is_cheapest():
+    cost = _cost()
+    cost.loc[cost["label"] == "improved Newmark", "rhs_calls"] = [10, 20]
+    values = workprecision_macros(cost, _reach(cost), STUDY)
+    assert values["wp", "verdict"].startswith("a Newmark method needs the fewest")
+    assert r"10^{-2}" in values["wp", "verdict"] and r"10^{-3}" in values["wp", "verdict"]
+
+
+def test_timed_macros_name_the_cpu_and_switch_the_text():
+    cost = _cost()
+    timings = cost.assign(cpu="Some CPU 3000", repeats=3)
+    values = workprecision_macros(cost, _reach(cost), STUDY, timings, _reach(cost))
+    assert values["wp", "cpu"] == "Some CPU 3000" and values["wp", "repeats"] == "3"
+    assert r"\wptimedtrue" in workprecision_tex(values, timed=True)
+    untimed = workprecision_tex(values, timed=False)
+    assert r"\newif\ifwptimed" in untimed and r"\wptimedtrue" not in untimed
+
+
+def test_reach_table_bolds_the_fewest_calls_and_dashes_what_is_not_reached():
+    cost = _cost()
+    text = reach_table_tex(_reach(cost, targets=(1e-2, 1e-3, 1e-6)))
+    rows = {line.split(" & ")[0]: line for line in text.splitlines() if " & " in line}
+    assert rows[r"\texttt{RK45} without events"].split(" & ")[1] == r"\textbf{100}"
+    assert rows[r"\texttt{RK45} with events"].split(" & ")[2] == r"\textbf{300}"
+    assert rows["conventional Newmark"].split(" & ")[2] == "---"
+    assert rows["improved Newmark"].removesuffix(r" \\").split(" & ")[3] == "---"
+
+
+def _summary(signs: pd.DataFrame, trends: list[str]) -> dict[str, pd.DataFrame]:
+    largest = pd.DataFrame(
+        [
+            {
+                "forcing": forcing,
+                "method": method,
+                "steps_per_period": 40,
+                "h_ratio": 0.1,
+                "omega": 2.0,
+                "drift_rel_error": -0.02 if method == "conventional" else 0.004,
+                "omega_grid": 2.1,
+                "drift_rel_error_grid": -0.019 if method == "conventional" else 0.0039,
+            }
+            for forcing in ("constant", "unbalance")
+            for method in ("conventional", "improved")
+        ]
+    )
+    half = largest.assign(drift_rel_error=largest["drift_rel_error"] * 1.001)
+    trend = pd.DataFrame(
+        [
+            {"forcing": f, "h_ratio": 0.1, "trend": t, "omega_best": 1.5}
+            for f, t in zip(("constant", "unbalance"), trends, strict=True)
+        ]
+    )
+    offsets = pd.DataFrame(
+        {
+            "omega": [1.0, 2.0, 3.0],
+            "h_ratio": 0.1,
+            "steps_per_period": 40,
+            "offset_backward": [0.8, 0.1, 0.5],
+            "offset_forward": [0.2, 0.4, 0.6],
+        }
+    )
+    return {
+        "largest": largest,
+        "largest_half": half,
+        "offsets": offsets,
+        "trends": trend,
+        "signs": signs,
+    }
+
+
+SIGN_COLUMNS = ["forcing", "method", "steps_per_period", "h_ratio", "omega"]
+
+
+def test_design_macros_quote_the_refined_maxima_and_the_signs():
+    signs = pd.DataFrame([["constant", "improved", 40, 0.1, 3.5]], columns=SIGN_COLUMNS)
+    study = DesignStudy(steps_per_period=[40])
+    values = design_macros(_summary(signs, ["falls", "rises"]), np.array([0.9, 1.0]), study)
+    assert values["design", "conventional_n40"] == r"\ensuremath{-2.00}"
+    assert values["design", "conventional_n40_grid"] == r"\ensuremath{-1.90}"
+    assert values["design", "half_shift"] == "0.100"
+    assert values["design", "unbalance_same"] == "the same"
+    sign = values["design", "sign_text"]
+    assert "the conventional error is negative everywhere" in sign
+    assert r"the improved error changes sign at $\omega = 3.50$" in sign
+    assert values["design", "best_frequency"] == "neither forcing has a best frequency on the map"
+    assert "falls monotonically" in values["design", "constant_trend"]
+    # one wrap of the backward offset (0.8 to 0.1), none of the forward one
+    assert values["design", "wraps_backward_n40"] == "1"
+    assert values["design", "wraps_forward_n40"] == "0"
+    assert values["design", "spacing"] == "logarithmically"
+
+
+def test_design_macros_report_an_interior_maximum_as_a_best_frequency():
+    signs = pd.DataFrame(columns=SIGN_COLUMNS)
+    study = DesignStudy(steps_per_period=[40])
+    values = design_macros(_summary(signs, ["peaks", "rises"]), np.array([1.0]), study)
+    assert values["design", "best_frequency"].startswith("the mean velocity peaks inside the map")
+    assert "the improved error is positive everywhere" in values["design", "sign_text"]
+
+
+def test_the_timed_figure_is_placed_only_when_the_study_is_timed():
+    untimed = study_figures_tex([40], True, timed=False)
+    timed = study_figures_tex([40], True, timed=True)
+    assert r"\@namedef{studyfig@workprecision-time}{%" in untimed
+    assert "workprecision-time.pdf" not in untimed
+    assert "figures/studies/workprecision-time.pdf" in timed
+    for name in ("sensitivity", "workprecision", "design-sawtooth"):
+        assert f"figures/studies/{name}.pdf" in untimed

@@ -6,11 +6,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from piperobot.config import Case, ExactRun, PipelineConfig
+from piperobot.config import Case, ExactRun, ModelParams, PipelineConfig
 from piperobot.metrics import (
     METRIC_NAMES,
     compute_metrics,
     crossing_times,
+    last_switch_offsets,
     metrics_frame,
 )
 from piperobot.numerics.exact import exact_samples, solve_exact
@@ -82,3 +83,20 @@ def test_metrics_frame_keeps_the_order_of_the_cases(paper_metrics):
     cases, metrics = paper_metrics
     assert list(metrics.case) == list(cases)
     assert isinstance(metrics, pd.DataFrame)
+
+
+def test_last_switch_offsets_are_the_last_switches_positions_in_their_steps():
+    p = ModelParams()
+    exact = solve_exact(p, 10 * p.period)
+    T = p.period / 40
+    backward, forward = last_switch_offsets(exact, T)
+    # the phase that starts at a switch tells its direction
+    switches, coefs = exact.switch_times, exact.coefs[1:]
+    last_back = switches[coefs == 2 * p.h1][-1]
+    last_fwd = switches[coefs == 2 * p.h2][-1]
+    assert backward == pytest.approx(last_back / T - np.floor(last_back / T), abs=1e-12)
+    assert forward == pytest.approx(last_fwd / T - np.floor(last_fwd / T), abs=1e-12)
+    assert 0 <= backward < 1 and 0 <= forward < 1
+    # a run too short for any switch has none
+    early = solve_exact(p, 1.0)
+    assert all(math.isnan(v) for v in last_switch_offsets(early, T))

@@ -324,6 +324,37 @@ def test_thirty_extra_cases_build_the_pdf(tmp_path, two_builds):
     assert "34 cases" in info
 
 
+TIMED = (
+    "studies:\n  workprecision: {timing: true, repeats: 1, steps_per_period: [20, 40, 80], "
+    "rtol: [1.0e-3, 1.0e-4, 1.0e-5], solvers: [RK45, LSODA], batch_cases: 10, "
+    "batch_max_steps_per_period: 40}\n"
+)
+
+
+def test_timing_adds_the_timed_figure_and_the_paper_names_the_cpu(tmp_path, two_builds):
+    from piperobot.studies.workprecision import cpu_name
+
+    root = built_copy(two_builds, tmp_path / "piperobot")
+    (root / "timed.yaml").write_text(ALWAYS + TIMED)
+    # only the study, its figure, the figure list and the paper run again
+    assert planned_jobs(root, "--configfile", "timed.yaml") == {
+        "all": 1,
+        "build_paper": 1,
+        "compute_workprecision": 1,
+        "make_tables": 1,
+        "plot_workprecision": 1,
+    }
+    snakemake(root, "--configfile", "timed.yaml")
+    results = root / "results"
+    assert (results / "figures" / "studies" / "workprecision-time.pdf").is_file()
+    timings = pd.read_csv(results / "studies" / "workprecision" / "timings.csv")
+    assert (timings["cpu"] == cpu_name()).all() and (timings["cpu_seconds"] > 0).any()
+    pdf = results / "paper" / "main.pdf"
+    text = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True).stdout
+    text = " ".join(text.split())
+    assert f"timed on {cpu_name()}" in text and "Figure S7" in text
+
+
 def test_check_config_merges_over_config_yaml_as_snakemake_does(tmp_path, capsys):
     root = checkout(tmp_path / "piperobot")
     config = (root / "config.yaml").read_text()

@@ -93,6 +93,25 @@ def test_a_row_is_the_ratio_of_single_case_runs(small_ratios, row):
         assert step[f"{metric}_ratio"] == pytest.approx(ratio, rel=1e-9)
 
 
+def test_offsets_of_nested_grids_leave_the_same_time_to_the_step_end():
+    """A switch in the second half of a step of 2 pi/N ends its step of 2 pi/(2N) at the same time.
+
+    The grids are nested, so the end of the coarse step is an end of the
+    fine one, and no other fine step end lies between the switch and it.
+    """
+    study = SensitivityStudy(steps_per_period={"start": 40, "stop": 80}, incommensurate=0)
+    ratios = sensitivity_ratios(study, ModelParams()).set_index("steps_per_period")
+    assert ratios[["offset_backward", "offset_forward"]].stack().between(0, 1).all()
+    coarse, fine = ratios.loc[40.0], ratios.loc[80.0]
+    for phase in ("backward", "forward"):
+        offset = coarse[f"offset_{phase}"]
+        if offset > 0.5:
+            held = (1 - offset) * coarse["T"]
+            assert (1 - fine[f"offset_{phase}"]) * fine["T"] == pytest.approx(held, rel=1e-9)
+        else:
+            assert fine[f"offset_{phase}"] == pytest.approx(2 * offset, rel=1e-9)
+
+
 def test_summary_is_numpy_on_each_set(small_ratios):
     summary = sensitivity_summary(small_ratios)
     assert len(summary) == 2 * len(RATIO_METRICS)

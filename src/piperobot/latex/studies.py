@@ -335,6 +335,10 @@ def workprecision_macros(
     for target, name in TARGET_NAMES.items():
         at = reach[(reach["target"] == target) & reach["reached"]]
         if at.empty:
+            values["wp", f"best_{name}"] = "no series"
+            values["wp", f"best_{name}_calls"] = "no number of calls"
+            values["wp", f"improved_{name}_calls"] = "not reached"
+            values["wp", f"factor_{name}"] = "---"
             continue
         best = at.loc[at["cost"].idxmin()]
         values["wp", f"best_{name}"] = _series_tex(str(best["label"]))
