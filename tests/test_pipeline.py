@@ -352,7 +352,7 @@ def test_timing_adds_the_timed_figure_and_the_paper_names_the_cpu(tmp_path, two_
     pdf = results / "paper" / "main.pdf"
     text = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True).stdout
     text = " ".join(text.split())
-    assert f"timed on {cpu_name()}" in text and "Figure S7" in text
+    assert f"timed on {' '.join(cpu_name().split())}" in text and "Figure S7" in text
 
 
 def test_check_config_merges_over_config_yaml_as_snakemake_does(tmp_path, capsys):

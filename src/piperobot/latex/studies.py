@@ -20,7 +20,7 @@ from piperobot.config import (
     SensitivityStudy,
     WorkPrecisionStudy,
 )
-from piperobot.latex.text import format_number, macros_tex
+from piperobot.latex.text import format_number, latex_escape, macros_tex
 from piperobot.outputs import STUDY_FIGURES, in_results, study_figure, study_figure_names
 from piperobot.studies.convergence import ORDER_METRICS
 from piperobot.studies.design import REFINE_CANDIDATES, REFINE_POINTS, REFINE_ROUNDS
@@ -401,7 +401,7 @@ def workprecision_macros(
             "an event-located adaptive solver at the other targets we set"
         )
     if timings is not None and reach_time is not None:
-        values["wp", "cpu"] = str(timings["cpu"].iloc[0])
+        values["wp", "cpu"] = latex_escape(" ".join(str(timings["cpu"].iloc[0]).split()))
         values["wp", "repeats"] = str(int(timings["repeats"].iloc[0]))
         values["wp", "time_who_wins"] = _who_wins(reach_time, _milliseconds)
     return values
