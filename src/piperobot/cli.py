@@ -184,8 +184,12 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _validate(model: Any, values: dict, command: str) -> Any:
-    """Validate ``values`` with ``model``; a bad one becomes a one-line error naming its option."""
+def _validate(model: Any, values: dict, command: str, options: dict | None = None) -> Any:
+    """Validate ``values`` with ``model``; a bad one becomes a one-line error naming its option.
+
+    ``options`` adds to :data:`OPTION_NAMES` the options of fields that only
+    this command has.
+    """
     from pydantic import ValidationError
 
     from piperobot.config_errors import option_error
@@ -193,7 +197,8 @@ def _validate(model: Any, values: dict, command: str) -> Any:
     try:
         return model.model_validate(values)
     except ValidationError as error:
-        raise UsageError(option_error(error, OPTION_NAMES, RUN_OPTIONS[command])) from None
+        names = OPTION_NAMES | (options or {})
+        raise UsageError(option_error(error, names, RUN_OPTIONS[command])) from None
 
 
 def _model_values(args: argparse.Namespace, names: Sequence[str] = MODEL_OPTIONS) -> dict:
@@ -275,7 +280,12 @@ def _run_check_config(args: argparse.Namespace) -> None:
     from piperobot.config import ConfigError
     from piperobot.configfile import load_config_files
 
+    if not args.path:
+        raise UsageError("FILE: empty path")
     base, path = Path("config.yaml"), Path(args.path)
+    if os.path.lexists(base) and not base.is_file():
+        kind = "a dangling link" if not base.exists() else "not a regular file"
+        raise UsageError(f"{base} of this folder is {kind}; Snakemake would read it")
     paths = [path]
     if base.is_file() and not (path.exists() and base.samefile(path)):
         paths = [base, path]
@@ -332,7 +342,7 @@ def _run_design(args: argparse.Namespace) -> None:
         "method": args.method,
         "periods": args.periods,
     }
-    study = _validate(DesignStudy, values, "design")
+    study = _validate(DesignStudy, values, "design", {"omega": "--omega-start/--omega-stop"})
     # the map sets omega and h2 at each point; the rest of the model is the user's
     model = _validate(ModelParams, _model_values(args, ("f", "h1", "x0", "v0")), "design")
     out = _checked_out(args.out)
@@ -377,10 +387,27 @@ def main(argv: Sequence[str] | None = None) -> int:
         except SystemExit as stop:  # argparse has printed its one line (or --help)
             return int(stop.code or 0)
         try:
-            return COMMANDS[args.command](args) or 0
+            if sys.stdout is None:  # started with stdout closed (>&-)
+                raise UsageError("stdout is closed; nothing could be printed")
+            status = COMMANDS[args.command](args) or 0
+            sys.stdout.flush()
+            return status
         except UsageError as error:
             print(f"piperobot {args.command}: error: {error}", file=sys.stderr)
             return 2
+        except BrokenPipeError:
+            raise
+        except OSError as error:
+            if error.filename is not None:
+                raise
+            # stdout could not be written (a full device): say so once, and
+            # leave nothing buffered for the exit to fail on again
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            print(
+                f"piperobot {args.command}: error: cannot write to stdout: {error.strerror}",
+                file=sys.stderr,
+            )
+            return 1
     except KeyboardInterrupt:
         return 130
     except BrokenPipeError:  # e.g. `piperobot schema | head`

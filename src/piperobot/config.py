@@ -46,6 +46,9 @@ MAX_PERIODS = 100_000
 MAX_SAMPLES = 4_000_000
 #: Largest magnitude of a model parameter, and of 1/omega.
 MAX_MAGNITUDE = 1e100
+#: Jobs one config may make: Snakemake plans them all before the first runs
+#: (measured: about 2 ms and 40 kB each, so 40,000 take about 80 s and 1.6 GB).
+MAX_JOBS = 40_000
 #: Cases of the pipeline (each a few jobs) and points of the design map.
 MAX_CASES = 10_000
 MAX_DESIGN_POINTS = 10_000_000
@@ -511,8 +514,24 @@ class PipelineConfig(StrictModel):
 
     @model_validator(mode="after")
     def _cases_valid(self) -> PipelineConfig:
+        jobs = self.job_count()
+        if jobs > MAX_JOBS:
+            raise ValueError(
+                f"the config makes about {jobs:,} jobs, over the limit of {MAX_JOBS:,}; use "
+                "fewer cases or figures, or a larger studies.design.chunk_size"
+            )
         self.case_list()  # each case within its bounds, with its overrides applied
         return self
+
+    def job_count(self) -> int:
+        """Jobs the pipeline makes of this config, counted before any is planned.
+
+        Two per case (simulate, score), one per case with figures, one per
+        design chunk and per step size of the grid, and a fixed few for the
+        studies and the paper.
+        """
+        cases, drawn = len(self.cases.ids()), len(self.cases.with_figures())
+        return 2 * cases + drawn + self.studies.design.n_chunks + len(self.cases.grid_steps()) + 16
 
     def case_list(self) -> dict[str, Case]:
         """Cases by id, in figure order: the grid, then the extra items."""

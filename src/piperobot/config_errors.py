@@ -83,7 +83,8 @@ def option_error(error: ValidationError, options: Mapping[str, str], whole_run: 
     field = next((str(p) for p in reversed(item["loc"]) if isinstance(p, str)), "")
     option = options.get(field) or whole_run
     message = error_message(item).replace("Input should be", "must be")
-    got = f" (got {short_repr(item['input'])})" if field else ""
+    shown = field and not isinstance(item.get("input"), dict)
+    got = f" (got {short_repr(item['input'])})" if shown else ""
     return f"{option}: {message}{got}"
 
 

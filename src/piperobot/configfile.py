@@ -11,6 +11,8 @@ nesting stops at :data:`MAX_DEPTH` levels.
 from __future__ import annotations
 
 import copy
+import re
+import sys
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -25,6 +27,22 @@ MAX_NODES = 200_000
 MAX_DEPTH = 32
 #: Largest config file read, in bytes.
 MAX_BYTES = 10_000_000
+
+
+class _Loader(yaml.SafeLoader):
+    """PyYAML's safe loader, reading numbers as YAML 1.2 does.
+
+    YAML 1.1, which PyYAML follows, wants a dot in a float: ``1e100`` and
+    ``5e-324`` would be strings, while the JSON Schema of the config (and
+    every editor that uses it) takes them for numbers, as YAML 1.2 does.
+    """
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
 
 
 def read_config_file(path: str | Path) -> dict:
@@ -54,7 +72,7 @@ def read_config_file(path: str | Path) -> dict:
             f"not UTF-8 text (byte 0x{raw[error.start]:02x} at offset {error.start})"
         ) from None
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        node = yaml.compose(text, Loader=_Loader)
     except yaml.YAMLError as error:
         raise ConfigError("not valid YAML: " + " ".join(str(error).split())) from None
     except RecursionError:
@@ -63,9 +81,12 @@ def read_config_file(path: str | Path) -> dict:
         raise ConfigError("the top level must be a mapping of keys (this file has none)")
     _check_nodes(node)
     try:
-        return yaml.load(text, Loader=yaml.SafeLoader)
+        return yaml.load(text, Loader=_Loader)
     except yaml.YAMLError as error:
         raise ConfigError("not valid YAML: " + " ".join(str(error).split())) from None
+    except ValueError:  # an integer of more digits than Python converts
+        limit = sys.get_int_max_str_digits()
+        raise ConfigError(f"holds an integer of more than {limit} digits") from None
 
 
 def _check_nodes(root: yaml.Node) -> None:

@@ -48,9 +48,14 @@ def job_log(path: str | Path, job: str) -> Iterator[logging.Logger]:
         With status 1 when the block raises: the traceback is in the log.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     terminal = sys.stderr
-    with open(path, "w", encoding="utf-8", buffering=1) as log:
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        opened = open(path, "w", encoding="utf-8", buffering=1)  # noqa: SIM115
+    except OSError as error:  # a full disk, a read-only folder
+        print(f"{job} failed: cannot write its log {path}: {error.strerror}", file=terminal)
+        raise SystemExit(1) from None
+    with opened as log:
         sys.stderr = log
         logging.basicConfig(stream=log, level=logging.WARNING, format="%(message)s", force=True)
         logging.captureWarnings(True)
@@ -203,6 +208,8 @@ def build_pdf(tex: str | Path, results: str | Path, pdf: str | Path, log: loggin
 
     tex, pdf = Path(tex).resolve(), Path(pdf)
     build = pdf.parent / BUILD_FOLDER
+    if build.is_symlink() or (build.exists() and not build.is_dir()):
+        build.unlink()  # a link or a file in the way: never follow or keep it
     shutil.rmtree(build, ignore_errors=True)
     build.mkdir(parents=True)
     shutil.copy(tex, build / tex.name)

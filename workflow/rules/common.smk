@@ -1,5 +1,6 @@
 # Everything that is not a rule: config validation, the case list, the
 # package files each stage depends on, and the output paths of the rules.
+import copy
 import os
 import shutil
 import sys
@@ -13,19 +14,34 @@ os.environ["PYTHONPATH"] = str(SRC)
 
 from piperobot import outputs  # noqa: E402
 from piperobot.config import ConfigError, load_pipeline_config  # noqa: E402
-from piperobot.configfile import read_config_files  # noqa: E402
+from piperobot.configfile import merge_config, read_config_files  # noqa: E402
 from piperobot.imports import code_files  # noqa: E402
 
 
-def _load_settings():
-    """Validate the config Snakemake assembled, after reading its files strictly.
+def _config_values():
+    """The config of this run, from its files read strictly and merged as Snakemake merges them.
 
-    Snakemake has already parsed the files (keeping the last of two equal
-    keys); reading them again finds what its parser lets pass.
+    Snakemake has already parsed the files, by YAML 1.1 (``1e100`` is a
+    string there) and keeping the last of two equal keys; the values are
+    taken from a strict re-read instead (YAML 1.2 numbers, repeated keys
+    refused): the workflow's ``configfile:`` first, then each --configfile,
+    then the values given with --config, which stay Snakemake's.
     """
+    cli = [Path(f) for f in workflow.overwrite_configfiles]
+    given = {p.absolute() for p in cli}
+    directive = (
+        []
+        if workflow.config_settings.replace_workflow_config
+        else [Path(f) for f in workflow.configfiles if Path(f).absolute() not in given]
+    )
+    values = read_config_files(dict.fromkeys([*directive, *cli]))
+    return merge_config(values, copy.deepcopy(dict(workflow.config_settings.config)))
+
+
+def _load_settings():
+    """Validate the config of this run; stop with one line per problem."""
     try:
-        read_config_files(dict.fromkeys(workflow.configfiles))
-        settings = load_pipeline_config(config)
+        settings = load_pipeline_config(_config_values())
     except ConfigError as error:
         sys.exit("\n".join(f"config error: {line}" for line in str(error).splitlines()))
     if problem := settings.paper_problem():

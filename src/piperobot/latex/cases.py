@@ -209,6 +209,14 @@ def case_macros(
         values["cost", "n40_improved_vs_n80_conventional"] = (
             "larger" if table.at["n40-improved", "max_abs_x_error"] > finer else "smaller"
         )
+    shown = table.loc[[i for i in PAPER_CASES if i in table.index]]
+    values["study", "undefined"] = (
+        "A dash (---) marks a value that is undefined for its case: a drift over the last "
+        "period of a run shorter than a period, a switch-time error where a solution never "
+        "switches, or a residual after the first step or period of a run that has none."
+        if shown.isna().to_numpy().any()
+        else ""
+    )
     first = next(iter(cases.values()))
     values["study", "cases"] = str(len(cases))
     values["study", "extra"] = str(len([c for c in cases if c not in PAPER_CASES]))

@@ -145,7 +145,7 @@ def _block(study: DesignStudy, model: ModelParams, points: list) -> pd.DataFrame
             "periods": np.int64(study.periods),
             "drift": drift,
             "drift_exact": last,
-            "drift_rel_error": (drift - last) / last,
+            "drift_rel_error": _relative(drift - last, last),
             "drift_steady_exact": steady,
             "mean_velocity_exact": steady * omega / (2.0 * math.pi),
         },
@@ -153,18 +153,29 @@ def _block(study: DesignStudy, model: ModelParams, points: list) -> pd.DataFrame
     )
 
 
+def _relative(difference: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """``difference / reference``, NaN where the reference is 0 (f = 0: no drift to err on)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(reference != 0.0, difference / reference, np.nan)
+
+
 def largest_errors(table: pd.DataFrame) -> pd.DataFrame:
-    """Per method and step size: the largest |drift_rel_error| and where it occurs."""
+    """Per method and step size: the largest |drift_rel_error| and where it occurs.
+
+    NaN throughout for a method and step size whose errors are all undefined.
+    """
     rows = []
     for (method, steps), group in table.groupby(["method", "steps_per_period"], sort=False):
-        i = group["drift_rel_error"].abs().idxmax()
+        size = group["drift_rel_error"].abs()
+        i = None if size.isna().all() else size.idxmax()
         rows.append(
             {
                 "method": method,
                 "steps_per_period": steps,
-                "drift_rel_error": float(table.at[i, "drift_rel_error"]),
-                "omega": float(table.at[i, "omega"]),
-                "h_ratio": float(table.at[i, "h_ratio"]),
+                **{
+                    name: math.nan if i is None else float(table.at[i, name])
+                    for name in ("drift_rel_error", "omega", "h_ratio")
+                },
             }
         )
     return pd.DataFrame(rows)
@@ -174,4 +185,4 @@ def quasi_static_ratios(table: pd.DataFrame) -> np.ndarray:
     """Exact mean velocity at the lowest omega over its quasi-static limit, per h_ratio."""
     lowest = table[table["omega"] == table["omega"].min()].drop_duplicates("h_ratio")
     limits = [quasi_static_velocity(r.f, r.h1, r.h2) for r in lowest.itertuples()]
-    return lowest["mean_velocity_exact"].to_numpy() / np.array(limits)
+    return _relative(lowest["mean_velocity_exact"].to_numpy(), np.array(limits))
