@@ -10,8 +10,16 @@ costs nothing until numpy and pandas are needed.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+import os
+import signal
+import sys
+
+if os.path.basename(getattr(sys.modules.get("__main__"), "__file__", "") or "") == "piperobot":
+    # started as the `piperobot` command: Ctrl-C before main() takes over
+    # (while the modules load) ends it quietly with the status main() gives
+    signal.signal(signal.SIGINT, lambda signum, frame: os._exit(130))
+
+import importlib  # noqa: E402
 
 #: The public API: module -> names it defines (read by :mod:`piperobot.imports` too).
 EXPORTS = {
@@ -33,7 +41,7 @@ _HOME = {name: module for module, names in EXPORTS.items() for name in names}
 __all__ = sorted(_HOME)
 
 
-def __getattr__(name: str) -> Any:
+def __getattr__(name: str) -> object:
     if name not in _HOME:
         raise AttributeError(f"module 'piperobot' has no attribute {name!r}")
     value = getattr(importlib.import_module(_HOME[name]), name)

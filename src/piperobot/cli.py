@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import signal
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -31,6 +32,7 @@ OPTION_NAMES = {
     "stop": "--omega-stop",
     "num": "--omega-num",
     "h_ratio": "--h-ratio",
+    "model": "--h1/--h2/--omega",
     **{name: f"--{name}" for name in MODEL_OPTIONS},
 }
 #: Options a check of the whole run (e.g. the step limit) is about.
@@ -184,11 +186,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _validate(model: Any, values: dict, command: str, options: dict | None = None) -> Any:
+def _validate(
+    model: Any, values: dict, command: str, options: dict | None = None, whole: str | None = None
+) -> Any:
     """Validate ``values`` with ``model``; a bad one becomes a one-line error naming its option.
 
     ``options`` adds to :data:`OPTION_NAMES` the options of fields that only
-    this command has.
+    this command has; ``whole`` names the options a check of all ``values``
+    is about (default :data:`RUN_OPTIONS` of the command).
     """
     from pydantic import ValidationError
 
@@ -198,7 +203,7 @@ def _validate(model: Any, values: dict, command: str, options: dict | None = Non
         return model.model_validate(values)
     except ValidationError as error:
         names = OPTION_NAMES | (options or {})
-        raise UsageError(option_error(error, names, RUN_OPTIONS[command])) from None
+        raise UsageError(option_error(error, names, whole or RUN_OPTIONS[command])) from None
 
 
 def _model_values(args: argparse.Namespace, names: Sequence[str] = MODEL_OPTIONS) -> dict:
@@ -344,7 +349,11 @@ def _run_design(args: argparse.Namespace) -> None:
     }
     study = _validate(DesignStudy, values, "design", {"omega": "--omega-start/--omega-stop"})
     # the map sets omega and h2 at each point; the rest of the model is the user's
-    model = _validate(ModelParams, _model_values(args, ("f", "h1", "x0", "v0")), "design")
+    model = _validate(
+        ModelParams, _model_values(args, ("f", "h1", "x0", "v0")), "design", whole="--h1"
+    )
+    if problem := study.damping_problem(model):
+        raise UsageError(f"--h1/--omega-start: {problem}")
     out = _checked_out(args.out)
     progress = ProgressBar("design", "points")
     try:
@@ -381,6 +390,8 @@ COMMANDS: dict[str, Callable[[argparse.Namespace], int | None]] = {
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status."""
     try:
+        # from here Ctrl-C raises, so that a write in progress cleans up after itself
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         parser = build_parser()
         try:
             args = parser.parse_args(argv)

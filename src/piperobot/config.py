@@ -46,6 +46,11 @@ MAX_PERIODS = 100_000
 MAX_SAMPLES = 4_000_000
 #: Largest magnitude of a model parameter, and of 1/omega.
 MAX_MAGNITUDE = 1e100
+#: Largest friction per radian of forcing, h1/omega and h2/omega. Where it is
+#: larger the velocity settles in less than the rounding of t, and the
+#: switches of the exact solution cannot be told apart (measured: none of
+#: 1,000 random models up to 1e12 fails; at 1e30 and above many do).
+MAX_DAMPING = 1e12
 #: Jobs one config may make: Snakemake plans them all before the first runs
 #: (measured: about 2 ms and 40 kB each, so 40,000 take about 80 s and 1.6 GB).
 MAX_JOBS = 40_000
@@ -107,6 +112,16 @@ class ModelParams(StrictModel):
     h2: NonNegativeFloat = 0.1
     x0: FiniteFloat = 0.0
     v0: FiniteFloat = 0.0
+
+    @model_validator(mode="after")
+    def _resolvable(self) -> ModelParams:
+        damping = max(self.h1, self.h2) / self.omega
+        if damping > MAX_DAMPING:
+            raise ValueError(
+                f"h1/omega and h2/omega must be at most {MAX_DAMPING:g} (got {damping:.6g}): "
+                "beyond it a phase lasts less than the rounding of t"
+            )
+        return self
 
     @property
     def period(self) -> float:
@@ -391,6 +406,19 @@ class DesignStudy(StrictModel):
             )
         return self
 
+    def damping_problem(self, model: ModelParams) -> str | None:
+        """Say why the map's points with this model would break :data:`MAX_DAMPING`, or None.
+
+        The worst point has the lowest omega and h2 = h_ratio h1 <= h1.
+        """
+        damping = model.h1 / self.omega.start
+        if damping <= MAX_DAMPING:
+            return None
+        return (
+            f"h1/omega at the lowest omega of the map is {damping:.6g}, over the limit of "
+            f"{MAX_DAMPING:g}; raise omega.start or lower h1"
+        )
+
     @property
     def n_points(self) -> int:
         """Number of (omega, h_ratio) points."""
@@ -521,6 +549,8 @@ class PipelineConfig(StrictModel):
                 "fewer cases or figures, or a larger studies.design.chunk_size"
             )
         self.case_list()  # each case within its bounds, with its overrides applied
+        if problem := self.studies.design.damping_problem(self.model):
+            raise ValueError(f"studies.design: {problem}")
         return self
 
     def job_count(self) -> int:
