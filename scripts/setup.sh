@@ -61,7 +61,8 @@ else
     echo "setup: installing the locked versions of $lock" >&2
     rm -f "$stamp"
     # --no-deps: the lock names every package, and pip check says if one is missing
-    "${pip[@]}" --require-hashes --no-deps -r "$lock"
+    # --use-pep517: build the one sdist (connection-pool) as newer pips do, quietly
+    "${pip[@]}" --require-hashes --no-deps --use-pep517 -r "$lock"
     "${pip[@]}" --no-deps -e .
     check="$(.venv/bin/python -m pip check 2>&1)" || { echo "setup: $check" >&2; exit 1; }
     echo "$want" > "$stamp"
