@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import signal
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -31,6 +32,7 @@ OPTION_NAMES = {
     "stop": "--omega-stop",
     "num": "--omega-num",
     "h_ratio": "--h-ratio",
+    "model": "--h1/--h2/--omega",
     **{name: f"--{name}" for name in MODEL_OPTIONS},
 }
 #: Options a check of the whole run (e.g. the step limit) is about.
@@ -184,8 +186,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _validate(model: Any, values: dict, command: str) -> Any:
-    """Validate ``values`` with ``model``; a bad one becomes a one-line error naming its option."""
+def _validate(
+    model: Any, values: dict, command: str, options: dict | None = None, whole: str | None = None
+) -> Any:
+    """Validate ``values`` with ``model``; a bad one becomes a one-line error naming its option.
+
+    ``options`` adds to :data:`OPTION_NAMES` the options of fields that only
+    this command has; ``whole`` names the options a check of all ``values``
+    is about (default :data:`RUN_OPTIONS` of the command).
+    """
     from pydantic import ValidationError
 
     from piperobot.config_errors import option_error
@@ -193,7 +202,8 @@ def _validate(model: Any, values: dict, command: str) -> Any:
     try:
         return model.model_validate(values)
     except ValidationError as error:
-        raise UsageError(option_error(error, OPTION_NAMES, RUN_OPTIONS[command])) from None
+        names = OPTION_NAMES | (options or {})
+        raise UsageError(option_error(error, names, whole or RUN_OPTIONS[command])) from None
 
 
 def _model_values(args: argparse.Namespace, names: Sequence[str] = MODEL_OPTIONS) -> dict:
@@ -275,7 +285,12 @@ def _run_check_config(args: argparse.Namespace) -> None:
     from piperobot.config import ConfigError
     from piperobot.configfile import load_config_files
 
+    if not args.path:
+        raise UsageError("FILE: empty path")
     base, path = Path("config.yaml"), Path(args.path)
+    if os.path.lexists(base) and not base.is_file():
+        kind = "a dangling link" if not base.exists() else "not a regular file"
+        raise UsageError(f"{base} of this folder is {kind}; Snakemake would read it")
     paths = [path]
     if base.is_file() and not (path.exists() and base.samefile(path)):
         paths = [base, path]
@@ -332,9 +347,13 @@ def _run_design(args: argparse.Namespace) -> None:
         "method": args.method,
         "periods": args.periods,
     }
-    study = _validate(DesignStudy, values, "design")
+    study = _validate(DesignStudy, values, "design", {"omega": "--omega-start/--omega-stop"})
     # the map sets omega and h2 at each point; the rest of the model is the user's
-    model = _validate(ModelParams, _model_values(args, ("f", "h1", "x0", "v0")), "design")
+    model = _validate(
+        ModelParams, _model_values(args, ("f", "h1", "x0", "v0")), "design", whole="--h1"
+    )
+    if problem := study.damping_problem(model):
+        raise UsageError(f"--h1/--omega-start: {problem}")
     out = _checked_out(args.out)
     progress = ProgressBar("design", "points")
     try:
@@ -371,16 +390,35 @@ COMMANDS: dict[str, Callable[[argparse.Namespace], int | None]] = {
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status."""
     try:
+        # from here Ctrl-C raises, so that a write in progress cleans up after itself
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         parser = build_parser()
         try:
             args = parser.parse_args(argv)
         except SystemExit as stop:  # argparse has printed its one line (or --help)
             return int(stop.code or 0)
         try:
-            return COMMANDS[args.command](args) or 0
+            if sys.stdout is None:  # started with stdout closed (>&-)
+                raise UsageError("stdout is closed; nothing could be printed")
+            status = COMMANDS[args.command](args) or 0
+            sys.stdout.flush()
+            return status
         except UsageError as error:
             print(f"piperobot {args.command}: error: {error}", file=sys.stderr)
             return 2
+        except BrokenPipeError:
+            raise
+        except OSError as error:
+            if error.filename is not None:
+                raise
+            # stdout could not be written (a full device): say so once, and
+            # leave nothing buffered for the exit to fail on again
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            print(
+                f"piperobot {args.command}: error: cannot write to stdout: {error.strerror}",
+                file=sys.stderr,
+            )
+            return 1
     except KeyboardInterrupt:
         return 130
     except BrokenPipeError:  # e.g. `piperobot schema | head`

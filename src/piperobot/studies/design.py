@@ -222,7 +222,7 @@ def _forcing_rows(
             "periods": np.int64(study.periods),
             "drift": drift,
             "drift_exact": last,
-            "drift_rel_error": (drift - last) / last,
+            "drift_rel_error": _relative(drift - last, last),
             "drift_steady_exact": steady,
             "mean_velocity_exact": steady * omega / (2.0 * math.pi),
         },
@@ -273,20 +273,31 @@ def scale_to_unbalance(constant: pd.DataFrame) -> pd.DataFrame:
     return scaled
 
 
+def _relative(difference: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """``difference / reference``, NaN where the reference is 0 (f = 0: no drift to err on)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(reference != 0.0, difference / reference, np.nan)
+
+
 def largest_errors(table: pd.DataFrame) -> pd.DataFrame:
-    """Per forcing, method and step size: the largest |drift_rel_error| of the grid, and where."""
+    """Per forcing, method and step size: the largest |drift_rel_error| of the grid, and where.
+
+    NaN throughout for a series whose errors are all undefined.
+    """
     rows = []
     keys = ["forcing", "method", "steps_per_period"]
     for (forcing, method, steps), group in table.groupby(keys, sort=False):
-        i = group["drift_rel_error"].abs().idxmax()
+        size = group["drift_rel_error"].abs()
+        i = None if size.isna().all() else size.idxmax()
         rows.append(
             {
                 "forcing": forcing,
                 "method": method,
                 "steps_per_period": steps,
-                "drift_rel_error": float(table.at[i, "drift_rel_error"]),
-                "omega": float(table.at[i, "omega"]),
-                "h_ratio": float(table.at[i, "h_ratio"]),
+                **{
+                    name: math.nan if i is None else float(table.at[i, name])
+                    for name in ("drift_rel_error", "omega", "h_ratio")
+                },
             }
         )
     return pd.DataFrame(rows)
@@ -339,9 +350,9 @@ def refine_largest_errors(
             line = line.sort_values("omega")
             w = line["omega"].to_numpy()
             e = line["drift_rel_error"].to_numpy()
-            size = np.abs(e)
+            size = np.nan_to_num(np.abs(e), nan=-np.inf)  # an undefined error is no maximum
             padded = np.concatenate(([-np.inf], size, [-np.inf]))
-            peaks = np.flatnonzero((size >= padded[:-2]) & (size >= padded[2:]))
+            peaks = np.flatnonzero((size >= padded[:-2]) & (size >= padded[2:]) & (size > -np.inf))
             for i in peaks:
                 lo, hi = w[max(i - 1, 0)], w[min(i + 1, len(w) - 1)]
                 found.append([key, float(ratio), lo, hi, float(w[i]), float(e[i])])
@@ -356,10 +367,10 @@ def refine_largest_errors(
             for w in grid
         ]
         drift, last, _ = drift_runs(runs, study.periods)
-        errors = ((drift - last) / last).reshape(len(searches), REFINE_POINTS)
+        errors = _relative(drift - last, last).reshape(len(searches), REFINE_POINTS)
         for item, grid, error in zip(searches, grids, errors, strict=True):
             evaluations[item[0]] += REFINE_POINTS
-            j = int(np.argmax(np.abs(error)))
+            j = int(np.argmax(np.nan_to_num(np.abs(error), nan=-np.inf)))
             if abs(error[j]) > abs(item[5]):
                 item[4], item[5] = float(grid[j]), float(error[j])
             # the next bracket: the neighbours of the best point of the round
@@ -368,7 +379,9 @@ def refine_largest_errors(
     rows = []
     for row in grid_largest.itertuples():
         key = ("constant" if copied else row.forcing, row.method, row.steps_per_period)
-        best = max((item for item in searches if item[0] == key), key=lambda item: abs(item[5]))
+        found = [item for item in searches if item[0] == key]
+        # a series whose errors are all undefined has nothing to refine
+        best = max(found, key=lambda item: abs(item[5])) if found else [key, *[math.nan] * 5]
         rows.append(
             {
                 "forcing": row.forcing,
@@ -379,7 +392,7 @@ def refine_largest_errors(
                 "drift_rel_error": best[5],
                 "omega_grid": row.omega,
                 "drift_rel_error_grid": row.drift_rel_error,
-                "evaluations": evaluations[key],
+                "evaluations": evaluations.get(key, 0),
             }
         )
     return pd.DataFrame(rows)
@@ -536,4 +549,4 @@ def quasi_static_ratios(table: pd.DataFrame) -> np.ndarray:
     table = table[table["forcing"] == "constant"]
     lowest = table[table["omega"] == table["omega"].min()].drop_duplicates("h_ratio")
     limits = [quasi_static_velocity(r.f, r.h1, r.h2) for r in lowest.itertuples()]
-    return lowest["mean_velocity_exact"].to_numpy() / np.array(limits)
+    return _relative(lowest["mean_velocity_exact"].to_numpy(), np.array(limits))
