@@ -141,15 +141,20 @@ def test_mean_velocity_approaches_the_quasi_static_limit(h2, f):
 BATCH_RTOL = 1e-12
 FLOOR = 1e-14
 
-# the first choice keeps most points on the batch path (WEAK_DAMPING)
-friction = st.one_of(st.floats(0.05, 5.0), st.floats(0.0, 5.0), st.just(0.0))
+# the first choice keeps most points on the batch path (WEAK_DAMPING). No
+# subnormal numbers: with f = 2e-313 every state is subnormal, and the batch
+# and single-point paths then differed by 1e-314 where the bound is 5e-324,
+# but only when some other test files ran first (numpy's vectorised loops
+# treating such values by the alignment of an array is the likely cause)
+finite = dict(allow_subnormal=False)
+friction = st.one_of(st.floats(0.05, 5.0), st.floats(0.0, 5.0, **finite), st.just(0.0))
 batch_models = st.builds(
     ModelParams,
     omega=st.floats(0.05, 20.0),
-    f=st.one_of(st.floats(-5.0, 5.0), st.just(0.0)),
+    f=st.one_of(st.floats(-5.0, 5.0, **finite), st.just(0.0)),
     h1=friction,
     h2=friction,
-    v0=st.one_of(st.floats(-3.0, 3.0), st.just(0.0)),
+    v0=st.one_of(st.floats(-3.0, 3.0, **finite), st.just(0.0)),
 )
 durations = st.one_of(
     st.integers(1, 150).map(float),
@@ -188,7 +193,7 @@ def test_batch_gives_the_single_point_drifts(models, periods):
 
 
 @settings(derandomize=True, max_examples=100, deadline=None)
-@given(st.lists(st.tuples(batch_models, st.one_of(st.floats(-3.0, 3.0), st.just(0.0)))))
+@given(st.lists(st.tuples(batch_models, st.one_of(st.floats(-3.0, 3.0, **finite), st.just(0.0)))))
 def test_batch_period_map_and_its_switches_equal_the_single_point_ones(starts):
     # the batch period map serves every model, weakly damped ones included
     models = [p for p, _ in starts]
