@@ -206,6 +206,14 @@ SENSITIVITY_NAMES = {
     "drift_per_period_error": "drift",
     "crossing_time_error": "switch",
 }
+#: What each sensitivity ratio compares, in words.
+SENSITIVITY_WORDS = {
+    "force_error_origin": "residual at the switches",
+    "force_error_later": "settled residual",
+    "max_abs_x_error": "largest displacement error",
+    "drift_per_period_error": "drift error",
+    "crossing_time_error": "switch-time error",
+}
 #: Short names of the two sets of steps of the sensitivity study.
 SENSITIVITY_SETS = {"commensurate": "comm", "incommensurate": "incomm"}
 
@@ -221,7 +229,9 @@ def sensitivity_macros(
     :data:`SENSITIVITY_NAMES`) and set (``comm``, ``incomm``):
     ``<ratio>_<set>_<stat>`` with stat ``min``, ``p10``, ``median``,
     ``p90``, ``max``, ``at_min`` and ``at_max`` (the steps per period
-    there); for each of the original study's steps N: ``<ratio>_n<N>`` (its
+    there); ``smallest`` (the smallest ratio of all, what it compares and
+    where) and ``exceeds_one`` (whether every ratio is above one); for each
+    of the original study's steps N: ``<ratio>_n<N>`` (its
     ratio) and ``<ratio>_n<N>_rank`` (the per cent of the commensurate
     steps with a smaller ratio), and ``held_backward_n<N>`` and
     ``held_forward_n<N>``: how long the conventional step that holds the
@@ -247,9 +257,18 @@ def sensitivity_macros(
     for row in summary.itertuples():
         name = f"{SENSITIVITY_NAMES[row.metric]}_{SENSITIVITY_SETS[row.set]}"
         for stat in ("min", "p10", "median", "p90", "max"):
-            values["sens", f"{name}_{stat}"] = format_number(getattr(row, stat), "num3")
+            values["sens", f"{name}_{stat}"] = _ratio_text(getattr(row, stat))
         for stat in ("at_min", "at_max"):
             values["sens", f"{name}_{stat}"] = _steps(getattr(row, f"steps_per_period_{stat}"))
+    if summary["count"].sum():
+        lowest = summary.loc[summary["min"].idxmin()]
+        values["sens", "smallest"] = (
+            f"{_ratio_text(lowest['min'])}, for the {SENSITIVITY_WORDS[lowest['metric']]} at "
+            f"$N = {_steps(lowest['steps_per_period_at_min'])}$"
+        )
+        values["sens", "exceeds_one"] = (
+            "exceeds one at every step" if lowest["min"] > 1.0 else "falls below one at some steps"
+        )
     by_steps = ratios.set_index("steps_per_period")
     for n in PAPER_STEPS:
         if float(n) not in by_steps.index:
@@ -299,8 +318,9 @@ def workprecision_macros(
     ``events_better_tightest``, the solvers whose error is the smaller with
     events there; ``improved_smallest``, the improved Newmark's smallest
     error on its ladder; ``verdict``, which kind of method wins in calls.
-    With ``timings``: ``cpu``, ``repeats`` and ``time_who_wins``, the
-    same sentence in CPU time.
+    With ``timings``: ``cpu``, ``repeats``, ``time_who_wins`` (the same
+    sentence in CPU time) and ``time_best_<t>``, ``time_best_<t>_ms``,
+    ``time_improved_<t>_ms`` and ``time_factor_<t>``.
 
     Parameters
     ----------
@@ -331,27 +351,7 @@ def workprecision_macros(
         ("wp", "fewest_settings"): str(int(cost.groupby("label", sort=False).size().min())),
         ("wp", "who_wins"): _who_wins(reach, _calls),
     }
-    improved_label = "improved Newmark"
-    for target, name in TARGET_NAMES.items():
-        at = reach[(reach["target"] == target) & reach["reached"]]
-        if at.empty:
-            values["wp", f"best_{name}"] = "no series"
-            values["wp", f"best_{name}_calls"] = "no number of calls"
-            values["wp", f"improved_{name}_calls"] = "not reached"
-            values["wp", f"factor_{name}"] = "---"
-            continue
-        best = at.loc[at["cost"].idxmin()]
-        values["wp", f"best_{name}"] = _series_tex(str(best["label"]))
-        values["wp", f"best_{name}_calls"] = _calls(float(best["cost"]))
-        mine = at[at["label"] == improved_label]
-        values["wp", f"improved_{name}_calls"] = (
-            _calls(float(mine["cost"].iloc[0])) if len(mine) else "not reached"
-        )
-        values["wp", f"factor_{name}"] = (
-            format_number(float(mine["cost"].iloc[0]) / float(best["cost"]), "num3")
-            if len(mine)
-            else "---"
-        )
+    values |= _best_per_target(reach, "", "calls", _calls)
     newmark = cost[cost["integrator"] == "newmark"]
     by_step = newmark.pivot(index="steps_per_period", columns="method", values="max_abs_x_error")
     if {"conventional", "improved"} <= set(by_step.columns):
@@ -404,6 +404,37 @@ def workprecision_macros(
         values["wp", "cpu"] = latex_escape(" ".join(str(timings["cpu"].iloc[0]).split()))
         values["wp", "repeats"] = str(int(timings["repeats"].iloc[0]))
         values["wp", "time_who_wins"] = _who_wins(reach_time, _milliseconds)
+        values |= _best_per_target(reach_time, "time_", "ms", _milliseconds)
+    return values
+
+
+def _best_per_target(
+    reach: pd.DataFrame, prefix: str, unit: str, show
+) -> dict[tuple[str, str], str]:
+    """Name the cheapest series at each target, its cost and the improved Newmark's.
+
+    Macros ``<prefix>best_<t>``, ``<prefix>best_<t>_<unit>``,
+    ``<prefix>improved_<t>_<unit>`` and ``<prefix>factor_<t>``.
+    """
+    values: dict[tuple[str, str], str] = {}
+    for target, name in TARGET_NAMES.items():
+        at = reach[(reach["target"] == target) & reach["reached"]]
+        mine = at[at["label"] == "improved Newmark"]
+        if at.empty:
+            values["wp", f"{prefix}best_{name}"] = "no series"
+            values["wp", f"{prefix}best_{name}_{unit}"] = "nothing"
+        else:
+            best = at.loc[at["cost"].idxmin()]
+            values["wp", f"{prefix}best_{name}"] = _series_tex(str(best["label"]))
+            values["wp", f"{prefix}best_{name}_{unit}"] = show(float(best["cost"]))
+        values["wp", f"{prefix}improved_{name}_{unit}"] = (
+            show(float(mine["cost"].iloc[0])) if len(mine) else "not reached"
+        )
+        values["wp", f"{prefix}factor_{name}"] = (
+            format_number(float(mine["cost"].iloc[0]) / float(best["cost"]), "num3")
+            if len(mine)
+            else "---"
+        )
     return values
 
 
@@ -484,6 +515,9 @@ def _who_wins(reach: pd.DataFrame, show) -> str:
 def _series_tex(label: str) -> str:
     """Write a series label for the text: ``RK45, events`` as RK45 (typewriter) with events."""
     solver, _, events = label.partition(", ")
+    if events.startswith("batch of "):
+        cases = int(events.removeprefix("batch of "))
+        return f"{solver}, batch of " + f"{cases:,}".replace(",", "{,}")
     if events in ("events", "no events"):
         return rf"\texttt{{{solver}}} {'with' if events == 'events' else 'without'} events"
     return label
@@ -495,6 +529,13 @@ def _power(value: float) -> str:
     if math.isclose(value, 10.0**exponent, rel_tol=1e-12):
         return rf"\ensuremath{{10^{{{exponent}}}}}"
     return format_number(value, "sci")
+
+
+def _ratio_text(value: float) -> str:
+    """Write a ratio to three digits, one of a thousand or more as a whole number: 2{,}111."""
+    if math.isfinite(value) and abs(value) >= 1000:
+        return f"{value:,.0f}".replace(",", "{,}")
+    return format_number(value, "num3")
 
 
 def _steps(value: float) -> str:
