@@ -414,7 +414,9 @@ def _best_per_target(
     """Name the cheapest series at each target, its cost and the improved Newmark's.
 
     Macros ``<prefix>best_<t>``, ``<prefix>best_<t>_<unit>``,
-    ``<prefix>improved_<t>_<unit>`` and ``<prefix>factor_<t>``.
+    ``<prefix>improved_<t>_<unit>``, ``<prefix>factor_<t>``, and
+    ``<prefix>ivp_best_<t>`` and ``<prefix>ivp_best_<t>_<unit>`` for the
+    cheapest solver of ``solve_ivp``.
     """
     values: dict[tuple[str, str], str] = {}
     for target, name in TARGET_NAMES.items():
@@ -435,6 +437,14 @@ def _best_per_target(
             if len(mine)
             else "---"
         )
+        ivp = at[at["integrator"] == "solve_ivp"]
+        if ivp.empty:
+            values["wp", f"{prefix}ivp_best_{name}"] = "no solver"
+            values["wp", f"{prefix}ivp_best_{name}_{unit}"] = "nothing"
+        else:
+            fastest = ivp.loc[ivp["cost"].idxmin()]
+            values["wp", f"{prefix}ivp_best_{name}"] = _series_tex(str(fastest["label"]))
+            values["wp", f"{prefix}ivp_best_{name}_{unit}"] = show(float(fastest["cost"]))
     return values
 
 
@@ -497,8 +507,9 @@ def _who_wins(reach: pd.DataFrame, show) -> str:
                 runner = others.loc[others["cost"].idxmin()]
                 factor = float(runner["cost"]) / float(best["cost"])
                 text += (
-                    rf" ({format_number(factor, 'num3')} times fewer than "
-                    rf"{_series_tex(str(runner['label']))})"
+                    rf" (against {show(float(runner['cost']))} for "
+                    rf"{_series_tex(str(runner['label']))}, {format_number(factor, 'num3')} "
+                    "times as much)"
                 )
         elif len(mine):
             factor = float(mine["cost"].iloc[0]) / float(best["cost"])
