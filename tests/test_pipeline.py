@@ -114,6 +114,18 @@ def test_rebuilds_are_identical_to_the_byte(two_builds):
     }
     assert expected <= set(first)
     assert {"figures/studies/errors-n40.pdf", "figures/studies/convergence.png"} <= set(first)
+    assert {
+        "studies/sensitivity/ratios.csv",
+        "studies/sensitivity/summary.csv",
+        "studies/workprecision/cost.csv",
+        "studies/design/switch-offsets.csv",
+        "figures/studies/sensitivity.pdf",
+        "figures/studies/workprecision.png",
+        "figures/studies/design-sawtooth.pdf",
+    } <= set(first)
+    # the default build is untimed: nothing in it differs from machine to machine
+    assert "studies/workprecision/timings.csv" not in first
+    assert "figures/studies/workprecision-time.pdf" not in first
     assert first.keys() == second.keys()
     assert [name for name in first if first[name] != second[name]] == []
     # nothing of the LaTeX build is left behind
@@ -143,6 +155,27 @@ def test_the_pdf_has_no_bitmap_fonts(two_builds):
     ).stdout
     assert "Type 1" in fonts
     assert "Type 3" not in fonts, fonts
+
+
+def test_the_sensitivity_summary_gives_the_reference_medians(two_builds):
+    # spec section 10 and issue 14: commensurate set, to two digits
+    summary = pd.read_csv(two_builds[0] / "results" / "studies" / "sensitivity" / "summary.csv")
+    medians = summary[summary["set"] == "commensurate"].set_index("metric")["median"]
+    reference = {
+        "force_error_origin": 151.5,
+        "force_error_later": 129.6,
+        "max_abs_x_error": 3.57,
+        "drift_per_period_error": 3.98,
+    }
+    for metric, value in reference.items():
+        assert f"{medians[metric]:.2g}" == f"{value:.2g}", metric
+
+
+def test_event_located_solvers_reach_1e_8_and_every_series_has_six_settings(two_builds):
+    cost = pd.read_csv(two_builds[0] / "results" / "studies" / "workprecision" / "cost.csv")
+    assert cost.groupby("label").size().min() >= 6
+    located = cost[(cost["integrator"] == "solve_ivp") & cost["events"]]
+    assert (located.groupby("method")["max_abs_x_error"].min() <= 1e-8).all()
 
 
 def test_metrics_match_the_committed_baseline(two_builds):
@@ -439,6 +472,9 @@ def test_html_report_holds_every_figure_with_its_label(two_builds):
         "Phase-plane curves of one case",
         "Friction force P = f sin(wt) - a",
         "Convergence study",
+        "Step sensitivity: the ratio",
+        "Work-precision: the largest displacement error",
+        "Design map, the sawtooth",
     ):
         assert caption in html
 

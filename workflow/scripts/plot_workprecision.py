@@ -13,5 +13,7 @@ with job_log(snakemake.log[0], "plot_workprecision"):
     save_figure(figure, out.cost_pdf, out.cost_png)
     if "timings" in snakemake.input.keys():
         timings = pd.read_csv(snakemake.input.timings)
-        figure = workprecision_figure(timings, "cpu_seconds_per_case", "CPU seconds (one run)")
+        figure = workprecision_figure(
+            timings, "cpu_seconds_per_case", "CPU seconds a run (batch: a case)"
+        )
         save_figure(figure, out.time_pdf, out.time_png)

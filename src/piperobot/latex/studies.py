@@ -236,7 +236,8 @@ def sensitivity_macros(
     steps with a smaller ratio), and ``held_backward_n<N>`` and
     ``held_forward_n<N>``: how long the conventional step that holds the
     run's last switch into each phase keeps the old coefficient, (1 -
-    offset) T, in units of time.
+    offset) T, in units of time, and ``heldshare_<phase>_n<N>``, the same in
+    per cent of T.
 
     Parameters
     ----------
@@ -281,8 +282,9 @@ def sensitivity_macros(
             values["sens", name] = format_number(ratio, "num3")
             values["sens", f"{name}_rank"] = f"{100.0 * below:.0f}"
         for phase in ("backward", "forward"):
-            held = (1.0 - float(row[f"offset_{phase}"])) * float(row["T"])
-            values["sens", f"held_{phase}_n{n}"] = format_number(held, "num3")
+            share = 1.0 - float(row[f"offset_{phase}"])
+            values["sens", f"held_{phase}_n{n}"] = format_number(share * float(row["T"]), "num3")
+            values["sens", f"heldshare_{phase}_n{n}"] = f"{100.0 * share:.0f}"
     return values
 
 
