@@ -6,18 +6,23 @@ runs in a child process with a memory limit and a timeout, so a regression
 fails fast instead of exhausting the machine.
 """
 
+import json
 import os
 import resource
+import shutil
 import signal
 import subprocess
 import sys
 import time
 
 import pytest
+from builds import NO_PDF, SNAKEMAKE, built_copy, result_files, snakemake
+from checkout import REPO
 
 from piperobot.cli import main
 from piperobot.config import Case
 from piperobot.numerics.exact import solve_exact
+from piperobot.numerics.methods import simulate
 
 SIMULATE = ["simulate", "--steps-per-period", "40", "--method", "improved"]
 MEMORY_LIMIT = 1 << 30  # 1 GiB: far above a refusal's needs, far below a runaway's
@@ -275,3 +280,351 @@ def test_version_and_help():
     assert "{conventional,improved}" in help_text and "where to write" in help_text
     assert "Newmark" in help_text
     assert run_cli("metrics", "--help").stdout.count("written by simulate or exact") == 1
+
+
+# --- wrong data never reaches the tables (issue: a swapped or edited input) -----------
+
+
+def _refused(root, *targets):
+    """Run the build to ``targets``; it must fail with one line per failed job, naming a file."""
+    result = snakemake(root, *targets, "--configfile", "nopdf.yaml", check=False)
+    assert result.returncode != 0
+    failed = [line for line in result.stderr.splitlines() if " failed: " in line]
+    assert failed and all("Traceback" not in line for line in failed), result.stderr
+    return failed
+
+
+def _rewrite(path, change):
+    """Rewrite a Parquet file with plain pyarrow, as another tool would (no page checksums)."""
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(path)
+    pq.write_table(change(table), path)
+
+
+def _scaled(table):
+    import pyarrow as pa
+    import pyarrow.compute as pc
+
+    x = table.column("x")
+    return table.set_column(table.schema.get_field_index("x"), "x", pc.multiply(x, pa.scalar(1.5)))
+
+
+def _doubled(table):
+    import pyarrow as pa
+
+    return pa.concat_tables([table, table])
+
+
+def _without_metadata(table):
+    return table.replace_schema_metadata(None)
+
+
+@pytest.mark.pipeline
+def test_swapped_foreign_or_rewritten_samples_are_refused_and_the_advice_restores(
+    tmp_path, two_builds
+):
+    root = built_copy(two_builds, tmp_path / "piperobot")
+    (root / "nopdf.yaml").write_text(NO_PDF)
+    samples = root / "results" / "simulations"
+    target = samples / "n40-improved.parquet"
+    metrics = "results/metrics/n40-improved.json"
+    faults = {
+        "another case": lambda: shutil.copy(samples / "n80-improved.parquet", target),
+        "the exact solution": lambda: main(["exact", "--out", str(target)]),
+        "values scaled": lambda: _rewrite(target, _scaled),
+        "rows doubled": lambda: _rewrite(target, _doubled),
+        "no metadata": lambda: _rewrite(target, _without_metadata),
+    }
+    for name, damage in faults.items():
+        damage()
+        failed = _refused(root, metrics)
+        assert any(f"{target.relative_to(root)} cannot be used" in line for line in failed), name
+        assert any("delete it and run again" in line for line in failed), name
+        target.unlink()  # the advice, which makes it anew
+        snakemake(root, str(target.relative_to(root)), "--configfile", "nopdf.yaml")
+    snakemake(root, "--configfile", "nopdf.yaml")
+    reference = result_files(two_builds[1])
+    reference.pop("paper/main.pdf")
+    assert result_files(root) == reference
+
+
+@pytest.mark.pipeline
+def test_a_chunk_of_another_design_study_is_refused(tmp_path, two_builds):
+    root = built_copy(two_builds, tmp_path / "piperobot")
+    (root / "nopdf.yaml").write_text(NO_PDF)
+    chunk = root / "results" / "studies" / "design" / "chunks" / "0.parquet"
+    before = chunk.read_bytes()
+    main(["design", "--omega-num", "3", "--h-ratio", "0.3", "--out", str(chunk)])
+    failed = _refused(root, "results/studies/design/design.parquet")
+    assert any("another study or chunk" in line for line in failed)
+    chunk.unlink()
+    snakemake(root, "results/studies/design/design.parquet", "--configfile", "nopdf.yaml")
+    assert chunk.read_bytes() == before
+
+
+METRICS_EDITS = {
+    "a metric deleted": (lambda d: d.pop("v_end"), "v_end: Field required"),
+    "an unknown key": (lambda d: d.update(bogus=1), "bogus: unknown key"),
+    "a negative size": (lambda d: d.update(max_abs_x_error=-3), "max_abs_x_error"),
+    "a count made null": (lambda d: d.update(n_crossings=None), "n_crossings"),
+    "a bool for a count": (lambda d: d.update(n_steps=True), "n_steps"),
+}
+
+
+@pytest.mark.pipeline
+def test_hand_edited_or_broken_metrics_files_are_refused(tmp_path, two_builds):
+    root = built_copy(two_builds, tmp_path / "piperobot")
+    (root / "nopdf.yaml").write_text(NO_PDF)
+    path = root / "results" / "metrics" / "n40-improved.json"
+    good = path.read_text()
+    for name, (edit, expected) in METRICS_EDITS.items():
+        values = json.loads(good)
+        edit(values)
+        path.write_text(json.dumps(values))
+        (failed,) = _refused(root, "results/metrics.csv")
+        assert "make_tables failed:" in failed and str(path.relative_to(root)) in failed, name
+        assert expected in failed, (name, failed)
+    for text in ("{\n\n", "[1, 2]", '{"n_steps": 1, "n_steps": 2}'):
+        path.write_text(text)
+        (failed,) = _refused(root, "results/metrics.csv")
+        assert str(path.relative_to(root)) in failed, text
+    path.write_text(good)
+    snakemake(root, "results/metrics.csv", "--configfile", "nopdf.yaml")
+    assert (root / "results" / "metrics.csv").read_bytes() == (
+        two_builds[1] / "results" / "metrics.csv"
+    ).read_bytes()
+
+
+@pytest.mark.pipeline
+def test_a_results_folder_that_cannot_be_written_stops_the_run_in_one_line(tmp_path, two_builds):
+    root = built_copy(two_builds, tmp_path / "piperobot")
+    simulations = root / "results" / "simulations"
+    command = [*SNAKEMAKE, "-c2", "--forcerun", "simulate_case", "--configfile", "always.yaml"]
+    if os.geteuid() == 0:  # root writes through permissions: a read-only mount stops it
+        script = (
+            f"mount --bind {simulations} {simulations} && "
+            f"mount -o remount,bind,ro {simulations} && exec {' '.join(command)}"
+        )
+        command = ["unshare", "-m", "sh", "-c", script]
+    else:
+        simulations.chmod(0o555)
+    result = subprocess.run(command, cwd=root, capture_output=True, text=True, timeout=300)
+    simulations.chmod(0o755)
+    assert result.returncode != 0
+    assert "Traceback" not in result.stderr
+    (line,) = [x for x in result.stderr.splitlines() if "not writable" in x]
+    assert "results/simulations" in line
+
+
+# --- limits that hold at their edges ------------------------------------------------------
+
+
+def test_a_planted_fifo_with_a_temporary_name_does_not_hang_the_writer(tmp_path):
+    from piperobot.atomic import _temporary_prefix
+
+    out = tmp_path / "n40.parquet"
+    os.mkfifo(tmp_path / f"{_temporary_prefix(out)}planted.tmp")
+    os.symlink("/dev/zero", tmp_path / f"{_temporary_prefix(out)}link.tmp")
+    result = run_cli(*SIMULATE, "--out", str(out), timeout=60)
+    assert result.returncode == 0 and out.is_file()
+    # neither was ours: both stay
+    assert len(list(tmp_path.glob(".piperobot-*.tmp"))) == 2
+
+
+def test_a_config_that_makes_too_many_jobs_is_refused_at_once(tmp_path):
+    path = tmp_path / "jobs.yaml"
+    path.write_text(
+        "studies: {design: {omega: {num: 10000000}, h_ratio: [0.1], chunk_size: 1}}\n"
+        "paper: {pdf: never}\n"
+    )
+    start = time.monotonic()
+    assert_one_line_refusal(run_cli("check-config", str(path), cwd=tmp_path), "limit of 40,000")
+    assert time.monotonic() - start < 20
+
+
+def test_a_bad_out_is_refused_before_the_work(tmp_path):
+    start = time.monotonic()
+    result = run_cli("design", "--omega-num", "5000", "--out", str(tmp_path), timeout=60)
+    assert_one_line_refusal(result, "--out", "is a folder")
+    assert time.monotonic() - start < 10  # the map itself takes minutes
+    result = run_cli(
+        "simulate", "--steps-per-period", "200000", "--method", "improved", "--out", "."
+    )
+    assert_one_line_refusal(result, "--out")
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["exact", "--h1", "1e50"],
+        ["exact", "--h2", "1e100"],
+        ["exact", "--omega", "1e-50"],
+        ["simulate", "--steps-per-period", "40", "--method", "improved", "--h1", "1e100"],
+        ["exact", "--h1", "1.0001e12"],
+        ["design", "--h1", "1e100", "--omega-num", "2"],
+        ["design", "--h1", "2e11", "--omega-num", "2"],  # h1 over the lowest omega, 0.1
+    ],
+)
+def test_friction_past_the_limit_is_refused(tmp_path, args):
+    out = tmp_path / "out.parquet"
+    assert_one_line_refusal(run_cli(*args, "--out", str(out)), "1e+12")
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "model",
+    [
+        ["--h1", "1e12"],
+        ["--h2", "1e12"],
+        ["--h1", "1e12", "--h2", "0"],
+        ["--omega", "1e-88", "--h1", "1e-76", "--h2", "1e-77", "--f", "1e-100"],
+        ["--omega", "1e100", "--h1", "1e100", "--h2", "1e100", "--f", "1e100"],
+    ],
+)
+def test_friction_at_the_limit_is_solved_and_scored(tmp_path, model):
+    out = tmp_path / "out.parquet"
+    for command in (["exact"], ["simulate", "--steps-per-period", "40", "--method", "improved"]):
+        result = run_cli(*command, *model, "--periods", "3", "--out", str(out), timeout=120)
+        assert result.returncode == 0, result.stderr
+        scored = run_cli("metrics", str(out), timeout=120)
+        assert scored.returncode == 0 and json.loads(scored.stdout)["n_steps"] >= 1
+
+
+def test_exactly_two_million_steps_are_allowed_everywhere(tmp_path):
+    out = tmp_path / "out.parquet"
+    at_limit = ["--steps-per-period", "200000", "--periods", "10"]
+    # the memory bound of run_cli is for refusals: this one does the work (0.5 GB)
+    command = [sys.executable, "-m", "piperobot.cli", "simulate", *at_limit, "--method"]
+    result = subprocess.run(
+        [*command, "conventional", "--out", str(out)], capture_output=True, text=True
+    )
+    assert result.returncode == 0, result.stderr
+    scored = subprocess.run(
+        [sys.executable, "-m", "piperobot.cli", "metrics", str(out)], capture_output=True
+    )
+    scored = json.loads(scored.stdout)
+    assert scored["n_steps"] == 2_000_000
+    past = ["--steps-per-period", "200001", "--periods", "10"]
+    assert_one_line_refusal(
+        run_cli("simulate", *past, "--method", "conventional", "--out", str(out)),
+        "2,000,010 time steps exceed the limit of 2,000,000",
+    )
+    assert_one_line_refusal(
+        run_cli("design", *past, "--omega-num", "1", "--h-ratio", "0.1", "--out", str(out)),
+        "limit of 2,000,000",
+    )
+    config = tmp_path / "c.yaml"
+    config.write_text("cases: {extra: [{steps_per_period: 200000, method: improved}]}\n")
+    assert run_cli("check-config", str(config), cwd=tmp_path).returncode == 0
+    config.write_text("cases: {extra: [{steps_per_period: 200001, method: improved}]}\n")
+    assert_one_line_refusal(run_cli("check-config", str(config), cwd=tmp_path), "2,000,000")
+
+
+def test_a_run_shorter_than_a_float_is_refused_up_front(tmp_path):
+    out = tmp_path / "out.parquet"
+    args = ["--periods", "1e-300", "--omega", "1e100", "--steps-per-period", "4"]
+    assert_one_line_refusal(run_cli("simulate", *args, "--method", "improved", "--out", str(out)))
+    assert not out.exists()
+
+
+def test_metadata_that_is_not_text_and_null_crossings_give_one_line(tmp_path):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from piperobot.io import samples_bytes
+
+    case = Case(steps_per_period=40)
+    path = tmp_path / "a.parquet"
+    path.write_bytes(samples_bytes(simulate(case), case))
+    table = pq.read_table(path)
+    metadata = dict(table.schema.metadata) | {b"piperobot.run": b"\xff\xfe"}
+    pq.write_table(table.replace_schema_metadata(metadata), path)
+    assert_one_line_refusal(run_cli("metrics", str(path)), "not UTF-8")
+    crossing = pa.array([None] * table.num_rows, type=pa.bool_())
+    pq.write_table(table.set_column(7, "crossing", crossing), path)
+    assert_one_line_refusal(run_cli("metrics", str(path)), "missing values")
+
+
+@pytest.mark.parametrize("command", [["schema"], ["check-config", "config.yaml"]])
+def test_stdout_full_or_closed_is_one_line_and_a_failure(command):
+    with open("/dev/full", "w") as full:
+        result = subprocess.run(
+            [sys.executable, "-m", "piperobot.cli", *command],
+            stdout=full,
+            stderr=subprocess.PIPE,
+            text=True,
+            cwd=REPO,
+        )
+    assert result.returncode != 0 and len(result.stderr.strip().splitlines()) == 1
+    assert "No space left" in result.stderr
+    closed = subprocess.run(
+        f"{sys.executable} -m piperobot.cli {' '.join(command)} >&-",
+        shell=True,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=REPO,
+    )
+    assert closed.returncode != 0 and "stdout is closed" in closed.stderr
+
+
+@pytest.mark.parametrize(
+    "value", ["-1e0", "-1e-3", "-1E3", "-5.", "-.5", "-2"], ids=lambda v: f"x0={v}"
+)
+def test_negative_numbers_in_every_spelling_are_values(tmp_path, value):
+    out = tmp_path / "out.parquet"
+    assert main([*SIMULATE, "--x0", value, "--out", str(out)]) == 0
+    assert main([*SIMULATE, f"--x0={value}", "--out", str(out)]) == 0
+    assert_one_line_refusal(run_cli("compare-metrics", "a", "b", "--rtol", value), "--rtol")
+
+
+@pytest.mark.parametrize("number", ["1e100", "1e+100", "1E-3", "5e-324", "2.5e1"])
+def test_yaml_numbers_in_exponent_form_are_numbers(tmp_path, number):
+    path = tmp_path / "c.yaml"
+    path.write_text(f"model: {{f: {number}, x0: -{number}}}\npaper: {{pdf: never}}\n")
+    result = run_cli("check-config", str(path), cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+
+
+def test_small_wrong_messages(tmp_path):
+    out = str(tmp_path / "d.parquet")
+    line = assert_one_line_refusal(
+        run_cli("design", "--omega-start", "5", "--omega-stop", "1", "--out", out)
+    )
+    assert line.split(": ")[2] == "--omega-start/--omega-stop"
+    assert_one_line_refusal(run_cli("check-config", ""), "empty path")
+    result = run_cli("design", "--f", "0", "--omega-num", "3", "--out", out)
+    assert result.returncode == 0 and result.stderr == ""  # no numpy warning
+    config = tmp_path / "mine.yaml"
+    config.write_text("paper: {pdf: never}\n")
+    for make in (
+        lambda p: p.mkdir(),
+        lambda p: os.mkfifo(p),
+        lambda p: p.symlink_to(tmp_path / "missing.yaml"),
+    ):
+        base = tmp_path / "config.yaml"
+        make(base)
+        assert_one_line_refusal(run_cli("check-config", str(config), cwd=tmp_path), "config.yaml")
+        base.rmdir() if base.is_dir() and not base.is_symlink() else base.unlink()
+
+
+def test_a_long_integer_in_a_config_is_one_line(tmp_path):
+    path = tmp_path / "big.yaml"
+    path.write_text("model: {f: " + "9" * 5000 + "}\n")
+    assert_one_line_refusal(run_cli("check-config", str(path), cwd=tmp_path), "digits")
+
+
+def test_ctrl_c_while_the_command_starts_is_quiet(tmp_path):
+    # from the first line of the package on, at any moment of the start-up
+    script = REPO / ".venv" / "bin" / "piperobot"
+    command = [str(script)] if script.exists() else [sys.executable, "-m", "piperobot.cli"]
+    for delay in (0.02, 0.04, 0.08, 0.15, 0.3, 0.6):
+        child = subprocess.Popen(
+            [*command, "design", "--omega-num", "500", "--out", str(tmp_path / "d.parquet")],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+        )
+        time.sleep(delay)
+        child.send_signal(signal.SIGINT)
+        _, err = child.communicate(timeout=60)
+        assert child.returncode in (130, -signal.SIGINT) and err == b"", (delay, err)

@@ -49,7 +49,16 @@ def _load_settings():
     return settings
 
 
+def _check_writable():
+    """Stop with one line when a folder of results/ cannot be written (before any job)."""
+    for folder, _, _ in os.walk(outputs.RESULTS):
+        if not os.access(folder, os.W_OK | os.X_OK):
+            sys.exit(f"piperobot: {folder} is not writable; make it writable or remove it")
+
+
 SETTINGS = _load_settings()
+if not (workflow.remote_exec or workflow.subprocess_exec):
+    _check_writable()
 CASES = SETTINGS.case_list()
 CASE_IDS = list(CASES)
 DRAWN = SETTINGS.cases.with_figures()
