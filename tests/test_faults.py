@@ -344,9 +344,9 @@ def test_swapped_foreign_or_rewritten_samples_are_refused_and_the_advice_restore
         target.unlink()  # the advice, which makes it anew
         snakemake(root, str(target.relative_to(root)), "--configfile", "nopdf.yaml")
     snakemake(root, "--configfile", "nopdf.yaml")
-    reference = result_files(two_builds[1])
-    reference.pop("paper/main.pdf")
-    assert result_files(root) == reference
+    rebuilt, reference = result_files(root), result_files(two_builds[1])
+    assert rebuilt.pop("paper/main.pdf") == reference.pop("paper/main.pdf")  # not rebuilt
+    assert rebuilt == reference
 
 
 @pytest.mark.pipeline
@@ -399,8 +399,9 @@ def test_hand_edited_or_broken_metrics_files_are_refused(tmp_path, two_builds):
 @pytest.mark.pipeline
 def test_a_results_folder_that_cannot_be_written_stops_the_run_in_one_line(tmp_path, two_builds):
     root = built_copy(two_builds, tmp_path / "piperobot")
+    (root / "nopdf.yaml").write_text(NO_PDF)
     simulations = root / "results" / "simulations"
-    command = [*SNAKEMAKE, "-c2", "--forcerun", "simulate_case", "--configfile", "always.yaml"]
+    command = [*SNAKEMAKE, "-c2", "--forcerun", "simulate_case", "--configfile", "nopdf.yaml"]
     if os.geteuid() == 0:  # root writes through permissions: a read-only mount stops it
         script = (
             f"mount --bind {simulations} {simulations} && "
