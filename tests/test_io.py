@@ -8,6 +8,7 @@ import pandas as pd
 import pytest
 
 from piperobot.config import Case, ExactRun
+from piperobot.environment import environment_id
 from piperobot.io import (
     SamplesError,
     library_versions,
@@ -78,8 +79,10 @@ def test_metadata_holds_nothing_that_varies(tmp_path, samples):
         "piperobot.kind",
         "piperobot.run",
         "piperobot.digest",
+        "piperobot.environment",
         "piperobot.versions",
     }
+    assert metadata["piperobot.environment"] == environment_id()
     assert "T" in json.loads(metadata["piperobot.run"])
 
 

@@ -26,6 +26,7 @@ import pyarrow.parquet as pq
 
 from piperobot.atomic import write_output
 from piperobot.config import Case, ExactRun
+from piperobot.environment import environment_id
 
 SCHEMA = pa.schema(
     [(name, pa.float64()) for name in ("t", "x", "v", "a", "va", "P", "coef")]
@@ -77,6 +78,7 @@ def _parquet_bytes(table: pa.Table, digest: str, kind: str, description: str) ->
         "piperobot.kind": kind,
         "piperobot.run": description,
         "piperobot.digest": digest,
+        "piperobot.environment": environment_id(),
         "piperobot.versions": json.dumps(library_versions(), sort_keys=True),
     }
     sink = pa.BufferOutputStream()

@@ -11,6 +11,7 @@ rule simulate_case:
     group:
         "cases"
     params:
+        environment=ENVIRONMENT,
         case=case_json,
     script:
         "../scripts/simulate_case.py"
@@ -27,6 +28,7 @@ rule compute_metrics:
     group:
         "cases"
     params:
+        environment=ENVIRONMENT,
         case=case_json,
     script:
         "../scripts/compute_metrics.py"
@@ -44,6 +46,7 @@ rule plot_case:
     group:
         "cases"
     params:
+        environment=ENVIRONMENT,
         case=case_json,
     script:
         "../scripts/plot_case.py"

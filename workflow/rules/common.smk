@@ -15,6 +15,7 @@ os.environ["PYTHONPATH"] = str(SRC)
 from piperobot import outputs  # noqa: E402
 from piperobot.config import ConfigError, load_pipeline_config  # noqa: E402
 from piperobot.configfile import merge_config, read_config_files  # noqa: E402
+from piperobot.environment import environment_id  # noqa: E402
 from piperobot.imports import code_files  # noqa: E402
 
 
@@ -57,6 +58,8 @@ def _check_writable():
 
 
 SETTINGS = _load_settings()
+# the environment the jobs run in: a rule's parameter, so that a change of it reruns the rule
+ENVIRONMENT = environment_id()
 if not (workflow.remote_exec or workflow.subprocess_exec):
     _check_writable()
 CASES = SETTINGS.case_list()

@@ -15,6 +15,7 @@ rule make_tables:
     log:
         "results/logs/make_tables.log",
     params:
+        environment=ENVIRONMENT,
         cases={case_id: case.model_dump_json() for case_id, case in CASES.items()},
         drawn=DRAWN,
         grid_steps=GRID_STEPS,
@@ -37,5 +38,7 @@ rule build_paper:
         pdf=report("results/paper/main.pdf", caption="../report/paper.rst", category="Paper"),
     log:
         "results/logs/build_paper.log",
+    params:
+        environment=ENVIRONMENT,
     script:
         "../scripts/build_paper.py"

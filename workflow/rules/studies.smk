@@ -15,6 +15,7 @@ rule plot_errors:
     log:
         "results/logs/plot_errors/n{steps}.log",
     params:
+        environment=ENVIRONMENT,
         cases=lambda wildcards: [
             CASES[i].model_dump_json() for i in SETTINGS.cases.grid_ids(int(wildcards.steps))
         ],
@@ -31,6 +32,7 @@ rule plot_force_residuals:
     log:
         "results/logs/plot_force_residuals.log",
     params:
+        environment=ENVIRONMENT,
         cases={case_id: CASES[case_id].model_dump_json() for case_id in GRID_CASES},
     script:
         "../scripts/plot_force_residuals.py"
@@ -47,6 +49,7 @@ rule compute_convergence:
     log:
         "results/logs/compute_convergence.log",
     params:
+        environment=ENVIRONMENT,
         study=SETTINGS.studies.convergence.model_dump_json(),
         model=SETTINGS.model.model_dump_json(),
     script:
@@ -61,6 +64,8 @@ rule plot_convergence:
         **study_figures("convergence"),
     log:
         "results/logs/plot_convergence.log",
+    params:
+        environment=ENVIRONMENT,
     script:
         "../scripts/plot_convergence.py"
 
@@ -75,6 +80,7 @@ rule compute_design_chunk:
     group:
         "design"
     params:
+        environment=ENVIRONMENT,
         study=SETTINGS.studies.design.model_dump_json(),
         model=SETTINGS.model.model_dump_json(),
     script:
@@ -95,6 +101,7 @@ rule gather_design:
     log:
         "results/logs/gather_design.log",
     params:
+        environment=ENVIRONMENT,
         study=SETTINGS.studies.design.model_dump_json(),
     script:
         "../scripts/gather_design.py"
@@ -110,6 +117,7 @@ rule plot_design:
     log:
         "results/logs/plot_design.log",
     params:
+        environment=ENVIRONMENT,
         study=SETTINGS.studies.design.model_dump_json(),
     script:
         "../scripts/plot_design.py"

@@ -17,7 +17,8 @@ with job_log(snakemake.log[0], "make_tables") as log:
     model = ModelParams.model_validate_json(params.model)
     metrics = metrics_frame(rows)
     write_text(metrics.to_csv(index=False), snakemake.output.csv)
-    texts = case_texts(metrics, cases, model, list(params.drawn), first_switch_times(model))
+    switches = first_switch_times(model)
+    texts = case_texts(metrics, cases, model, list(params.drawn), switches, params.environment)
     grid_steps = list(params.grid_steps)
     texts["studyfigures"] = study_figures_tex(grid_steps, bool(grid_steps))
     for name, text in texts.items():

@@ -12,7 +12,14 @@ from collections.abc import Mapping
 import pandas as pd
 
 from piperobot.config import METHODS, PAPER_CASES, Case, ModelParams
-from piperobot.latex.text import case_tex, format_number, longtable, macros_tex, step_label
+from piperobot.latex.text import (
+    case_tex,
+    format_number,
+    latex_escape,
+    longtable,
+    macros_tex,
+    step_label,
+)
 from piperobot.outputs import FIGURE_KINDS, case_figure, in_results
 
 #: Caption of each figure of a case, by kind.
@@ -300,6 +307,7 @@ def case_texts(
     model: ModelParams,
     drawn: list[str],
     switch_times: list[float],
+    environment: str,
 ) -> dict[str, str]:
     """Everything the pipeline's table job writes as LaTeX, from the metrics of every case.
 
@@ -315,6 +323,9 @@ def case_texts(
         Ids of the cases that have figures.
     switch_times : list of float
         The first switch times of the exact solution of ``model``.
+    environment : str
+        The environment the results were made in
+        (:func:`piperobot.environment.environment_id`), for the PDF.
 
     Returns
     -------
@@ -322,6 +333,7 @@ def case_texts(
         ``tables``, ``macros``, ``figures`` and ``appendix``.
     """
     values = case_macros(metrics, cases, model, switch_times)
+    values["build", "environment"] = latex_escape(environment)
     return {
         "tables": tables_tex(metrics, cases),
         "macros": macros_tex(values, "Numbers of the cases"),
