@@ -48,6 +48,7 @@ rule compute_sensitivity:
     log:
         "results/logs/compute_sensitivity.log",
     params:
+        environment=ENVIRONMENT,
         study=SETTINGS.studies.sensitivity.model_dump_json(),
         model=SETTINGS.model.model_dump_json(),
     script:
@@ -62,6 +63,8 @@ rule plot_sensitivity:
         **study_figures("sensitivity"),
     log:
         "results/logs/plot_sensitivity.log",
+    params:
+        environment=ENVIRONMENT,
     script:
         "../scripts/plot_sensitivity.py"
 
@@ -78,6 +81,7 @@ rule compute_workprecision:
     log:
         "results/logs/compute_workprecision.log",
     params:
+        environment=ENVIRONMENT,
         study=SETTINGS.studies.workprecision.model_dump_json(),
         model=SETTINGS.model.model_dump_json(),
     script:
@@ -94,6 +98,8 @@ rule plot_workprecision:
         **(study_figures("workprecision-time", "time") if TIMED else {}),
     log:
         "results/logs/plot_workprecision.log",
+    params:
+        environment=ENVIRONMENT,
     script:
         "../scripts/plot_workprecision.py"
 
@@ -176,6 +182,7 @@ rule summarise_design:
     log:
         "results/logs/summarise_design.log",
     params:
+        environment=ENVIRONMENT,
         study=SETTINGS.studies.design.model_dump_json(),
         model=SETTINGS.model.model_dump_json(),
     script:
