@@ -7,6 +7,7 @@ Each function takes the frames a study computed and returns a
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Sequence
 
 import matplotlib as mpl
@@ -358,7 +359,8 @@ def workprecision_figure(frame: pd.DataFrame, cost: str, cost_label: str) -> Fig
                     markersize=2.4,
                     markeredgewidth=0.5,
                     linewidth=0.7,
-                    label=str(name),
+                    # 10000 as 10,000, as the text writes it
+                    label=re.sub(r"\d{5,}", lambda m: f"{int(m.group()):,}", str(name)),
                     **style,
                 )
             ax.set_xlabel(cost_label, labelpad=1)
