@@ -94,3 +94,19 @@ def test_largest_errors_and_macros_say_where(small_table):
             & (small_table.steps_per_period == row.steps_per_period)
         ]
         assert abs(row.drift_rel_error) == part.drift_rel_error.abs().max()
+
+
+def test_a_map_without_force_has_undefined_errors_not_a_crash():
+    # f = 0: no drift, so no relative error; the largest error is undefined, not a failure
+    study = DesignStudy(omega={"num": 3}, h_ratio=[0.1, 0.5], periods=5)
+    table = design_table(study, ModelParams(f=0.0), design_points(study))
+    assert table["drift_exact"].eq(0.0).all() and table["drift_rel_error"].isna().all()
+    largest = largest_errors(table)
+    assert len(largest) == 4 and largest["drift_rel_error"].isna().all()
+    assert list(largest.columns) == [
+        "method",
+        "steps_per_period",
+        "drift_rel_error",
+        "omega",
+        "h_ratio",
+    ]

@@ -1,17 +1,20 @@
 """The LaTeX of the cases (latex.cases): tables, numbers, figure floats."""
 
+import json
+
 import pytest
 
 from piperobot.config import Case, PipelineConfig
 from piperobot.latex.cases import (
     appendix_tex,
     case_macros,
+    case_texts,
     figure_number,
     figures_tex,
     tables_tex,
 )
 from piperobot.latex.text import latex_escape, macros_tex
-from piperobot.metrics import compute_metrics, metrics_frame
+from piperobot.metrics import compute_metrics, metrics_frame, metrics_json
 from piperobot.numerics.methods import simulate
 
 
@@ -94,3 +97,29 @@ def test_figures_tex_numbers_figures_by_case_position():
     assert r"\setcounter{figure}{3}\begin{figure}" in text  # n40-improved: Fig 4
     assert r"\includegraphics[width=\textwidth]{figures/n80-improved/dynamics.pdf}" in text
     assert r"\label{fig:n80-improved-force}" in text
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        {"model": {"f": 0.0, "v0": 5.0}},
+        {"model": {"h1": 0.0, "h2": 0.0}},
+        {"model": {"omega": 1.0e100}},
+        {"model": {"x0": 1.0e100, "v0": -1.0e100}},
+        {"simulation": {"periods": 0.001}},
+    ],
+    ids=["no force", "no friction", "fast", "far", "short"],
+)
+def test_undefined_values_print_as_a_dash_and_the_text_says_so(overrides):
+    config = PipelineConfig.model_validate(overrides)
+    cases = config.case_list()
+    rows = {}
+    for case_id, case in cases.items():
+        # the metrics as the pipeline's JSON holds them: null where undefined
+        rows[case_id] = json.loads(metrics_json(compute_metrics(simulate(case), case)))
+    metrics = metrics_frame(rows)
+    texts = case_texts(metrics, cases, config.model, list(cases), [], "unlocked")
+    undefined = metrics.drop(columns="case").isna().to_numpy().any()
+    assert undefined, "each of these configs leaves some metric undefined"
+    assert "---" in texts["tables"] + texts["macros"]
+    assert "undefined for its case" in texts["macros"]

@@ -399,3 +399,12 @@ def test_pdf_modes_without_tex(tmp_path):
     always = _without_tex(root, "--configfile", "always.yaml")
     assert always.returncode != 0
     assert "paper.pdf is 'always' but latexmk is not installed" in always.stderr
+
+
+def test_numbers_in_exponent_form_are_numbers_for_snakemake_too(tmp_path):
+    # YAML 1.1, which Snakemake's own loader follows, reads 5e-2 as a string;
+    # the strict re-read takes the files' values as YAML 1.2 numbers
+    root = checkout(tmp_path / "piperobot")
+    (root / "mine.yaml").write_text(NO_PDF + "model: {h2: 5e-2, f: 1E0}\n")
+    assert planned_jobs(root, "--configfile", "mine.yaml")["simulate_case"] == 4
+    assert main(["check-config", str(root / "mine.yaml")]) == 0

@@ -195,6 +195,17 @@ def _flat(values: dict, prefix: str = "") -> dict:
 BUILD_FOLDER = ".build"
 
 
+def fresh_folder(path: Path) -> Path:
+    """Make ``path`` an empty folder; a link or file in its place is removed, not followed."""
+    import shutil
+
+    if path.is_symlink() or (path.exists() and not path.is_dir()):
+        path.unlink()
+    shutil.rmtree(path, ignore_errors=True)
+    path.mkdir(parents=True)
+    return path
+
+
 def build_pdf(tex: str | Path, results: str | Path, pdf: str | Path, log: logging.Logger) -> None:
     """Compile ``tex`` with latexmk, finding its inputs under ``results``; copy the PDF out.
 
@@ -207,11 +218,7 @@ def build_pdf(tex: str | Path, results: str | Path, pdf: str | Path, log: loggin
     import subprocess
 
     tex, pdf = Path(tex).resolve(), Path(pdf)
-    build = pdf.parent / BUILD_FOLDER
-    if build.is_symlink() or (build.exists() and not build.is_dir()):
-        build.unlink()  # a link or a file in the way: never follow or keep it
-    shutil.rmtree(build, ignore_errors=True)
-    build.mkdir(parents=True)
+    build = fresh_folder(pdf.parent / BUILD_FOLDER)
     shutil.copy(tex, build / tex.name)
     env = dict(
         os.environ,
