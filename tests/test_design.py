@@ -230,3 +230,24 @@ def test_switch_offsets_are_positions_of_exact_switches_in_their_steps(small_tab
     table = small_table.set_index(["omega", "h_ratio", "forcing", "steps_per_period", "method"])
     key = (row.omega, 0.1, "constant", row.steps_per_period, "conventional")
     assert row.conventional_error == table.loc[key, "drift_rel_error"]
+
+
+def test_a_map_without_force_has_undefined_errors_not_a_crash():
+    # f = 0: no drift, so no relative error; the largest error is undefined, not a failure
+    study = DesignStudy(omega={"num": 3}, h_ratio=[0.1, 0.5], periods=5)
+    table = design_table(study, ModelParams(f=0.0), design_points(study))
+    assert table["drift_exact"].eq(0.0).all() and table["drift_rel_error"].isna().all()
+    largest = largest_errors(table)
+    # two forcings, two methods, two step sizes
+    assert len(largest) == 8 and largest["drift_rel_error"].isna().all()
+    assert list(largest.columns) == [
+        "forcing",
+        "method",
+        "steps_per_period",
+        "drift_rel_error",
+        "omega",
+        "h_ratio",
+    ]
+    # nothing to refine either
+    refined = refine_largest_errors(table, study, ModelParams(f=0.0))
+    assert len(refined) == 8 and refined["drift_rel_error"].isna().all()
