@@ -153,3 +153,17 @@ def test_design_command_refuses_bad_options_in_one_line(tmp_path):
     assert len(result.stderr.strip().splitlines()) == 1 and not out.exists()
     _, result = _design_cli(tmp_path, "--periods", "100000", "--steps-per-period", "80")
     assert result.returncode == 2 and "limit of 2,000,000" in result.stderr
+
+
+def test_design_command_takes_the_spacing_and_the_forcing(tmp_path):
+    args = ["--omega-num", "3", "--h-ratio", "0.2", "--periods", "5"]
+    out, result = _design_cli(
+        tmp_path, *args, "--omega-spacing", "linear", "--forcing", "constant"
+    )
+    assert result.returncode == 0, result.stderr
+    study = DesignStudy(
+        omega={"num": 3, "spacing": "linear"}, h_ratio=[0.2], periods=5, forcing=["constant"]
+    )
+    expected = design_table(study, ModelParams(), design_points(study))
+    pd.testing.assert_frame_equal(read_table(out)[0], expected, check_exact=True)
+    assert sorted(set(expected["omega"])) == [0.1, 2.55, 5.0]

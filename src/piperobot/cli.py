@@ -156,7 +156,7 @@ def build_parser() -> argparse.ArgumentParser:
     for flag, kind, default, metavar, what in (
         ("--omega-start", float, study.omega.start, "W", "lowest omega"),
         ("--omega-stop", float, study.omega.stop, "W", "highest omega"),
-        ("--omega-num", int, study.omega.num, "N", "frequencies, evenly spaced"),
+        ("--omega-num", int, study.omega.num, "N", "frequencies"),
         ("--periods", int, study.periods, "K", "periods of each numerical run"),
     ):
         design.add_argument(
@@ -171,7 +171,20 @@ def build_parser() -> argparse.ArgumentParser:
             flag, type=kind, nargs="+", default=defaults, metavar=metavar, help=f"{what} ({shown})"
         )
     design.add_argument(
+        "--omega-spacing",
+        choices=("log", "linear"),
+        default=study.omega.spacing,
+        help=f"evenly in log(omega) or in omega (default {study.omega.spacing})",
+    )
+    design.add_argument(
         "--method", nargs="+", choices=METHODS, default=study.method, help="default both"
+    )
+    design.add_argument(
+        "--forcing",
+        nargs="+",
+        choices=("constant", "unbalance"),
+        default=study.forcing,
+        help="f fixed, or f omega^2 of an unbalanced rotor (default both)",
     )
     model_options(design, ("f", "h1", "x0", "v0"))
     out_option(design, "where to write the table")
@@ -341,7 +354,13 @@ def _run_design(args: argparse.Namespace) -> None:
     from piperobot.studies.design import design_points, design_table
 
     values = {
-        "omega": {"start": args.omega_start, "stop": args.omega_stop, "num": args.omega_num},
+        "omega": {
+            "start": args.omega_start,
+            "stop": args.omega_stop,
+            "num": args.omega_num,
+            "spacing": args.omega_spacing,
+        },
+        "forcing": args.forcing,
         "h_ratio": args.h_ratio,
         "steps_per_period": args.steps_per_period,
         "method": args.method,
