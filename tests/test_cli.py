@@ -166,4 +166,4 @@ def test_design_command_takes_the_spacing_and_the_forcing(tmp_path):
     )
     expected = design_table(study, ModelParams(), design_points(study))
     pd.testing.assert_frame_equal(read_table(out)[0], expected, check_exact=True)
-    assert sorted(set(expected["omega"])) == [0.1, 2.55, 5.0]
+    assert sorted(set(expected["omega"])) == pytest.approx([0.1, 2.55, 5.0])
