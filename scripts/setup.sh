@@ -15,9 +15,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 python="${PYTHON:-python3}"
+# texlive-science holds siunitx (the tables' aligned numbers), texlive-latex-extra
+# placeins (each float in its section)
 packages=(
-  latexmk texlive-latex-base texlive-latex-recommended
-  texlive-fonts-recommended lmodern poppler-utils
+  latexmk texlive-latex-base texlive-latex-recommended texlive-latex-extra
+  texlive-science texlive-fonts-recommended lmodern poppler-utils
 )
 "$python" -c 'import ensurepip, venv' 2> /dev/null || packages+=(python3-venv)
 

@@ -631,7 +631,20 @@ def test_ctrl_c_while_the_command_starts_is_quiet(tmp_path):
         time.sleep(delay)
         child.send_signal(signal.SIGINT)
         _, err = child.communicate(timeout=60)
-        assert child.returncode in (130, -signal.SIGINT), (delay, err)
+        # before the package's first line Python itself may still fail ("Fatal
+        # Python error: init_import_site"); once in the package, never our frames
+        assert child.returncode != 0, (delay, err)
         assert not re.search(rb"piperobot/[\w/]+\.py", err), (delay, err)
-        if delay >= 0.6:  # well past the start-up: our own quiet exit
-            assert child.returncode == 130 and err == b"", (delay, err)
+    # once numpy is loaded (inside main, past every start-up), our own quiet exit
+    child = subprocess.Popen(
+        [*command, "design", "--omega-num", "500", "--out", str(tmp_path / "d.parquet")],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    maps = f"/proc/{child.pid}/maps"
+    deadline = time.monotonic() + 60
+    while "_multiarray_umath" not in open(maps).read() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    child.send_signal(signal.SIGINT)
+    _, err = child.communicate(timeout=60)
+    assert child.returncode == 130 and err == b"", err

@@ -9,7 +9,6 @@ from piperobot.latex.cases import (
     appendix_tex,
     case_macros,
     case_texts,
-    figure_number,
     figures_tex,
     tables_tex,
 )
@@ -23,12 +22,6 @@ def paper_metrics():
     cases = PipelineConfig().case_list()
     rows = {i: compute_metrics(simulate(c), c) for i, c in cases.items()}
     return cases, metrics_frame(rows)
-
-
-def test_figure_numbers_continue_three_per_case():
-    assert [figure_number(0, k) for k in ("dynamics", "phase", "force")] == [1, 2, 3]
-    assert figure_number(3, "force") == 12
-    assert figure_number(4, "dynamics") == 13
 
 
 def test_tables_have_one_row_per_case_in_long_tables(paper_metrics):

@@ -19,7 +19,7 @@ def test_numbers_in_tables_have_three_significant_digits():
     assert format_number(math.nan) == "---"
 
 
-@pytest.mark.parametrize("kind", ["num", "num3", "sci"])
+@pytest.mark.parametrize("kind", ["num", "num3", "sig", "sci"])
 @settings(max_examples=300, deadline=None)
 @given(value=st.floats(allow_nan=False, allow_infinity=False))
 def test_every_finite_number_formats_to_its_digits(kind, value):
@@ -31,11 +31,11 @@ def test_every_finite_number_formats_to_its_digits(kind, value):
     power = int(exponent.strip("{}") or 0)
     # compare mantissas (in decimal: 1.80e308 and 2.2e-309 lie beyond a float's range)
     scaled = float(Decimal(value).scaleb(-power))
-    digits = 6 if kind == "num" else 3
+    digits = 6 if kind in ("num", "sig") else 3
     assert float(mantissa) == pytest.approx(scaled, rel=10.0 ** (1 - digits))
 
 
-@pytest.mark.parametrize("kind", ["num", "num3", "sci"])
+@pytest.mark.parametrize("kind", ["num", "num3", "sig", "sci"])
 @pytest.mark.parametrize("sign", [1.0, -1.0])
 @pytest.mark.parametrize(
     "size", [0.01, 0.0099999, 999.4999, 999.5, 999.9, 999.96, 999.99999, 1000.0, 1e100]
@@ -43,8 +43,8 @@ def test_every_finite_number_formats_to_its_digits(kind, value):
 def test_the_boundaries_of_the_forms(kind, sign, size):
     value = sign * size
     text = format_number(value, kind)
-    rounds_to_1000 = size >= 999.5 and kind != "num"
-    if kind == "num" and size < 1e6 or kind != "num" and 0.01 <= size < 999.5:
+    rounds_to_1000 = size >= 999.5 and kind in ("num3", "sci")
+    if kind in ("num", "sig") and size < 1e6 or 0.01 <= size < 999.5:
         assert r"\times" not in text  # a plain decimal
     if rounds_to_1000 and size < 1e100:
         assert text.endswith(r"1.00\times10^{3}}")

@@ -1,6 +1,14 @@
 """What the pipeline writes, and where (outputs)."""
 
-from piperobot.outputs import STUDY_FIGURES, case_figure, in_results, study_figure_names
+from piperobot.config import PAPER_CASES
+from piperobot.outputs import (
+    FIGURE_KINDS,
+    STUDY_FIGURES,
+    case_figure,
+    figure_numbers,
+    in_results,
+    study_figure_names,
+)
 
 
 def test_study_figures_follow_the_grid_in_the_papers_order():
@@ -23,3 +31,20 @@ def test_the_latex_finds_figures_relative_to_results():
     assert (
         in_results(case_figure("force", "pdf", "n40-improved")) == "figures/n40-improved/force.pdf"
     )
+
+
+def test_figures_are_numbered_in_one_sequence():
+    studies = study_figure_names([40, 80], True)
+    # an extra case before the paper's in the config, and one after
+    numbers = figure_numbers(["n20-improved", *PAPER_CASES, "mine"], studies)
+    assert [numbers[f"n40-conventional/{k}"] for k in FIGURE_KINDS] == [1, 2, 3]
+    assert numbers["n80-improved/force"] == 12
+    assert [numbers[name] for name in studies] == list(range(13, 13 + len(studies)))
+    after = 12 + len(studies)
+    assert [numbers[f"n20-improved/{k}"] for k in FIGURE_KINDS] == [
+        after + 1,
+        after + 2,
+        after + 3,
+    ]
+    assert numbers["mine/dynamics"] == after + 4
+    assert sorted(numbers.values()) == list(range(1, len(numbers) + 1))

@@ -33,8 +33,11 @@ from piperobot.baseline import compare_metrics, read_metrics_table
 from piperobot.cli import main
 from piperobot.config import PAPER_CASES, PipelineConfig, config_schema
 from piperobot.configfile import load_config_files
+from piperobot.outputs import figure_numbers, study_figure_names
 
 pytestmark = pytest.mark.pipeline
+#: The study figures of the default config, which follow the paper's twelve.
+STUDY_NAMES = study_figure_names([40, 80], True)
 
 
 def test_config_yaml_is_the_models_default():
@@ -195,7 +198,10 @@ def test_a_new_case_is_a_config_edit(two_builds):
         assert (results / "figures" / "n160-improved" / f"{kind}.pdf").is_file()
     assert r"\texttt{n160-improved}" in (results / "tables" / "tables.tex").read_text()
     figures = (results / "tables" / "figures.tex").read_text()
-    assert r"\setcounter{figure}{12}" in figures  # Figs 13-15
+    # after the paper's twelve and the study figures
+    first = figure_numbers([*PAPER_CASES, "n160-improved"], STUDY_NAMES)["n160-improved/dynamics"]
+    assert first == 12 + len(STUDY_NAMES) + 1
+    assert rf"\setcounter{{figure}}{{{first - 1}}}" in figures
     assert r"\casefigures{n160-improved}" in (results / "tables" / "appendix.tex").read_text()
 
 
@@ -222,10 +228,12 @@ def test_a_case_in_front_of_the_grid_redraws_no_other_figure(tmp_path, two_build
     assert (figures / "n20-improved" / "force.pdf").is_file()
     after = {p: p.stat().st_mtime_ns for p in before}
     assert after == before
-    # the paper's numbering follows the case order: n40-conventional is now Figs 7-9
+    # the paper's own cases keep Figs 1-12 whatever comes before them in the config
     text = (root / "results" / "tables" / "figures.tex").read_text()
     block = text.split(r"\@namedef{casefig@n40-conventional}")[1]
-    assert block.split("\n")[1].startswith(r"\setcounter{figure}{6}")
+    assert block.split("\n")[1].startswith(r"\setcounter{figure}{0}")
+    block = text.split(r"\@namedef{casefig@n20-conventional}")[1]
+    assert block.split("\n")[1].startswith(rf"\setcounter{{figure}}{{{12 + len(STUDY_NAMES)}}}")
 
 
 def test_killed_run_leaves_nothing_trusted_and_resumes(tmp_path, two_builds):
@@ -307,7 +315,9 @@ def test_thirty_extra_cases_build_the_pdf(tmp_path, two_builds):
     info = " ".join(info.split())
     for k in range(30):
         assert f"extra_{k:02d}" in info  # a table row each, underscores and all
-    assert "Figure 21" in info  # extra_02's force figure: case 7, figure 3
+    drawn = [*PAPER_CASES, "extra_00", "extra_01", "extra_02"]
+    force = figure_numbers(drawn, STUDY_NAMES)["extra_02/force"]
+    assert f"Figure {force}" in info and force == 12 + len(STUDY_NAMES) + 9
     assert "34 cases" in info
 
 
@@ -419,7 +429,7 @@ def test_html_report_holds_every_figure_with_its_label(two_builds):
     root = two_builds[1]
     snakemake(root, "--configfile", "always.yaml", "--report", "results/report.html")
     html = (root / "results" / "report.html").read_text()
-    for n in range(1, 13):
+    for n in range(1, 13 + len(STUDY_NAMES)):  # the cases' and the studies' figures
         assert f"Fig. {n}" in html
     for caption in (
         "Time histories of one case",

@@ -193,6 +193,8 @@ def _flat(values: dict, prefix: str = "") -> dict:
 #: Scratch folder of the LaTeX build, below the PDF's folder. Snakemake's lock
 #: on the working folder means one build at a time, so a leftover is stale.
 BUILD_FOLDER = ".build"
+#: The line of the paper job's log after which the last LaTeX pass's log follows.
+FINAL_LOG_MARK = "--- the last LaTeX pass's log ---"
 
 
 def fresh_folder(path: Path) -> Path:
@@ -238,5 +240,9 @@ def build_pdf(tex: str | Path, results: str | Path, pdf: str | Path, log: loggin
         log.error("%s", result.stderr)
         errors = [line for line in result.stdout.splitlines() if line.startswith("!")]
         raise RuntimeError(f"latexmk failed: {errors[0] if errors else 'see the log'}")
+    # the last LaTeX pass's own log, where its warnings are final (no reference
+    # is undefined on a last pass that left none), for the reader and the tests
+    final = (build / f"{tex.stem}.log").read_text(encoding="utf-8", errors="replace")
+    log.info("%s\n%s", FINAL_LOG_MARK, final)
     shutil.copy(build / f"{tex.stem}.pdf", pdf)
     shutil.rmtree(build, ignore_errors=True)

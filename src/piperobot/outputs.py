@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from piperobot.config import PAPER_CASES
+
 RESULTS = "results"
 SAMPLES = f"{RESULTS}/simulations/{{case}}.parquet"
 METRICS = f"{RESULTS}/metrics/{{case}}.json"
@@ -95,6 +97,35 @@ def study_figure_names(grid_steps: list[int], has_grid: bool, timed: bool = Fals
         elif {"grid": has_grid, "timing": timed}.get(figure.needs, True):
             names.append(figure.name)
     return names
+
+
+def figure_numbers(drawn: list[str], studies: list[str]) -> dict[str, int]:
+    """Give every figure of the paper its number, in one sequence (spec section 7).
+
+    The paper's own four cases come first, in the paper's order, three
+    figures each (Figs 1-12); then the study figures, in the order the text
+    first cites them; then, three each, the figures of the other cases, in
+    config order (the paper's appendix).
+
+    Parameters
+    ----------
+    drawn : list of str
+        Ids of the cases that have figures, in config order.
+    studies : list of str
+        Names of the study figures (:func:`study_figure_names`).
+
+    Returns
+    -------
+    dict of str to int
+        ``"<case id>/<kind>"`` for a case's figure and the name for a study
+        figure, to its number.
+    """
+    paper = [case for case in PAPER_CASES if case in drawn]
+    extra = [case for case in drawn if case not in PAPER_CASES]
+    keys = [f"{case}/{kind}" for case in paper for kind in FIGURE_KINDS]
+    keys += studies
+    keys += [f"{case}/{kind}" for case in extra for kind in FIGURE_KINDS]
+    return {key: number for number, key in enumerate(keys, start=1)}
 
 
 def in_results(path: str) -> str:

@@ -68,11 +68,13 @@ DRAWN = SETTINGS.cases.with_figures()
 GRID_STEPS = SETTINGS.cases.grid_steps()
 GRID_CASES = SETTINGS.cases.grid_ids()
 TIMED = SETTINGS.studies.workprecision.timing
+STUDY_FIGURE_NAMES = outputs.study_figure_names(GRID_STEPS, bool(GRID_CASES), TIMED)
 STUDY_FIGURE_FILES = [
     outputs.study_figure(name, ext)
-    for name in outputs.study_figure_names(GRID_STEPS, bool(GRID_CASES), TIMED)
+    for name in STUDY_FIGURE_NAMES
     for ext in outputs.FIGURE_FORMATS
 ]
+FIGURE_NUMBERS = outputs.figure_numbers(DRAWN, STUDY_FIGURE_NAMES)
 
 
 wildcard_constraints:
@@ -98,11 +100,9 @@ def case_json(wildcards):
     return CASES[wildcards.case].model_dump_json()
 
 
-def report_figure_number(case_id, kind):
-    """The paper's number of a case figure, for the HTML report."""
-    from piperobot.latex.cases import figure_number
-
-    return f"Fig. {figure_number(CASE_IDS.index(case_id), kind)}"
+def report_figure_number(key):
+    """The paper's number of a figure (``<case>/<kind>`` or a study figure's name), for the report."""
+    return f"Fig. {FIGURE_NUMBERS[key]}" if key in FIGURE_NUMBERS else "not in the paper"
 
 
 def case_figures(ext):
@@ -118,7 +118,7 @@ def case_figures(ext):
                 subcategory="{case}",
                 labels=lambda wildcards, kind=kind: {
                     "case": wildcards.case,
-                    "figure": report_figure_number(wildcards.case, kind),
+                    "figure": report_figure_number(f"{wildcards.case}/{kind}"),
                 },
             )
         paths[f"{kind}_{ext}"] = path
@@ -129,6 +129,11 @@ def study_figures(name, key="", **labels):
     """The PDF and the PNG of one study figure (``outputs.STUDY_FIGURES``), named for a rule."""
     figure = next(f for f in outputs.STUDY_FIGURES if f.name == name)
     prefix = f"{key}_" if key else ""
+
+    def report_labels(wildcards):
+        shown = {label: text.format(**wildcards) for label, text in labels.items()}
+        return {**shown, "figure": report_figure_number(name.format(**wildcards))}
+
     return {
         f"{prefix}pdf": outputs.study_figure(name, "pdf"),
         f"{prefix}png": report(
@@ -136,14 +141,15 @@ def study_figures(name, key="", **labels):
             caption=f"../report/{figure.report}.rst",
             category="Studies",
             subcategory=figure.group,
-            labels=labels or None,
+            labels=report_labels,
         ),
     }
 
 
 TEX_HINT = (
     "install TeX with `bash scripts/setup.sh` or `apt-get install latexmk texlive-latex-base "
-    "texlive-latex-recommended texlive-fonts-recommended lmodern`"
+    "texlive-latex-recommended texlive-latex-extra texlive-science texlive-fonts-recommended "
+    "lmodern`"
 )
 
 

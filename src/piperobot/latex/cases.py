@@ -7,7 +7,7 @@ order, three figures each, whatever page they are placed on.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import pandas as pd
 
@@ -30,8 +30,10 @@ CASE_CAPTIONS = {
     "velocity, and velocity times acceleration against displacement; wide light curves: exact",
     "force": r"Friction force $P = f\sin\omega t - \ddot{x}$ applied by the integrator against "
     r"the velocity; wide light lines: the law~\eqref{eq:law}; crosses: samples off the "
-    "law; circles: zero-velocity points; the inset spans every off-law sample",
+    "law{zero}; the inset spans every off-law sample",
 }
+#: What the force figure of an improved run shows besides (a conventional run has no such points).
+ZERO_VELOCITY_POINTS = "; circles: the zero-velocity points of the reduced steps"
 #: Ratios conventional / improved given for each step size with both methods.
 RATIOS = (
     ("x_ratio", "max_abs_x_error"),
@@ -40,23 +42,26 @@ RATIOS = (
     ("force_ratio_max", "force_error_max"),
 )
 
-#: Columns of the state table: metric, exact counterpart, header, format.
+#: Columns of the state table: metric, exact counterpart, header, format
+#: (``digits``: as many significant digits as tell the column's values apart).
 STATE_COLUMNS = (
     ("n_steps", None, "steps", "int"),
     ("n_crossings", "n_crossings_exact", "sign changes", "int"),
-    ("x_end", "x_end_exact", r"$x(t_\mathrm{end})$", "num3"),
-    ("v_end", "v_end_exact", r"$\dot{x}(t_\mathrm{end})$", "num3"),
-    ("drift_per_period", "drift_per_period_exact", "drift", "num3"),
+    ("x_end", "x_end_exact", r"$x(t_\mathrm{end})$", "digits"),
+    ("v_end", "v_end_exact", r"$\dot{x}(t_\mathrm{end})$", "digits"),
+    ("drift_per_period", "drift_per_period_exact", "drift", "digits"),
 )
-#: Columns of the error table, in groups: (group header, ((metric, header), ...)).
+#: Fewest and most significant digits of a ``digits`` column.
+DIGITS = (3, 10)
+#: The error tables: (title, ((metric, header), ...)), with their labels and captions.
 ERROR_GROUPS = (
     (
         "Errors against the exact solution",
         (
             ("x_end_error", r"$x(t_\mathrm{end})$"),
             ("drift_per_period_error", "drift"),
-            ("max_abs_x_error", r"max $|x|$"),
-            ("max_abs_v_error", r"max $|\dot{x}|$"),
+            ("max_abs_x_error", r"max $|x - x_\mathrm{exact}|$"),
+            ("max_abs_v_error", r"max $|\dot{x} - \dot{x}_\mathrm{exact}|$"),
             ("crossing_time_error", "switch time"),
         ),
     ),
@@ -71,18 +76,26 @@ ERROR_GROUPS = (
 )
 
 
+ERROR_TABLES = ("tab:errors", "tab:residuals")
+ERROR_CAPTIONS = (
+    r"numerical minus exact at $t_\mathrm{end}$ and for the drift over the last period, "
+    "the largest absolute differences over the samples, and the largest distance from a "
+    "numerical switch to the nearest exact one (the method and step of each case are in "
+    r"Table~\ref{tab:state}).",
+    r"$|P - 2h\dot{x}|$, with $P = f\sin\omega t - \ddot{x}$ the force the integrator "
+    r"applied and $2h$ from~\eqref{eq:improved-law}: the largest after the first step (at "
+    "the switches), the largest after the first period (at the switches of the settled "
+    "motion), and at the end of the first step (start-up).",
+)
+
+
 def case_figure_label(case_id: str, kind: str) -> str:
     """LaTeX label of one figure of a case."""
     return f"fig:{case_id}-{kind}"
 
 
-def figure_number(index: int, kind: str) -> int:
-    """Paper number of a figure: three per case, in case order (spec section 7)."""
-    return 3 * index + FIGURE_KINDS.index(kind) + 1
-
-
 def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
-    """Two long tables, one row per case: the state at the end, and the errors.
+    """Three long tables, one row per case: the state at the end, the errors, the residuals.
 
     Parameters
     ----------
@@ -94,8 +107,9 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
     Returns
     -------
     str
-        Two ``longtable`` environments (they break across pages, so any
-        number of cases fits), labelled ``tab:state`` and ``tab:errors``.
+        Three ``longtable`` environments (they break across pages, so any
+        number of cases fits), labelled ``tab:state``, ``tab:errors`` and
+        ``tab:residuals``.
     """
     table = metrics.set_index("case").loc[list(cases)]
     exact_columns = [exact for _, exact, _, _ in STATE_COLUMNS if exact]
@@ -106,18 +120,22 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
         return [case_tex(case_id), case.method, step_label(case)]
 
     state_head = ["case", "method", "$T$", *[head for _, _, head, _ in STATE_COLUMNS]]
+    number: dict[str, Callable[[object], str]] = {}
+    for name, exact, _, kind in STATE_COLUMNS:
+        shown = [table[name], table[exact]] if exact else [table[name]]
+        number[name] = _column_format(pd.concat(shown).to_numpy(), kind)
     rows = []
     if shared_exact:
         exact_cells = ["exact solution", "", ""]
-        for _, exact, _, kind in STATE_COLUMNS:
-            exact_cells.append(format_number(table[exact].iloc[0], kind) if exact else "")
+        for name, exact, _, _ in STATE_COLUMNS:
+            exact_cells.append(number[name](table[exact].iloc[0]) if exact else "")
         rows += [" & ".join(exact_cells) + r" \\", r"\midrule"]
     for case_id in cases:
         cells = case_cells(case_id)
-        for name, exact, _, kind in STATE_COLUMNS:
-            cell = format_number(table.at[case_id, name], kind)
+        for name, exact, _, _ in STATE_COLUMNS:
+            cell = number[name](table.at[case_id, name])
             if exact and not shared_exact:
-                cell += f" ({format_number(table.at[case_id, exact], kind)})"
+                cell += f" ({number[name](table.at[case_id, exact])})"
             cells.append(cell)
         rows.append(" & ".join(cells) + r" \\")
     state_caption = (
@@ -137,36 +155,21 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
         rows,
     )
 
-    metrics_order = [name for _, group in ERROR_GROUPS for name, _ in group]
-    group_head, rules, column = [""], [], 2
-    for title, group in ERROR_GROUPS:
-        group_head.append(rf"\multicolumn{{{len(group)}}}{{c}}{{{title}}}")
-        rules.append(rf"\cmidrule(lr){{{column}-{column + len(group) - 1}}}")
-        column += len(group)
-    error_head = [
-        " & ".join(group_head) + r" \\",
-        "".join(rules),
-        " & ".join(["case", *[h for _, g in ERROR_GROUPS for _, h in g]]) + r" \\",
-    ]
-    rows = [
-        " & ".join(
-            [case_tex(case_id)]
-            + [format_number(table.at[case_id, name], "sci") for name in metrics_order]
-        )
-        + r" \\"
-        for case_id in cases
-    ]
-    error_caption = (
-        "Errors of each case (its method and step are in Table~\\ref{tab:state}): numerical "
-        "minus exact for the end value and the drift, largest absolute differences over the "
-        r"samples, and the force-law residual $|P - 2h\dot{x}|$ at the switches (after the "
-        "first step), at the switches of the settled motion (after the first period) and at "
-        "the end of the first step."
-    )
-    errors = longtable(
-        "l" + "r" * len(metrics_order), error_caption, "tab:errors", error_head, rows
-    )
-    return state + "\n" + errors
+    errors = []
+    for (title, group), label, caption in zip(
+        ERROR_GROUPS, ERROR_TABLES, ERROR_CAPTIONS, strict=True
+    ):
+        # braced: a header is text, not a number, to siunitx
+        head = [" & ".join(["case", *[f"{{{h}}}" for _, h in group]]) + r" \\"]
+        rows = [
+            " & ".join([case_tex(case_id)] + [_siunitx(table.at[case_id, n]) for n, _ in group])
+            + r" \\"
+            for case_id in cases
+        ]
+        # one format a column: mantissa and power of ten, aligned on the decimal point
+        columns = "l" + "S[table-format=-1.2e-2]" * len(group)
+        errors.append(longtable(columns, f"{title}: {caption}", label, head, rows))
+    return "\n".join([state, *errors])
 
 
 def case_macros(
@@ -230,6 +233,12 @@ def case_macros(
     values["study", "periods"] = f"{first.periods:g}"
     for name, value in model.model_dump().items():
         values["model", name] = format_number(value)
+    values["model", "origin"] = (
+        ", the values of the original study"
+        if model == ModelParams()
+        else r" (the original study takes $\omega = 1$, $f = 1$, $h_1 = 1$, $h_2 = 0.1$ and "
+        "starts from rest)"
+    )
     values["model", "drift"] = (
         "forward"
         if model.h2 < model.h1
@@ -240,15 +249,17 @@ def case_macros(
     return values
 
 
-def figures_tex(cases: Mapping[str, Case], drawn: list[str]) -> str:
+def figures_tex(cases: Mapping[str, Case], drawn: list[str], numbers: Mapping[str, int]) -> str:
     r"""Define ``\casefigures{<case id>}``: the three figures of a case, numbered by rule.
 
     Parameters
     ----------
     cases : dict of str to Case
-        Every case, in figure order (the order fixes the numbers).
+        Every case, in config order.
     drawn : list of str
         Ids of the cases that have figures.
+    numbers : dict of str to int
+        :func:`piperobot.outputs.figure_numbers` of the paper.
     """
     lines = [
         "% The figures of each case; written by piperobot, do not edit.",
@@ -257,7 +268,7 @@ def figures_tex(cases: Mapping[str, Case], drawn: list[str]) -> str:
         r"\csname casefig@#1\endcsname\else"
         r"\PackageError{piperobot}{No figures of case #1}{}\fi}",
     ]
-    for index, (case_id, case) in enumerate(cases.items()):
+    for case_id, case in cases.items():
         if case_id not in drawn:
             continue
         where = (
@@ -269,10 +280,10 @@ def figures_tex(cases: Mapping[str, Case], drawn: list[str]) -> str:
             width = r"0.6\textwidth" if kind == "force" else r"\textwidth"
             path = in_results(case_figure(kind, "pdf", case_id))
             blocks.append(
-                rf"\setcounter{{figure}}{{{figure_number(index, kind) - 1}}}"
+                rf"\setcounter{{figure}}{{{numbers[f'{case_id}/{kind}'] - 1}}}"
                 r"\begin{figure}[tbp]\centering"
                 rf"\includegraphics[width={width}]{{{path}}}"
-                rf"\caption{{{CASE_CAPTIONS[kind]} ({where}).}}"
+                rf"\caption{{{_caption(kind, case)} ({where}).}}"
                 rf"\label{{{case_figure_label(case_id, kind)}}}"
                 r"\end{figure}"
             )
@@ -308,6 +319,7 @@ def case_texts(
     drawn: list[str],
     switch_times: list[float],
     environment: str,
+    numbers: Mapping[str, int],
 ) -> dict[str, str]:
     """Everything the pipeline's table job writes as LaTeX, from the metrics of every case.
 
@@ -326,6 +338,8 @@ def case_texts(
     environment : str
         The environment the results were made in
         (:func:`piperobot.environment.environment_id`), for the PDF.
+    numbers : dict of str to int
+        The figure numbers of the paper (:func:`piperobot.outputs.figure_numbers`).
 
     Returns
     -------
@@ -337,9 +351,39 @@ def case_texts(
     return {
         "tables": tables_tex(metrics, cases),
         "macros": macros_tex(values, "Numbers of the cases"),
-        "figures": figures_tex(cases, drawn),
+        "figures": figures_tex(cases, drawn, numbers),
         "appendix": appendix_tex(cases, drawn),
     }
+
+
+def _caption(kind: str, case: Case) -> str:
+    """Caption one figure of a case; the force figure names only what it draws."""
+    zero = ZERO_VELOCITY_POINTS if case.method == "improved" else ""
+    return CASE_CAPTIONS[kind].replace("{zero}", zero)
+
+
+def _column_format(values, kind: str) -> Callable[[object], str]:
+    """Choose a column's format: ``kind``, or for ``digits`` the fewest digits that separate.
+
+    ``digits`` takes the fewest significant digits (at least 3) that tell the
+    column's distinct values apart.
+    """
+    if kind != "digits":
+        return lambda value: format_number(value, kind)  # type: ignore[arg-type]
+    finite = {float(v) for v in values if v is not None and math.isfinite(v)}
+    low, high = DIGITS
+    digits = next(
+        (d for d in range(low, high + 1) if len({f"{v:.{d}g}" for v in finite}) == len(finite)),
+        high,
+    )
+    return lambda value: format_number(value, "sig", digits)  # type: ignore[arg-type]
+
+
+def _siunitx(value: object) -> str:
+    """Write a number as siunitx reads it in an S column (three digits); a dash if missing."""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "{---}"
+    return f"{float(value):.2e}"  # type: ignore[arg-type]
 
 
 def _ratio(numerator: float, denominator: float) -> str:

@@ -9,6 +9,7 @@ environment of ``paper/main.tex``, placed there by name with
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
@@ -31,7 +32,7 @@ from piperobot.studies.sensitivity import RATIO_METRICS
 STUDY_CAPTIONS = {
     "force-residuals": (
         r"\textwidth",
-        r"Force-law residual $|P - 2h\dot{x}|$ of every sample of the grid cases, "
+        r"Force-law residual $|P - 2h\dot{x}|$ of every sample of both methods at both steps, "
         r"with $P = f\sin\omega t - \ddot{x}$ the force the integrator applied and $2h$ "
         r"from~\eqref{eq:improved-law}. Residuals at or below the dashed line "
         r"($10^{-9}$ of the largest $|P|$) count as on the law and are drawn on it.",
@@ -39,7 +40,7 @@ STUDY_CAPTIONS = {
     "errors-n{steps}": (
         r"\textwidth",
         r"Errors against the exact solution in time at $T = 2\pi/{steps}$: "
-        r"displacement (top) and velocity (bottom), for each method of the grid; "
+        r"displacement (top) and velocity (bottom), for each method; "
         r"thin vertical lines mark the exact switch times.",
     ),
     "convergence": (
@@ -81,7 +82,7 @@ STUDY_CAPTIONS = {
         r"$f\omega^2$ of an unbalanced rotor.",
     ),
     "design-errors": (
-        r"\textwidth",
+        r"0.86\textwidth",
         r"Size of the relative error of the drift over the last period, "
         r"numerical against exact, in per cent, for each method (colour) and number "
         r"of steps per period $N$ (line style), against the excitation frequency, "
@@ -90,7 +91,7 @@ STUDY_CAPTIONS = {
         r"to small values is a change of sign: \pr{design}{sign_caption}.",
     ),
     "design-sawtooth": (
-        r"\textwidth",
+        r"0.86\textwidth",
         r"Why the conventional drift error is a sawtooth in $\omega$, at "
         r"$h_2/h_1 = \pr{design}{sawtooth_h_ratio}$. Top: the relative drift error of "
         r"both methods in per cent. Bottom: where the run's last switch into the "
@@ -101,13 +102,16 @@ STUDY_CAPTIONS = {
 }
 
 
-def study_figures_tex(grid_steps: list[int], has_grid: bool, timed: bool = False) -> str:
+def study_figures_tex(
+    grid_steps: list[int], has_grid: bool, timed: bool, numbers: Mapping[str, int]
+) -> str:
     r"""Define ``\studyfloat{<name>}`` for every study figure, and ``\errorfigures``.
 
-    ``\studyfloat{errors}`` places the floats of every grid step size;
-    ``\errorfigures`` is a reference to them for the text. A figure the
-    config does not make (the timed work-precision figure without
+    ``\studyfloat{errors}`` places the floats of every step size of the
+    grid; ``\errorfigures`` is a reference to them for the text. A figure
+    the config does not make (the timed work-precision figure without
     ``timing``) is defined empty, so that the text may place it anyway.
+    Each float carries its number of :func:`piperobot.outputs.figure_numbers`.
     """
     lines = [
         "% The study figures; written by piperobot, do not edit.",
@@ -126,10 +130,11 @@ def study_figures_tex(grid_steps: list[int], has_grid: bool, timed: bool = False
             if name not in made:
                 continue
             floats.append(
-                r"\begin{studyfigure}\centering"
+                rf"\setcounter{{figure}}{{{numbers[name] - 1}}}"
+                r"\begin{figure}[tbp]\centering"
                 rf"\includegraphics[width={width}]{{{in_results(study_figure(name, 'pdf'))}}}"
                 rf"\caption{{{caption.replace('{steps}', str(steps))}}}"
-                rf"\label{{{figure.label.format(steps=steps)}}}\end{{studyfigure}}"
+                rf"\label{{{figure.label.format(steps=steps)}}}\end{{figure}}"
             )
         key = figure.name.split("-n{steps}")[0]
         lines += [rf"\@namedef{{studyfig@{key}}}{{%", *[f + "%" for f in floats], "}"]

@@ -39,10 +39,12 @@ def case_tex(case_id: str) -> str:
     return rf"\texttt{{{latex_escape(case_id)}}}"
 
 
-def format_number(value: float | int | None, kind: str = "num") -> str:
+def format_number(value: float | int | None, kind: str = "num", digits: int = 6) -> str:
     r"""Format a number for LaTeX text.
 
-    ``int`` as is; ``num`` with 6 significant digits and ``num3`` with 3;
+    ``int`` as is; ``num`` with ``digits`` significant digits (6 unless
+    given, trailing zeros dropped), ``sig`` with ``digits`` and ``num3`` with
+    3 significant digits, trailing zeros kept;
     ``sci`` with 3 significant digits, as ``1.23\times10^{-4}`` in math mode
     outside [0.01, 1000). A ``num`` or ``num3`` value that Python would write
     with an exponent, or one that rounds to 1000, takes the ``sci`` form.
@@ -61,8 +63,10 @@ def format_number(value: float | int | None, kind: str = "num") -> str:
         kind = "num3"
     if kind == "sci":
         return _scientific(f"{value:.2e}")
-    # '#' keeps trailing zeros (0.0110, 3.00): three digits are three digits
-    text = f"{value:.6g}" if kind == "num" else f"{value:#.3g}".rstrip(".")
+    if kind == "num":
+        text = f"{value:.{digits}g}"
+    else:  # '#' keeps the trailing zeros: three digits are three digits
+        text = f"{value:#.{3 if kind == 'num3' else digits}g}".rstrip(".")
     if "e" in text:
         return _scientific(text)
     return rf"\ensuremath{{{text}}}" if value < 0 else text
