@@ -1,6 +1,7 @@
 """The LaTeX of the cases (latex.cases): tables, numbers, figure floats."""
 
 import json
+import re
 
 import pytest
 
@@ -15,6 +16,7 @@ from piperobot.latex.cases import (
 from piperobot.latex.text import latex_escape, macros_tex
 from piperobot.metrics import compute_metrics, metrics_frame, metrics_json
 from piperobot.numerics.methods import simulate
+from piperobot.outputs import figure_numbers
 
 
 @pytest.fixture(scope="module")
@@ -27,21 +29,40 @@ def paper_metrics():
 def test_tables_have_one_row_per_case_in_long_tables(paper_metrics):
     cases, metrics = paper_metrics
     text = tables_tex(metrics, cases)
-    assert text.count(r"\begin{longtable}") == 2
-    assert r"\label{tab:state}" in text and r"\label{tab:errors}" in text
+    assert text.count(r"\begin{longtable}") == 3
+    for label in ("tab:state", "tab:errors", "tab:residuals"):
+        assert rf"\label{{{label}}}" in text
     for case_id in cases:
-        assert text.count(rf"\texttt{{{case_id}}}") == 2
-    # grouped headers over the error columns
-    assert r"\multicolumn{5}{c}{Errors against the exact solution}" in text
-    assert r"\multicolumn{3}{c}{Force-law residual}" in text
+        assert text.count(rf"\texttt{{{case_id}}}") == 3
+    # the errors in siunitx columns: one format a column, headers braced as text
+    assert text.count("S[table-format=-1.2e-2]") == 8
+    assert r"{max $|x - x_\mathrm{exact}|$}" in text
     exact_row = next(line for line in text.splitlines() if line.startswith("exact solution"))
-    assert f"{metrics.drift_per_period_exact.iloc[0]:.3g}" in exact_row
+    assert f"{metrics.drift_per_period_exact.iloc[0]:.4g}" in exact_row
+
+
+def test_the_state_table_shows_the_digits_that_tell_the_cases_apart(paper_metrics):
+    cases, metrics = paper_metrics
+    state_table = tables_tex(metrics, cases).split(r"\end{longtable}")[0]
+    state = [
+        line.removesuffix(r" \\").split(" & ")
+        for line in state_table.splitlines()
+        if line.startswith(("exact solution", r"\texttt"))
+    ]
+    assert len(state) == 5  # the exact solution, then the four cases
+    for column in (5, 6, 7):  # x(t_end), v(t_end), drift
+        shown = [cells[column] for cells in state]
+        # the cases' values differ, so their cells do, all with the same number of digits
+        assert len(set(shown[1:])) == 4, shown
+        digits = {len(re.sub(r"\D", "", cell)) for cell in shown}
+        assert len(digits) == 1, shown
 
 
 def test_case_names_with_underscores_are_escaped():
     assert latex_escape("my_case.v2") == r"my\_case.v2"
     cases = {"my_case": Case(steps_per_period=40)}
-    assert r"\texttt{my\_case}" in figures_tex(cases, ["my_case"])
+    numbers = figure_numbers(["my_case"], [])
+    assert r"\texttt{my\_case}" in figures_tex(cases, ["my_case"], numbers)
     assert r"\casefigures{my_case}" in appendix_tex(cases, ["my_case"])
 
 
@@ -83,11 +104,12 @@ def test_macros_give_the_switch_ratio_not_the_start_up(paper_metrics):
     assert r"\@namedef{pr@model@h2}{0.1}" in text and r"\PackageError" in text
 
 
-def test_figures_tex_numbers_figures_by_case_position():
+def test_figures_tex_numbers_figures_by_the_papers_rule():
     cases = PipelineConfig().case_list()
-    text = figures_tex(cases, list(cases)[1:])  # the first case draws nothing
+    drawn = list(cases)[1:]  # the first case draws nothing
+    text = figures_tex(cases, drawn, figure_numbers(drawn, []))
     assert r"\@namedef{casefig@n40-conventional}" not in text
-    assert r"\setcounter{figure}{3}\begin{figure}" in text  # n40-improved: Fig 4
+    assert r"\setcounter{figure}{0}\begin{figure}" in text  # n40-improved: Fig 1
     assert r"\includegraphics[width=\textwidth]{figures/n80-improved/dynamics.pdf}" in text
     assert r"\label{fig:n80-improved-force}" in text
 
@@ -111,7 +133,8 @@ def test_undefined_values_print_as_a_dash_and_the_text_says_so(overrides):
         # the metrics as the pipeline's JSON holds them: null where undefined
         rows[case_id] = json.loads(metrics_json(compute_metrics(simulate(case), case)))
     metrics = metrics_frame(rows)
-    texts = case_texts(metrics, cases, config.model, list(cases), [], "unlocked")
+    numbers = figure_numbers(list(cases), [])
+    texts = case_texts(metrics, cases, config.model, list(cases), [], "unlocked", numbers)
     undefined = metrics.drop(columns="case").isna().to_numpy().any()
     assert undefined, "each of these configs leaves some metric undefined"
     assert "---" in texts["tables"] + texts["macros"]

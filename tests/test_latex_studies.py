@@ -22,6 +22,7 @@ from piperobot.latex.studies import (
     workprecision_macros,
     workprecision_tex,
 )
+from piperobot.outputs import figure_numbers, study_figure_names
 from piperobot.studies.convergence import convergence_errors, observed_orders
 from piperobot.studies.sensitivity import RATIO_METRICS, sensitivity_summary
 
@@ -258,8 +259,11 @@ def test_design_macros_report_an_interior_maximum_as_a_best_frequency():
 
 
 def test_the_timed_figure_is_placed_only_when_the_study_is_timed():
-    untimed = study_figures_tex([40], True, timed=False)
-    timed = study_figures_tex([40], True, timed=True)
+    def written(timed):
+        numbers = figure_numbers([], study_figure_names([40], True, timed))
+        return study_figures_tex([40], True, timed, numbers)
+
+    untimed, timed = written(False), written(True)
     assert r"\@namedef{studyfig@workprecision-time}{%" in untimed
     assert "workprecision-time.pdf" not in untimed
     assert "figures/studies/workprecision-time.pdf" in timed

@@ -8,6 +8,7 @@ the environment that runs the tests, and need TeX for the PDF, as
 
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -33,6 +34,7 @@ from piperobot.baseline import compare_metrics, read_metrics_table
 from piperobot.cli import main
 from piperobot.config import PAPER_CASES, PipelineConfig, config_schema
 from piperobot.configfile import load_config_files
+from piperobot.jobs import FINAL_LOG_MARK
 from piperobot.outputs import figure_numbers, study_figure_names
 
 pytestmark = pytest.mark.pipeline
@@ -112,6 +114,16 @@ def test_the_pdf_has_no_bitmap_fonts(two_builds):
     ).stdout
     assert "Type 1" in fonts
     assert "Type 3" not in fonts, fonts
+
+
+def test_the_last_latex_pass_has_no_overfull_box_and_no_undefined_reference(two_builds):
+    log = (two_builds[1] / "results" / "logs" / "build_paper.log").read_text()
+    final = log.split(FINAL_LOG_MARK, 1)[1]
+    assert "Output written on main.pdf" in final  # the last pass's own log
+    overfull = [float(pt) for pt in re.findall(r"Overfull \\[hv]box \(([\d.]+)pt too", final)]
+    assert [pt for pt in overfull if pt > 1.0] == []
+    assert not re.search(r"(Reference|Citation) `[^']*' on page \d+ undefined", final)
+    assert "There were undefined references" not in final
 
 
 def test_the_sensitivity_summary_gives_the_reference_medians(two_builds):
