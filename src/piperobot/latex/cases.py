@@ -1,7 +1,7 @@
 r"""LaTeX of the cases: their tables, the numbers the text quotes, their figure floats.
 
-Figures are numbered by the paper's rule (spec section 7): cases in config
-order, three figures each, whatever page they are placed on.
+Figures are numbered in one sequence (spec section 7,
+:func:`piperobot.outputs.figure_numbers`), whatever page they are placed on.
 """
 
 from __future__ import annotations
