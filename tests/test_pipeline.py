@@ -245,7 +245,11 @@ def test_a_case_in_front_of_the_grid_redraws_no_other_figure(tmp_path, two_build
     block = text.split(r"\@namedef{casefig@n40-conventional}")[1]
     assert block.split("\n")[1].startswith(r"\setcounter{figure}{0}")
     block = text.split(r"\@namedef{casefig@n20-conventional}")[1]
-    assert block.split("\n")[1].startswith(rf"\setcounter{{figure}}{{{12 + len(STUDY_NAMES)}}}")
+    studies = study_figure_names([20, 40, 80], True)  # one errors figure more, for n20
+    numbers = figure_numbers([*PAPER_CASES, "n20-conventional"], studies)
+    first = numbers["n20-conventional/dynamics"]
+    assert first == 12 + len(studies) + 1
+    assert block.split("\n")[1].startswith(rf"\setcounter{{figure}}{{{first - 1}}}")
 
 
 def test_killed_run_leaves_nothing_trusted_and_resumes(tmp_path, two_builds):
@@ -330,7 +334,7 @@ def test_thirty_extra_cases_build_the_pdf(tmp_path, two_builds):
     drawn = [*PAPER_CASES, "extra_00", "extra_01", "extra_02"]
     force = figure_numbers(drawn, STUDY_NAMES)["extra_02/force"]
     assert f"Figure {force}" in info and force == 12 + len(STUDY_NAMES) + 9
-    assert "34 cases" in info
+    assert "Figures of the further cases" in info
 
 
 TIMED = (
@@ -361,7 +365,10 @@ def test_timing_adds_the_timed_figure_and_the_paper_names_the_cpu(tmp_path, two_
     pdf = results / "paper" / "main.pdf"
     text = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True).stdout
     text = " ".join(text.split())
-    assert f"timed on {' '.join(cpu_name().split())}" in text and "Figure S7" in text
+    assert f"timed on {' '.join(cpu_name().split())}" in text
+    studies = study_figure_names([40, 80], True, timed=True)
+    timed = figure_numbers(list(PAPER_CASES), studies)["workprecision-time"]
+    assert f"Figure {timed}" in text
 
 
 def test_check_config_merges_over_config_yaml_as_snakemake_does(tmp_path, capsys):
