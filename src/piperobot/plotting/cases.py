@@ -23,6 +23,9 @@ from piperobot.plotting.style import (
     TEXT_WIDTH,
     caption_below,
     exact_under,
+    finish,
+    legend_above,
+    legend_height,
     panels,
     title_above,
 )
@@ -53,10 +56,15 @@ def dynamics_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) ->
     with mpl.rc_context(STYLE):
         fig, axes = panels(
             TEXT_WIDTH,
-            0.62 * TEXT_WIDTH,
+            1.25,
             2,
             2,
-            dict(left=0.075, right=0.985, bottom=0.125, top=0.95, wspace=0.2, hspace=0.62),
+            left=0.5,
+            right=0.1,
+            bottom=0.52,
+            top=legend_height(2, 2) if exact is not None else 0.1,
+            wspace=0.5,
+            hspace=0.78,
         )
         for ax, (column, caption, ylabel) in zip(axes, contents, strict=True):
             if exact is not None:
@@ -68,6 +76,7 @@ def dynamics_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) ->
             caption_below(ax, caption)
         if exact is not None:
             _exact_legend(fig)
+        finish(fig)
     return fig
 
 
@@ -76,14 +85,7 @@ def _exact_legend(fig: Figure) -> None:
         mpl.lines.Line2D([], [], color=LINE_COLOR, linewidth=0.8),
         mpl.lines.Line2D([], [], color=EXACT_COLOR, linewidth=2.2),
     ]
-    fig.legend(
-        handles,
-        ["computed", "exact"],
-        loc="upper center",
-        ncols=2,
-        bbox_to_anchor=(0.5, 1.0),
-        handlelength=2.5,
-    )
+    legend_above(fig, handles, ["computed", "exact"], 2, handlelength=2.5)
 
 
 def phase_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) -> Figure:
@@ -102,10 +104,14 @@ def phase_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) -> Fi
     with mpl.rc_context(STYLE):
         fig, axes = panels(
             TEXT_WIDTH,
-            0.38 * TEXT_WIDTH,
+            1.48,
             1,
             3,
-            dict(left=0.07, right=0.99, bottom=0.28, top=0.9, wspace=0.32),
+            left=0.45,
+            right=0.08,
+            bottom=0.7,
+            top=legend_height(2, 2) if exact is not None else 0.1,
+            wspace=0.5,
         )
         for ax, (xcol, ycol, caption, xlabel, ylabel) in zip(axes, contents, strict=True):
             if exact is not None:
@@ -116,6 +122,7 @@ def phase_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) -> Fi
             caption_below(ax, caption)
         if exact is not None:
             _exact_legend(fig)
+        finish(fig)
     return fig
 
 
@@ -141,31 +148,75 @@ def force_figure(samples: pd.DataFrame, model: ModelParams, off: np.ndarray) -> 
     v = samples["v"].to_numpy()
     force = samples["P"].to_numpy()
     crossing = samples["crossing"].to_numpy()
+    entries = 2 + int(crossing.any()) + int(off.any())
     with mpl.rc_context(STYLE):
         fig, (ax,) = panels(
             0.55 * TEXT_WIDTH,
-            0.47 * TEXT_WIDTH,
+            2.5,
             1,
             1,
-            dict(left=0.14, right=0.975, bottom=0.12, top=0.975),
+            left=0.5,
+            right=0.1,
+            bottom=0.38,
+            top=legend_height(entries, 2),
         )
         ax.set_xlabel(r"$\dot{x}$")
         ax.set_ylabel("$P$")
         _draw_force(ax, v, force, crossing, off, model, v.min(), v.max())
         ax.axhline(0.0, color="0.6", linewidth=0.4, zorder=0)
         ax.axvline(0.0, color="0.6", linewidth=0.4, zorder=0)
-        ax.legend(loc="upper left", handlelength=1.8)
+        # above the panel: the zero lines cross every corner of it
+        legend_above(fig, *ax.get_legend_handles_labels(), 2, handlelength=1.8)
         (v_lo, v_hi), (p_lo, p_hi) = _inset_limits(v, force, off, model)
-        inset = ax.inset_axes((0.6, 0.07, 0.37, 0.37))
+        inset = ax.inset_axes(_inset_place(ax))
         _draw_force(inset, v, force, crossing, off, model, v_lo, v_hi)
         inset.axhline(0.0, color="0.6", linewidth=0.4, zorder=0)
         inset.axvline(0.0, color="0.6", linewidth=0.4, zorder=0)
         inset.set_xlim(v_lo, v_hi)
         inset.set_ylim(p_lo, p_hi)
         inset.tick_params(labelsize=5.5)
+        # few ticks: the inset is an inch wide, its labels may take five digits
+        for axis in (inset.xaxis, inset.yaxis):
+            axis.set_major_locator(mpl.ticker.MaxNLocator(nbins=3, steps=[1, 2, 3, 4, 5, 10]))
         title_above(inset, "near the origin", 6.0)
         ax.indicate_inset_zoom(inset, edgecolor="0.4", linewidth=0.5)
+        finish(fig)
     return fig
+
+
+#: Largest side of the force figure's inset, and its room for tick labels and title
+#: (fractions of the main axes).
+INSET_SIZE = 0.37
+INSET_LABELS = 0.1
+INSET_TITLE = 0.09
+
+
+def _inset_place(ax) -> tuple[float, float, float, float]:
+    """Put the inset in the far corner of the larger quadrant that the law leaves empty.
+
+    The law (2) keeps P of the sign of v, so the quadrants v > 0 > P (lower
+    right) and v < 0 < P (upper left) hold no sample but the few next to the
+    origin; the inset goes into the larger one, clear of the zero lines,
+    its tick labels and title included. Returns (x, y, width, height) in
+    axes fractions.
+    """
+    (v_lo, v_hi), (p_lo, p_hi) = ax.get_xlim(), ax.get_ylim()
+    fx = min(max(-v_lo / (v_hi - v_lo), 0.0), 1.0)
+    fy = min(max(-p_lo / (p_hi - p_lo), 0.0), 1.0)
+    edge = 0.03
+    right = (
+        min(INSET_SIZE, 1.0 - edge - fx - INSET_LABELS),
+        min(INSET_SIZE, fy - INSET_TITLE - INSET_LABELS),
+    )
+    left = (
+        min(INSET_SIZE, fx - edge - INSET_LABELS),
+        min(INSET_SIZE, 1.0 - edge - INSET_TITLE - fy - INSET_LABELS),
+    )
+    if min(left) > min(right):
+        return (edge + INSET_LABELS, 1.0 - edge - INSET_TITLE - left[1], *left)
+    if min(right) > 0.15:
+        return (1.0 - edge - right[0], INSET_LABELS, *right)
+    return (1.0 - edge - INSET_SIZE, INSET_LABELS, INSET_SIZE, INSET_SIZE)
 
 
 def _inset_limits(v, force, off, model: ModelParams):

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Sequence
+from typing import Any
 
 import matplotlib as mpl
 import numpy as np
@@ -28,7 +29,13 @@ from piperobot.plotting.style import (
     SOLVER_COLORS,
     STYLE,
     TEXT_WIDTH,
+    TITLE_ROOM,
+    XLABEL_ROOM,
+    finish,
+    legend_above,
+    legend_height,
     log_axes,
+    margins,
     panels,
     title_above,
 )
@@ -54,10 +61,14 @@ def time_errors_figure(errors: TimeErrors) -> Figure:
     with mpl.rc_context(STYLE):
         fig, axes = panels(
             TEXT_WIDTH,
-            0.47 * TEXT_WIDTH,
+            1.15,
             2,
             1,
-            dict(left=0.1, right=0.985, bottom=0.11, top=0.97, hspace=0.25),
+            left=0.6,
+            right=0.1,
+            bottom=0.38,
+            top=legend_height(1, 1),
+            hspace=0.3,
         )
         for ax, column, label in zip(
             axes,
@@ -80,11 +91,25 @@ def time_errors_figure(errors: TimeErrors) -> Figure:
             t_end = max(float(frame["t"].iloc[-1]) for frame in runs.values())
             ax.set_xlim(0.0, t_end)
         axes[-1].set_xlabel("$t$", labelpad=1)
-        axes[0].legend(loc="lower left", ncols=len(runs))
-        axes[0].annotate(
-            title, xy=(0.99, 0.95), xycoords="axes fraction", ha="right", va="top", fontsize=7.0
+        # above the top panel, where no curve or switch line runs
+        axes[0].legend(
+            loc="lower left",
+            bbox_to_anchor=(0.0, 1.0),
+            ncols=len(runs),
+            frameon=False,
+            borderaxespad=0.2,
         )
-
+        axes[0].annotate(
+            title,
+            xy=(1.0, 1.0),
+            xycoords="axes fraction",
+            xytext=(0, 4),
+            textcoords="offset points",
+            ha="right",
+            va="bottom",
+            fontsize=7.0,
+        )
+        finish(fig)
     return fig
 
 
@@ -99,30 +124,37 @@ def residuals_figure(residuals: Residuals) -> Figure:
         are drawn as grey ticks on the dashed line at the floor).
     """
     runs, floor = residuals.by_case, residuals.floor
-    markers = ["o", "o", "s", "s", "^", "^", "D", "D", "v", "v"]
-    colors = [ORANGE, BLUE, OCHRE, GREEN, PURPLE, PINK, GREY]
+    series = {label: _method_and_step(label) for label in runs}
+    methods = list(dict.fromkeys(method for method, _ in series.values()))
+    steps = sorted({n for _, n in series.values()})
+    ncols = min(len(runs), 4)
     with mpl.rc_context(STYLE):
-        fig, (ax,) = panels(
-            TEXT_WIDTH, 0.42 * TEXT_WIDTH, 1, 1, dict(left=0.1, right=0.985, bottom=0.13, top=0.83)
+        fig, axes = panels(
+            TEXT_WIDTH,
+            1.2,
+            len(methods),
+            1,
+            share=True,
+            left=0.6,
+            right=0.1,
+            bottom=0.38,
+            top=legend_height(len(runs), ncols) + TITLE_ROOM,
+            hspace=TITLE_ROOM + 0.1,
         )
-        log_axes(ax, x=False)
-        ax.axhline(floor, color="0.3", linewidth=0.6, linestyle="--", zorder=2)
+        panel = dict(zip(methods, axes, strict=True))
         t_end = 0.0
-        for k, (label, (t, residual)) in enumerate(runs.items()):
+        for label, (t, residual) in runs.items():
+            method, n = series[label]
+            ax = panel[method]
             on = residual <= floor
-            color = colors[k % len(colors)]
             ax.plot(
                 t[~on],
                 residual[~on],
                 linestyle="none",
-                marker=markers[k % len(markers)],
-                markersize=2.8,
-                # every other case filled, so that neighbours in colour still differ
-                markerfacecolor=color if k % 2 else "none",
-                markeredgewidth=0.6,
-                color=color,
-                label=label,
+                color=METHOD_COLORS.get(method, GREY),
+                label=_series_label(method, n),
                 zorder=3,
+                **_step_marker(steps.index(n), len(steps)),
             )
             ax.plot(
                 t[on],
@@ -135,17 +167,17 @@ def residuals_figure(residuals: Residuals) -> Figure:
                 zorder=1,
             )
             t_end = max(t_end, float(t[-1]))
-        ax.set_xlim(-0.01 * t_end, 1.01 * t_end)
-        ax.set_ylim(floor / 4, None)
-        ax.set_xlabel("$t$", labelpad=1)
-        ax.set_ylabel(r"$|P - 2h\dot{x}|$")
-        ax.legend(
-            loc="lower center",
-            bbox_to_anchor=(0.5, 1.0),
-            ncols=min(len(runs), 4),
-            handletextpad=0.3,
-        )
-        ax.annotate(
+        for method, ax in panel.items():
+            log_axes(ax, x=False)
+            ax.axhline(floor, color="0.3", linewidth=0.6, linestyle="--", zorder=2)
+            ax.set_ylabel(r"$|P - 2h\dot{x}|$")
+            title_above(ax, method)
+        axes[0].set_xlim(-0.01 * t_end, 1.01 * t_end)
+        axes[0].set_ylim(floor / 4, None)
+        axes[-1].set_xlabel("$t$", labelpad=1)
+        handles = [h for ax in axes for h in ax.get_legend_handles_labels()[0]]
+        legend_above(fig, handles, [str(h.get_label()) for h in handles], ncols, handletextpad=0.3)
+        axes[0].annotate(
             "on the law (at most $10^{-9}$ of the largest $|P|$): grey ticks on the dashed line",
             xy=(0.99, floor),
             xycoords=("axes fraction", "data"),
@@ -156,7 +188,34 @@ def residuals_figure(residuals: Residuals) -> Figure:
             fontsize=6.0,
             color="0.35",
         )
+        finish(fig)
     return fig
+
+
+def _method_and_step(label: str) -> tuple[str, int]:
+    """Read method and steps per period off a grid case id ``n<steps>-<method>`` (else id, 0)."""
+    parsed = re.fullmatch(r"n(\d+)-(.+)", label)
+    return (parsed.group(2), int(parsed.group(1))) if parsed else (label, 0)
+
+
+def _series_label(method: str, steps: int) -> str:
+    return f"{method}, $N = {steps}$" if steps else method
+
+
+def _step_marker(k: int, count: int) -> dict:
+    """Marker of the k-th of ``count`` step sizes: open and a size smaller each, the last filled.
+
+    Two step sizes with the same residual at the same time draw a dot
+    inside a ring: neither hides the other.
+    """
+    size = 4.6 - 2.4 * k / max(count - 1, 1)
+    filled = k == count - 1 and count > 1
+    return dict(
+        marker="osD^v"[k % 5] if not filled else "o",
+        markersize=size,
+        markeredgewidth=0.6,
+        markerfacecolor=None if filled else "none",
+    )
 
 
 def convergence_figure(errors: pd.DataFrame, metrics: Sequence[tuple[str, str]]) -> Figure:
@@ -175,17 +234,15 @@ def convergence_figure(errors: pd.DataFrame, metrics: Sequence[tuple[str, str]])
     with mpl.rc_context(STYLE):
         fig, axes = panels(
             TEXT_WIDTH,
-            0.36 * TEXT_WIDTH * rows,
+            1.6,
             rows,
             cols,
-            dict(
-                left=0.1,
-                right=0.985,
-                bottom=0.1 / rows,
-                top=1 - 0.06 / rows,
-                wspace=0.3,
-                hspace=0.45,
-            ),
+            left=0.55,
+            right=0.1,
+            bottom=XLABEL_ROOM,
+            top=legend_height(4, 4) + TITLE_ROOM,
+            wspace=0.6,
+            hspace=XLABEL_ROOM + TITLE_ROOM + 0.05,
         )
         for ax, (column, label) in zip(axes, metrics, strict=False):
             log_axes(ax)
@@ -220,7 +277,8 @@ def convergence_figure(errors: pd.DataFrame, metrics: Sequence[tuple[str, str]])
             title_above(ax, label)
         for ax in axes[len(metrics) :]:
             ax.set_visible(False)
-        axes[0].legend(loc="lower right", fontsize=6.0)
+        legend_above(fig, *axes[0].get_legend_handles_labels(), 4)
+        finish(fig)
     return fig
 
 
@@ -250,17 +308,23 @@ def sensitivity_figure(ratios: pd.DataFrame, marked: Sequence[int]) -> Figure:
     with mpl.rc_context(STYLE):
         fig, axes = panels(
             TEXT_WIDTH,
-            0.95 * TEXT_WIDTH,
+            1.4,
             3,
             2,
-            dict(left=0.09, right=0.985, bottom=0.07, top=0.96, wspace=0.25, hspace=0.42),
+            left=0.6,
+            right=0.1,
+            bottom=XLABEL_ROOM,
+            top=TITLE_ROOM + 0.05,
+            wspace=0.65,
+            hspace=XLABEL_ROOM + TITLE_ROOM,
         )
+        styles: list[tuple[bool, dict[str, Any]]] = [
+            (True, dict(marker="o", color=GREEN, markerfacecolor=GREEN)),
+            (False, dict(marker="^", color=PURPLE, markerfacecolor="none")),
+        ]
         for ax, metric in zip(axes, metrics, strict=False):
             log_axes(ax)
-            for commensurate, style in (
-                (True, dict(marker="o", color=GREEN, markerfacecolor=GREEN)),
-                (False, dict(marker="^", color=PURPLE, markerfacecolor="none")),
-            ):
+            for commensurate, style in styles:
                 part = ratios[ratios["commensurate"] == commensurate]
                 ax.plot(
                     part["T"],
@@ -284,16 +348,15 @@ def sensitivity_figure(ratios: pd.DataFrame, marked: Sequence[int]) -> Figure:
                     fontsize=6.0,
                     color="0.35",
                 )
-            # a ratio may span less than a decade: label 1, 2 and 5 of each
-            ax.yaxis.set_major_locator(mpl.ticker.LogLocator(subs=(1.0, 2.0, 5.0)))
-            ax.yaxis.set_major_formatter(mpl.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
             ax.set_xlabel("$T$", labelpad=1)
             ax.set_ylabel("conventional / improved")
             title_above(ax, SENSITIVITY_TITLES[metric])
         legend_axis = axes[len(metrics)]
         legend_axis.set_axis_off()
         handles, labels = axes[0].get_legend_handles_labels()
-        legend_axis.legend(handles, labels, loc="center")
+        # in a slot of its own, over no data: no frame
+        legend_axis.legend(handles, labels, loc="center", frameon=False)
+        finish(fig)
     return fig
 
 
@@ -332,13 +395,18 @@ def workprecision_figure(frame: pd.DataFrame, cost: str, cost_label: str) -> Fig
     cost_label : str
         Its axis label.
     """
+    entries = frame["label"].nunique()
     with mpl.rc_context(STYLE):
         fig, axes = panels(
             TEXT_WIDTH,
-            0.5 * TEXT_WIDTH,
+            2.0,
             1,
             2,
-            dict(left=0.09, right=0.985, bottom=0.12, top=0.78, wspace=0.25),
+            left=0.55,
+            right=0.1,
+            bottom=XLABEL_ROOM,
+            top=legend_height(entries, 4) + TITLE_ROOM,
+            wspace=0.6,
         )
         for ax, column, label in zip(
             axes,
@@ -366,15 +434,8 @@ def workprecision_figure(frame: pd.DataFrame, cost: str, cost_label: str) -> Fig
             ax.set_xlabel(cost_label, labelpad=1)
             title_above(ax, label)
         handles, labels = axes[0].get_legend_handles_labels()
-        fig.legend(
-            handles,
-            labels,
-            loc="upper center",
-            ncols=4,
-            bbox_to_anchor=(0.5, 1.0),
-            handlelength=2.4,
-            fontsize=6.0,
-        )
+        legend_above(fig, handles, labels, 4, handlelength=2.4, fontsize=6.0)
+        finish(fig)
     return fig
 
 
@@ -392,13 +453,18 @@ def design_velocity_figure(table: pd.DataFrame) -> Figure:
     forcings = list(dict.fromkeys(points["forcing"]))
     colors = [BLUE, ORANGE, GREEN, PURPLE, PINK, GREY]
     titles = {"constant": "constant amplitude $f$", "unbalance": r"unbalance, $f\omega^2$"}
+    entries = points["h_ratio"].nunique() + int("constant" in forcings)
     with mpl.rc_context(STYLE):
         fig, axes = panels(
             TEXT_WIDTH,
-            0.42 * TEXT_WIDTH,
+            2.0,
             1,
             len(forcings),
-            dict(left=0.09, right=0.985, bottom=0.14, top=0.92, wspace=0.25),
+            left=0.55,
+            right=0.1,
+            bottom=XLABEL_ROOM,
+            top=legend_height(entries, 3) + TITLE_ROOM,
+            wspace=0.65,
         )
         for ax, forcing in zip(axes, forcings, strict=True):
             log_axes(ax)
@@ -423,7 +489,9 @@ def design_velocity_figure(table: pd.DataFrame) -> Figure:
         if "constant" in forcings:
             handles.append(mpl.lines.Line2D([], [], color="0.4", linewidth=0.6, linestyle="--"))
             labels.append(r"quasi-static limit, $\omega \to 0$")
-        axes[-1].legend(handles, labels, loc="lower right", handlelength=1.8)
+        # above the panels: the curves and the dashed limits cross every corner
+        legend_above(fig, handles, labels, 3, handlelength=1.8)
+        finish(fig)
     return fig
 
 
@@ -439,24 +507,23 @@ def design_error_figure(table: pd.DataFrame) -> Figure:
     ratios = sorted(table["h_ratio"].unique())
     cols = 2 if len(ratios) > 1 else 1
     rows = -(-len(ratios) // cols)
-    height = 2.0 * rows + 0.55
     styles = ["-", "--", ":", "-."]
     markers = {"conventional": "s", "improved": "o"}
     dense = table["omega"].nunique() > 100
+    entries = len(table.drop_duplicates(["method", "steps_per_period"]))
+    ncols = min(entries, 4)
     with mpl.rc_context(STYLE):
         fig, axes = panels(
             TEXT_WIDTH,
-            height,
+            1.55,
             rows,
             cols,
-            dict(
-                left=0.1,
-                right=0.985,
-                bottom=0.4 / height,
-                top=1 - 0.5 / height,
-                wspace=0.25,
-                hspace=0.45,
-            ),
+            left=0.6,
+            right=0.1,
+            bottom=XLABEL_ROOM,
+            top=legend_height(entries, ncols) + TITLE_ROOM,
+            wspace=0.65,
+            hspace=XLABEL_ROOM + TITLE_ROOM + 0.05,
         )
         steps = sorted(table["steps_per_period"].unique())
         for ax, ratio in zip(axes, ratios, strict=False):
@@ -481,14 +548,8 @@ def design_error_figure(table: pd.DataFrame) -> Figure:
         for ax in axes[len(ratios) :]:
             ax.set_visible(False)
         handles, labels = axes[0].get_legend_handles_labels()
-        fig.legend(
-            handles,
-            labels,
-            loc="upper center",
-            ncols=min(len(labels), 4),
-            bbox_to_anchor=(0.5, 1.0),
-            handlelength=2.4,
-        )
+        legend_above(fig, handles, labels, ncols, handlelength=2.4)
+        finish(fig)
     return fig
 
 
@@ -506,17 +567,21 @@ def sawtooth_figure(offsets: pd.DataFrame) -> Figure:
     """
     steps = sorted(offsets["steps_per_period"].unique())
     with mpl.rc_context(STYLE):
-        fig = Figure(figsize=(TEXT_WIDTH, 0.62 * TEXT_WIDTH))
+        inches = dict(
+            left=0.55,
+            right=0.1,
+            bottom=XLABEL_ROOM,
+            top=legend_height(4, 4) + TITLE_ROOM,
+            wspace=0.65,
+            hspace=0.1,
+        )
+        height = inches["bottom"] + inches["top"] + inches["hspace"] + 1.55 + 1.2
+        fig = Figure(figsize=(TEXT_WIDTH, height))
         grid = fig.add_gridspec(
             2,
             len(steps),
-            left=0.09,
-            right=0.985,
-            bottom=0.09,
-            top=0.86,
-            wspace=0.25,
-            hspace=0.12,
-            height_ratios=(1.3, 1.0),
+            height_ratios=(1.55, 1.2),
+            **margins(TEXT_WIDTH, height, 2, len(steps), **inches),
         )
         for k, n in enumerate(steps):
             part = offsets[offsets["steps_per_period"] == n].sort_values("omega")
@@ -532,7 +597,6 @@ def sawtooth_figure(offsets: pd.DataFrame) -> Figure:
                 )
             top.axhline(0.0, color="0.5", linewidth=0.4)
             top.set_xscale("log")
-            top.minorticks_off()
             top.tick_params(labelbottom=False)
             top.set_ylabel("drift error (%)")
             title_above(top, f"$N = {n}$")
@@ -552,11 +616,6 @@ def sawtooth_figure(offsets: pd.DataFrame) -> Figure:
             if k == 0:
                 handles = [*top.get_legend_handles_labels()[0]]
                 handles += bottom.get_legend_handles_labels()[0]
-        fig.legend(
-            handles=handles,
-            loc="upper center",
-            ncols=len(handles),
-            bbox_to_anchor=(0.5, 1.0),
-            markerscale=2.0,
-        )
+        legend_above(fig, handles, [str(h.get_label()) for h in handles], 4, markerscale=2.0)
+        finish(fig)
     return fig

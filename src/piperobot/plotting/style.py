@@ -1,16 +1,21 @@
 """The look every figure shares: one style, one palette, fixed layouts, reproducible files.
 
-:func:`save_figure` writes PDF and PNG with no date or version that would
-change from run to run.
+Margins are in inches (:func:`panels`), so the text around the panels keeps
+its room at any height; :func:`finish` sets the ticks of every axis once
+the data are drawn; :func:`save_figure` writes PDF and PNG with no date or
+version that would change from run to run.
 """
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
 import matplotlib as mpl
 import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.axis import Axis
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.backends.backend_pdf import FigureCanvasPdf
 from matplotlib.figure import Figure
@@ -37,18 +42,36 @@ STYLE: dict[Any, Any] = {
     "ytick.right": True,
     "xtick.major.width": 0.6,
     "ytick.major.width": 0.6,
-    "xtick.minor.visible": False,  # minor ticks would double the drawing time
+    # no minor ticks on linear axes (they would double the drawing time); log axes get
+    # theirs from finish(), where they help to read values off
+    "xtick.minor.visible": False,
     "ytick.minor.visible": False,
     "axes.grid": False,
     "axes.formatter.use_mathtext": False,  # plain tick labels: a third faster to draw
     "axes.formatter.limits": (-3, 4),
-    "legend.frameon": False,
+    "axes.formatter.useoffset": False,
+    # a legend inside a panel hides what lies under it; those above the panels have no frame
+    "legend.frameon": True,
+    "legend.framealpha": 1.0,
+    "legend.facecolor": "white",
+    "legend.edgecolor": "0.6",
+    "legend.fancybox": False,
+    "patch.linewidth": 0.5,
     "savefig.dpi": 200,  # the PNGs are for screens (the HTML report); the PDFs are vector
     "pdf.fonttype": 42,
     "svg.hashsalt": "piperobot",
 }
 #: Full text width of a journal page, in inches.
 TEXT_WIDTH = 6.3
+#: Height of a legend above the panels: its padding, and each row of entries (inches).
+LEGEND_PAD = 0.1
+LEGEND_ROW = 0.17
+#: Room above a panel for a title (:func:`title_above`), in inches.
+TITLE_ROOM = 0.2
+#: Room below a panel for its tick labels and axis label, in inches.
+XLABEL_ROOM = 0.4
+#: Least distance of a major tick from an axis end it is not on, in points.
+CORNER_ROOM = 4.0
 #: The palette; each colour is written here once.
 BLUE = "#1f3b73"
 ORANGE = "#d95f02"
@@ -72,14 +95,122 @@ SOLVER_COLORS = {
     "BDF": OFF_LAW_COLOR,
 }
 LINE_COLOR = METHOD_COLORS["improved"]
-CROSSING_COLOR = METHOD_COLORS["conventional"]
+#: The zero-velocity points of a case: black, no method's colour.
+CROSSING_COLOR = "k"
 
 
-def panels(width: float, height: float, rows: int, cols: int, margins: dict):
-    """Make a figure with a fixed grid of axes (fixed margins draw fast)."""
+def margins(
+    width: float,
+    height: float,
+    rows: int,
+    cols: int,
+    *,
+    left: float,
+    right: float,
+    bottom: float,
+    top: float,
+    wspace: float = 0.0,
+    hspace: float = 0.0,
+) -> dict[str, float]:
+    """Gridspec fractions for margins and gaps given in inches.
+
+    Parameters
+    ----------
+    width, height : float
+        The figure's size, in inches.
+    rows, cols : int
+        The grid of panels.
+    left, right, bottom, top : float
+        Distance of the panels from each edge of the figure, in inches.
+    wspace, hspace : float
+        Gap between neighbouring panels, in inches.
+
+    Returns
+    -------
+    dict of str to float
+        ``left``, ``right``, ``bottom``, ``top``, ``wspace`` and ``hspace`` as
+        :class:`matplotlib.gridspec.GridSpec` takes them.
+    """
+    panel_width = (width - left - right - (cols - 1) * wspace) / cols
+    panel_height = (height - bottom - top - (rows - 1) * hspace) / rows
+    return dict(
+        left=left / width,
+        right=1.0 - right / width,
+        bottom=bottom / height,
+        top=1.0 - top / height,
+        wspace=wspace / panel_width,
+        hspace=hspace / panel_height,
+    )
+
+
+def panels(
+    width: float,
+    panel_height: float,
+    rows: int,
+    cols: int,
+    share: bool = False,
+    **inches: float,
+) -> tuple[Figure, list[Axes]]:
+    """Make a figure with a fixed grid of axes, its margins and gaps in inches.
+
+    The figure is as tall as its panels, gaps and margins, so that the text
+    around the panels keeps its room however many rows there are. The
+    layout is fixed here once: drawing does not lay out again.
+
+    Parameters
+    ----------
+    width : float
+        The figure's width, in inches.
+    panel_height : float
+        The height of each panel, in inches.
+    rows, cols : int
+        The grid of panels.
+    share : bool
+        Whether the panels share both axes (tick labels only at the outer ones).
+    **inches : float
+        ``left``, ``right``, ``bottom``, ``top``, ``wspace`` and ``hspace`` of
+        :func:`margins`.
+
+    Returns
+    -------
+    (Figure, list of Axes)
+        The figure and its axes, row by row.
+    """
+    height = (
+        inches["bottom"]
+        + inches["top"]
+        + rows * panel_height
+        + (rows - 1) * inches.get("hspace", 0)
+    )
     fig = Figure(figsize=(width, height))
-    axes = fig.subplots(rows, cols, squeeze=False, gridspec_kw=margins)
+    axes = fig.subplots(
+        rows,
+        cols,
+        squeeze=False,
+        sharex=share,
+        sharey=share,
+        gridspec_kw=margins(width, height, rows, cols, **inches),
+    )
     return fig, list(axes.flat)
+
+
+def legend_height(entries: int, ncols: int) -> float:
+    """Height in inches that a legend above the panels (:func:`legend_above`) takes."""
+    return LEGEND_PAD + LEGEND_ROW * math.ceil(entries / ncols)
+
+
+def legend_above(fig: Figure, handles: list, labels: list[str], ncols: int, **kwargs) -> None:
+    """Write a legend without a frame across the top of the figure, above every panel."""
+    fig.legend(
+        handles,
+        labels,
+        loc="upper center",
+        bbox_to_anchor=(0.5, 1.0),
+        ncols=ncols,
+        frameon=False,
+        borderaxespad=0.3,
+        **kwargs,
+    )
 
 
 def caption_below(ax, caption: str, offset: float = -24) -> None:
@@ -109,13 +240,132 @@ def title_above(ax, text: str, size: float | None = None) -> None:
     )
 
 
-def log_axes(ax, x: bool = True, y: bool = True) -> None:
-    """Log scales without minor ticks (they would take most of the drawing time)."""
+def log_axes(ax: Axes, x: bool = True, y: bool = True) -> None:
+    """Log scales; :func:`finish` chooses their ticks once the data are drawn."""
     if x:
         ax.set_xscale("log")
     if y:
         ax.set_yscale("log")
-    ax.minorticks_off()
+
+
+class _Scaled(mpl.ticker.ScalarFormatter):
+    """Tick labels in units of a fixed power of ten, which the axis label states."""
+
+    def __init__(self, exponent: int) -> None:
+        super().__init__(useOffset=False)
+        self.set_powerlimits((exponent, exponent))
+
+    def get_offset(self) -> str:
+        """Return nothing: the power of ten is in the axis label, not in an offset text."""
+        return ""
+
+
+def _linear_ticks(axis: Axis) -> None:
+    """Plain tick labels, or labels in units of 10^n stated in the axis label.
+
+    Where the largest value on a labelled axis is below 10^-2 or from 10^4
+    up, its ticks are written in units of 10^n (n = the largest value's
+    order of magnitude) and the label ends in "(x10^n)"; every other axis is
+    labelled in plain numbers. No axis gets an offset text.
+    """
+    size = float(np.max(np.abs(axis.get_view_interval())))
+    exponent = math.floor(math.log10(size)) if size > 0 else 0
+    label = axis.get_label_text()
+    if label and not -3 < exponent < 4:
+        axis.set_major_formatter(_Scaled(exponent))
+        axis.set_label_text(rf"{label} ($\times 10^{{{exponent}}}$)")
+    else:
+        formatter = mpl.ticker.ScalarFormatter(useOffset=False)
+        formatter.set_scientific(False)
+        axis.set_major_formatter(formatter)
+
+
+def _shown(subs: tuple[float, ...], lo: float, hi: float) -> int:
+    """Count the values ``sub * 10^k`` (``sub`` in ``subs``) from ``lo`` to ``hi``."""
+    decades = 10.0 ** np.arange(math.floor(math.log10(lo)), math.ceil(math.log10(hi)) + 1)
+    values = np.outer(decades, subs).ravel()
+    return int(np.count_nonzero((values >= lo * (1 - 1e-9)) & (values <= hi * (1 + 1e-9))))
+
+
+def _log_ticks(axis: Axis, length: float, room: float) -> None:
+    """Ticks of a log axis that a reader can read values off.
+
+    Labels at 1, 2 and 5 of each decade and minor ticks between them, where
+    the axis has ``room`` inches for each of those labels; labels at every
+    integer of the decade where it spans too little for two of them (at
+    round numbers where it spans less than from one integer to the next);
+    otherwise labels at the decades, with minor ticks up to four decades.
+    """
+    lo, hi = sorted(axis.get_view_interval())
+    ticker = mpl.ticker
+    formatter: ticker.Formatter = (
+        ticker.FuncFormatter(lambda v, _: f"{v:g}")
+        if lo >= 1e-3 and hi <= 1e4
+        else ticker.LogFormatterSciNotation(labelOnlyBase=False)
+    )
+    # numticks: every decade, however many (the default thins them out, and drops subs)
+    major: ticker.Locator = ticker.LogLocator(subs=(1.0, 2.0, 5.0), numticks=999)
+    minor: tuple[float, ...] = (3.0, 4.0, 6.0, 7.0, 8.0, 9.0)
+    count = _shown((1.0, 2.0, 5.0), lo, hi)
+    every = tuple(float(k) for k in range(1, 10))
+    if count < 2:
+        major, minor = ticker.LogLocator(subs=every, numticks=999), ()
+        if _shown(every, lo, hi) < 2:
+            major = ticker.MaxNLocator(nbins=3)
+    elif length < room * count:
+        major, formatter = ticker.LogLocator(), ticker.LogFormatterSciNotation()
+        minor = tuple(range(2, 10)) if math.log10(hi / lo) <= 4.0 else ()
+    axis.set_major_locator(major)
+    axis.set_major_formatter(formatter)
+    axis.set_minor_locator(
+        ticker.LogLocator(subs=minor, numticks=999) if minor else ticker.NullLocator()
+    )
+    axis.set_minor_formatter(ticker.NullFormatter())
+
+
+def _clear_corners(ax: Axes, axis: Axis, length: float) -> None:
+    """Widen the limits of ``axis`` so that no major tick falls just inside one of its ends.
+
+    A tick a hair inside an end reads as a stray mark at the corner of the
+    frame; one on the end merges with the frame and is left there.
+    """
+    scale = axis.get_transform()
+    get, put = (ax.get_xlim, ax.set_xlim) if axis is ax.xaxis else (ax.get_ylim, ax.set_ylim)
+    lo, hi = scale.transform(np.array(get(), dtype=float))
+    if hi < lo:
+        return
+    room = (hi - lo) * CORNER_ROOM / (72.0 * length)
+    ticks = scale.transform(np.asarray(axis.get_majorticklocs(), dtype=float))
+    tiny = 1e-9 * (hi - lo)
+    near_lo = ticks[(ticks > lo + tiny) & (ticks < lo + room)]
+    near_hi = ticks[(ticks < hi - tiny) & (ticks > hi - room)]
+    if near_lo.size or near_hi.size:
+        new_lo = near_lo.min() - 1.2 * room if near_lo.size else lo
+        new_hi = near_hi.max() + 1.2 * room if near_hi.size else hi
+        put(*scale.inverted().transform(np.array([new_lo, new_hi])))
+
+
+def finish(fig: Figure) -> None:
+    """Set the ticks of every axis of ``fig`` once its data are drawn.
+
+    Log axes get readable labels and minor ticks (:func:`_log_ticks`), linear
+    ones plain labels without an offset text (:func:`_linear_ticks`), and no
+    major tick stays a hair inside an axis end (:func:`_clear_corners`).
+    """
+    todo: list[Any] = list(fig.axes)
+    while todo:
+        ax = todo.pop(0)
+        todo.extend(ax.child_axes)
+        if not (ax.get_visible() and ax.axison):
+            continue
+        width, height = ax.get_position().size * fig.get_size_inches()
+        # room each tick label of a log axis needs: a number's width, a line's height
+        for axis, length, room in ((ax.xaxis, width, 0.4), (ax.yaxis, height, 0.18)):
+            if axis.get_scale() == "log":
+                _log_ticks(axis, length, room)
+            else:
+                _linear_ticks(axis)
+            _clear_corners(ax, axis, length)
 
 
 def exact_under(ax, x: np.ndarray, y: np.ndarray) -> None:
