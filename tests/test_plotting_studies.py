@@ -2,20 +2,26 @@
 
 import math
 
+import matplotlib as mpl
 import numpy as np
 import pandas as pd
 import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-from piperobot.config import PAPER_STEPS
+from piperobot.config import PAPER_STEPS, PipelineConfig
+from piperobot.numerics.methods import simulate
 from piperobot.plotting.studies import (
     SENSITIVITY_TITLES,
     design_error_figure,
     design_velocity_figure,
+    residuals_figure,
     sawtooth_figure,
     sensitivity_figure,
+    time_errors_figure,
     workprecision_figure,
 )
-from piperobot.plotting.style import METHOD_COLORS, SOLVER_COLORS, save_figure
+from piperobot.plotting.style import METHOD_COLORS, SOLVER_COLORS, STYLE, save_figure
+from piperobot.studies.cases import residuals, time_errors
 from piperobot.studies.sensitivity import RATIO_METRICS
 
 
@@ -143,3 +149,60 @@ def test_sawtooth_figure_has_two_rows_per_step_size():
     np.testing.assert_allclose(top.lines[0].get_ydata(), [-2.0, -1.0])  # per cent
     assert bottom.get_ylim() == (0.0, 1.0)
     assert len(fig.legends[0].get_texts()) == 4
+
+
+def _labels(fig, axis_of):
+    """The tick labels each axis shows once drawn (inside its view), by axes."""
+    with mpl.rc_context(STYLE):
+        FigureCanvasAgg(fig).draw()
+    shown = []
+    for ax in fig.axes:
+        axis = axis_of(ax)
+        lo, hi = sorted(axis.get_view_interval())
+        ticks = zip(axis.get_majorticklocs(), axis.get_ticklabels(), strict=False)
+        shown.append([t.get_text() for v, t in ticks if lo <= v <= hi])
+    return shown
+
+
+def test_omega_axes_are_labelled_at_1_2_and_5_with_minor_ticks():
+    rows = _table()
+    omegas = np.geomspace(0.1, 5.0, 25)
+    table = pd.concat(
+        [rows[rows["omega"] == 1.0].assign(omega=w, mean_velocity_exact=1 / w) for w in omegas]
+    )
+    for fig in (design_velocity_figure(table), design_error_figure(table)):
+        shown = [ax for ax in fig.axes if ax.get_visible()]
+        for labels in _labels(fig, lambda ax: ax.xaxis)[: len(shown)]:
+            assert labels == ["0.1", "0.2", "0.5", "1", "2", "5"]
+        assert all(len(ax.xaxis.get_minorticklocs()) > 0 for ax in shown)
+
+
+def test_residual_figure_colours_the_method_and_marks_the_step_size():
+    cases = PipelineConfig().case_list()
+    fig = residuals_figure(residuals({i: (simulate(c), c) for i, c in cases.items()}))
+    assert len(fig.axes) == 2  # a panel per method, so that no method hides the other
+    for ax, method in zip(fig.axes, ("conventional", "improved"), strict=True):
+        assert method in [t.get_text() for t in ax.texts]
+        series = [line for line in ax.lines if not line.get_label().startswith("_")]
+        assert [line.get_label() for line in series] == [
+            f"{method}, $N = 40$",
+            f"{method}, $N = 80$",
+        ]
+        assert all(line.get_color() == METHOD_COLORS[method] for line in series)
+        # N = 40 a ring, N = 80 a smaller dot: at one place both stay visible
+        ring, dot = series
+        assert ring.get_markerfacecolor() == "none" and dot.get_markerfacecolor() != "none"
+        assert dot.get_markersize() < 0.6 * ring.get_markersize()
+
+
+def test_small_velocity_errors_are_labelled_in_units_of_a_power_of_ten():
+    cases = PipelineConfig().case_list()
+    fig = time_errors_figure(
+        time_errors([(simulate(c), c) for i, c in cases.items() if "n80" in i])
+    )
+    x_axes, v_axes = fig.axes
+    assert v_axes.get_ylabel().endswith(r"($\times 10^{-3}$)")
+    assert "times" not in x_axes.get_ylabel()  # -0.07 at most: plain numbers
+    x_labels, v_labels = _labels(fig, lambda ax: ax.yaxis)
+    assert v_labels == ["\N{MINUS SIGN}6", "\N{MINUS SIGN}4", "\N{MINUS SIGN}2", "0"]
+    assert all(ax.yaxis.get_offset_text().get_text() == "" for ax in fig.axes)
