@@ -18,14 +18,13 @@ from matplotlib.figure import Figure
 
 from piperobot.numerics.model import quasi_static_velocity
 from piperobot.plotting.style import (
-    BLUE,
     GREEN,
     GREY,
     METHOD_COLORS,
+    METHOD_MARKERS,
     OCHRE,
-    ORANGE,
-    PINK,
     PURPLE,
+    SERIES_COLORS,
     SOLVER_COLORS,
     STYLE,
     TEXT_WIDTH,
@@ -152,6 +151,7 @@ def residuals_figure(residuals: Residuals) -> Figure:
                 residual[~on],
                 linestyle="none",
                 color=METHOD_COLORS.get(method, GREY),
+                marker=METHOD_MARKERS.get(method, "o"),
                 label=_series_label(method, n),
                 zorder=3,
                 **_step_marker(steps.index(n), len(steps)),
@@ -203,16 +203,15 @@ def _series_label(method: str, steps: int) -> str:
 
 
 def _step_marker(k: int, count: int) -> dict:
-    """Marker of the k-th of ``count`` step sizes: open and a size smaller each, the last filled.
+    """Size and fill of the marker of the k-th of ``count`` step sizes.
 
-    Two step sizes with the same residual at the same time draw a dot
-    inside a ring: neither hides the other.
+    Open and a size smaller each, the last filled: two step sizes with the
+    same residual at the same time draw a dot inside a ring, and neither
+    hides the other.
     """
-    size = 4.6 - 2.4 * k / max(count - 1, 1)
     filled = k == count - 1 and count > 1
     return dict(
-        marker="osD^v"[k % 5] if not filled else "o",
-        markersize=size,
+        markersize=4.6 - 2.4 * k / max(count - 1, 1),
         markeredgewidth=0.6,
         markerfacecolor=None if filled else "none",
     )
@@ -253,7 +252,7 @@ def convergence_figure(errors: pd.DataFrame, metrics: Sequence[tuple[str, str]])
                 ax.plot(
                     group["T"].to_numpy()[keep],
                     y[keep],
-                    marker="o",
+                    marker=METHOD_MARKERS.get(str(method), "o"),
                     markersize=2.6,
                     color=METHOD_COLORS.get(method, "k"),
                     label=method,
@@ -366,7 +365,7 @@ def _series_style(integrator: str, method: str, events: bool) -> dict:
         return dict(
             color=METHOD_COLORS[method],
             linestyle="-",
-            marker="s" if method == "conventional" else "o",
+            marker=METHOD_MARKERS[method],
             markerfacecolor=METHOD_COLORS[method],
         )
     if integrator == "newmark-batch":
@@ -451,7 +450,6 @@ def design_velocity_figure(table: pd.DataFrame) -> Figure:
     """
     points = table.drop_duplicates(["forcing", "omega", "h_ratio"])
     forcings = list(dict.fromkeys(points["forcing"]))
-    colors = [BLUE, ORANGE, GREEN, PURPLE, PINK, GREY]
     titles = {"constant": "constant amplitude $f$", "unbalance": r"unbalance, $f\omega^2$"}
     entries = points["h_ratio"].nunique() + int("constant" in forcings)
     with mpl.rc_context(STYLE):
@@ -470,7 +468,7 @@ def design_velocity_figure(table: pd.DataFrame) -> Figure:
             log_axes(ax)
             part = points[points["forcing"] == forcing]
             for k, (ratio, group) in enumerate(part.groupby("h_ratio", sort=True)):
-                color = colors[k % len(colors)]
+                color = SERIES_COLORS[k % len(SERIES_COLORS)]
                 group = group.sort_values("omega")
                 ax.plot(
                     group["omega"],
@@ -508,7 +506,6 @@ def design_error_figure(table: pd.DataFrame) -> Figure:
     cols = 2 if len(ratios) > 1 else 1
     rows = -(-len(ratios) // cols)
     styles = ["-", "--", ":", "-."]
-    markers = {"conventional": "s", "improved": "o"}
     dense = table["omega"].nunique() > 100
     entries = len(table.drop_duplicates(["method", "steps_per_period"]))
     ncols = min(entries, 4)
@@ -537,7 +534,7 @@ def design_error_figure(table: pd.DataFrame) -> Figure:
                     100.0 * group["drift_rel_error"].abs(),
                     color=METHOD_COLORS.get(method, "k"),
                     linestyle=styles[steps.index(n) % len(styles)],
-                    marker="none" if dense else markers.get(method, "o"),
+                    marker="none" if dense else METHOD_MARKERS.get(method, "o"),
                     markersize=1.6,
                     linewidth=0.6,
                     label=f"{method}, $N = {n}$",

@@ -83,8 +83,11 @@ GREY = "#666666"
 EXACT_COLOR = "#b9b9b9"
 LAW_COLOR = "#e8a0a0"
 OFF_LAW_COLOR = "#a50f15"
-#: One colour per friction method, in every figure.
+#: One colour and one marker per friction method, in every figure.
 METHOD_COLORS = {"conventional": ORANGE, "improved": BLUE}
+METHOD_MARKERS = {"conventional": "s", "improved": "o"}
+#: Colours of series that are not methods (friction ratios): none of the methods' colours.
+SERIES_COLORS = [GREEN, PURPLE, OCHRE, PINK, GREY]
 #: One colour per solver of scipy's solve_ivp in the work-precision figures.
 SOLVER_COLORS = {
     "RK45": GREEN,
