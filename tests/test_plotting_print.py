@@ -11,6 +11,7 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+from checkout import REPO
 from figure_checks import figure_defects
 
 from piperobot.config import (
@@ -22,6 +23,7 @@ from piperobot.config import (
     SensitivityStudy,
     WorkPrecisionStudy,
 )
+from piperobot.configfile import load_config_files
 from piperobot.numerics.methods import simulate
 from piperobot.plotting.cases import case_figures
 from piperobot.plotting.studies import (
@@ -40,66 +42,51 @@ from piperobot.studies.design import design_points, design_table, switch_offsets
 from piperobot.studies.sensitivity import sensitivity_ratios
 from piperobot.studies.workprecision import workprecision_cost
 
-#: 26 extra cases of other steps and models, each named (a grid case takes n<N>-<method>).
-EXTRA_CASES = [
-    {"name": "t005-h5-i", "T": 0.05, "method": "improved", "model": {"h1": 5.0},
-     "simulation": {"periods": 20}},
-    {"name": "t005-h5-c", "T": 0.05, "method": "conventional", "model": {"h1": 5.0},
-     "simulation": {"periods": 20}},
-    {"name": "back-c", "steps_per_period": 40, "method": "conventional", "model": {"f": -1.0}},
-    {"name": "back-i", "steps_per_period": 40, "method": "improved", "model": {"f": -1.0}},
-    {"name": "v0-i", "steps_per_period": 40, "method": "improved", "model": {"v0": 0.8}},
-    {"name": "v0-c", "steps_per_period": 40, "method": "conventional", "model": {"v0": -0.5}},
-    {"name": "f5-c", "steps_per_period": 20, "method": "conventional", "model": {"f": 5.0}},
-    {"name": "f5-i", "steps_per_period": 20, "method": "improved", "model": {"f": 5.0}},
-    {"name": "fast-i", "steps_per_period": 160, "method": "improved", "model": {"omega": 3.0}},
-    {"name": "slow-c", "steps_per_period": 160, "method": "conventional",
-     "model": {"omega": 0.3}},
-    {"name": "h05-i", "steps_per_period": 80, "method": "improved", "model": {"h2": 0.5}},
-    {"name": "h0-c", "steps_per_period": 80, "method": "conventional",
-     "model": {"h1": 2.0, "h2": 0.0}},
-    {"name": "x100-i", "steps_per_period": 40, "method": "improved", "model": {"x0": 100.0}},
-    {"name": "x1000-c", "steps_per_period": 40, "method": "conventional",
-     "model": {"x0": -1000.0}},
-    {"name": "tiny-i", "steps_per_period": 40, "method": "improved", "model": {"f": 0.002}},
-    {"name": "tiny-c", "steps_per_period": 40, "method": "conventional", "model": {"f": 0.002}},
-    {"name": "short-i", "steps_per_period": 25, "method": "improved",
-     "simulation": {"periods": 2}},
-    {"name": "long-c", "steps_per_period": 25, "method": "conventional",
-     "simulation": {"periods": 40}},
-    {"name": "t02-c", "T": 0.2, "method": "conventional", "model": {"omega": 0.5}},
-    {"name": "t001-i", "T": 0.01, "method": "improved", "model": {"omega": 2.0},
+#: The paper with 26 extra cases of other steps and models (the issue's config).
+EXTRA_CONFIG = REPO / "configs" / "extra-cases.yaml"
+CONFIG = load_config_files([REPO / "config.yaml", EXTRA_CONFIG]).case_list()
+#: Further cases at the edges of what a figure must hold: values of 10^-3 or of
+#: 10^3, a start far from rest, long and coarse runs, no forward friction.
+EDGE_CASES = [
+    {"name": "t02", "T": 0.2, "method": "conventional", "model": {"omega": 0.5}},
+    {"name": "t001", "T": 0.01, "method": "improved", "model": {"omega": 2.0},
      "simulation": {"periods": 5}},
-    {"name": "even-i", "steps_per_period": 40, "method": "improved",
-     "model": {"h1": 0.2, "h2": 0.2}},
-    {"name": "f20-c", "steps_per_period": 40, "method": "conventional",
-     "model": {"f": 20.0, "h1": 5.0}},
-    {"name": "kick-i", "steps_per_period": 60, "method": "improved", "model": {"v0": 5.0}},
-    {"name": "kick-c", "steps_per_period": 60, "method": "conventional",
+    {"name": "tiny", "steps_per_period": 40, "method": "improved", "model": {"f": 0.002}},
+    {"name": "tiny_c", "steps_per_period": 40, "method": "conventional",
+     "model": {"f": 0.002}},
+    {"name": "far", "steps_per_period": 40, "method": "conventional",
+     "model": {"x0": -1000.0}},
+    {"name": "kick", "steps_per_period": 60, "method": "improved", "model": {"v0": 5.0}},
+    {"name": "kick_back", "steps_per_period": 60, "method": "conventional",
      "model": {"v0": -3.0, "x0": 2.0}},
-    {"name": "back-fast-i", "steps_per_period": 100, "method": "improved",
+    {"name": "f20", "steps_per_period": 40, "method": "conventional",
+     "model": {"f": 20.0, "h1": 5.0}},
+    {"name": "back_fast", "steps_per_period": 100, "method": "improved",
      "model": {"f": -3.0, "omega": 2.0}},
-    {"name": "h1-c", "steps_per_period": 30, "method": "conventional",
-     "model": {"h1": 0.5, "h2": 0.05}, "simulation": {"periods": 20}},
+    {"name": "coarse", "steps_per_period": 20, "method": "conventional", "model": {"f": 5.0}},
+    {"name": "long", "steps_per_period": 25, "method": "conventional",
+     "simulation": {"periods": 40}},
+    {"name": "free", "steps_per_period": 80, "method": "conventional",
+     "model": {"h1": 2.0, "h2": 0.0}},
 ]  # fmt: skip
-
-EXTRA = PipelineConfig(cases={"extra": EXTRA_CASES}).case_list()
-DEFAULT = PipelineConfig().case_list()
+EDGE = PipelineConfig(cases={"extra": EDGE_CASES}).case_list()
+CASES = {**CONFIG, **EDGE}
 
 
 def _case_figures(case):
     return case_figures(case_figure_data(simulate(case), case), case.model)
 
 
-@pytest.mark.parametrize("case_id", [*DEFAULT, *(c["name"] for c in EXTRA_CASES)])
+@pytest.mark.parametrize("case_id", list(CASES))
 def test_case_figures_print_cleanly(case_id):
-    case = EXTRA[case_id]
-    for kind, fig in _case_figures(case).items():
+    for kind, fig in _case_figures(CASES[case_id]).items():
         assert figure_defects(fig) == [], (case_id, kind)
 
 
-def test_the_config_of_26_extra_cases_is_valid():
-    assert len(EXTRA) == len(DEFAULT) + 26
+def test_the_config_has_26_extra_cases_with_figures():
+    config = load_config_files([REPO / "config.yaml", EXTRA_CONFIG])
+    assert len(config.cases.extra) == 26
+    assert len(config.cases.with_figures()) == len(CONFIG) == 30
 
 
 def _grid_runs(model: ModelParams, steps: list[int]):

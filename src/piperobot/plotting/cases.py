@@ -9,6 +9,7 @@ from __future__ import annotations
 import matplotlib as mpl
 import numpy as np
 import pandas as pd
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from piperobot.config import ModelParams
@@ -167,7 +168,7 @@ def force_figure(samples: pd.DataFrame, model: ModelParams, off: np.ndarray) -> 
         ax.axvline(0.0, color="0.6", linewidth=0.4, zorder=0)
         # above the panel: the zero lines cross every corner of it
         legend_above(fig, *ax.get_legend_handles_labels(), 2, handlelength=1.8)
-        (v_lo, v_hi), (p_lo, p_hi) = _inset_limits(v, force, off, model)
+        (v_lo, v_hi), (p_lo, p_hi) = _inset_limits(v, force, off, model, ax)
         inset = ax.inset_axes(_inset_place(ax))
         _draw_force(inset, v, force, crossing, off, model, v_lo, v_hi)
         inset.axhline(0.0, color="0.6", linewidth=0.4, zorder=0)
@@ -184,43 +185,62 @@ def force_figure(samples: pd.DataFrame, model: ModelParams, off: np.ndarray) -> 
     return fig
 
 
-#: Largest side of the force figure's inset, and its room for tick labels and title
-#: (fractions of the main axes).
-INSET_SIZE = 0.37
-INSET_LABELS = 0.1
-INSET_TITLE = 0.09
+#: Sizes (width, height) the force figure's inset may take, largest first, and its
+#: room for tick labels (left, below) and title (above), in fractions of the main axes.
+INSET_SIZES = sorted(
+    ((w, h) for w in (0.37, 0.3, 0.24, 0.2) for h in (0.37, 0.3, 0.24, 0.2)),
+    key=lambda s: -s[0] * s[1],
+)
+INSET_LEFT = 0.09
+INSET_BELOW = 0.065
+INSET_TITLE = 0.065
 
 
-def _inset_place(ax) -> tuple[float, float, float, float]:
-    """Put the inset in the far corner of the larger quadrant that the law leaves empty.
+def _axes_points(ax: Axes) -> np.ndarray:
+    """Every line of ``ax`` as points in axes fractions: its vertices and its segments' points."""
+    parts = [np.empty((0, 2))]
+    to_axes = ax.transAxes.inverted()
+    for line in ax.lines:
+        xy = to_axes.transform(line.get_transform().transform(line.get_xydata()))
+        xy = xy[np.isfinite(xy).all(axis=1)]
+        if len(xy) > 1:
+            along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
+            at = np.arange(0.0, along[-1], 0.005)
+            parts.append(
+                np.column_stack([np.interp(at, along, xy[:, 0]), np.interp(at, along, xy[:, 1])])
+            )
+        parts.append(xy)
+    return np.concatenate(parts)
 
-    The law (2) keeps P of the sign of v, so the quadrants v > 0 > P (lower
-    right) and v < 0 < P (upper left) hold no sample but the few next to the
-    origin; the inset goes into the larger one, clear of the zero lines,
-    its tick labels and title included. Returns (x, y, width, height) in
-    axes fractions.
+
+def _inset_place(ax: Axes) -> tuple[float, float, float, float]:
+    """Find a corner of ``ax`` where the inset, its tick labels and title cover no line.
+
+    The inset's sizes are tried from the largest, each in the corners in
+    turn (lower right, upper left, upper right, lower left). Returns (x, y,
+    width, height) in axes fractions; the largest in the lower right corner
+    where no corner is free.
     """
-    (v_lo, v_hi), (p_lo, p_hi) = ax.get_xlim(), ax.get_ylim()
-    fx = min(max(-v_lo / (v_hi - v_lo), 0.0), 1.0)
-    fy = min(max(-p_lo / (p_hi - p_lo), 0.0), 1.0)
-    edge = 0.03
-    right = (
-        min(INSET_SIZE, 1.0 - edge - fx - INSET_LABELS),
-        min(INSET_SIZE, fy - INSET_TITLE - INSET_LABELS),
-    )
-    left = (
-        min(INSET_SIZE, fx - edge - INSET_LABELS),
-        min(INSET_SIZE, 1.0 - edge - INSET_TITLE - fy - INSET_LABELS),
-    )
-    if min(left) > min(right):
-        return (edge + INSET_LABELS, 1.0 - edge - INSET_TITLE - left[1], *left)
-    if min(right) > 0.15:
-        return (1.0 - edge - right[0], INSET_LABELS, *right)
-    return (1.0 - edge - INSET_SIZE, INSET_LABELS, INSET_SIZE, INSET_SIZE)
+    points = _axes_points(ax)
+    edge = 0.02
+    left, bottom = edge + INSET_LEFT, edge + INSET_BELOW
+    for width, height in INSET_SIZES:
+        right, top = 1.0 - edge - width, 1.0 - edge - INSET_TITLE - height
+        for x, y in ((right, bottom), (left, top), (right, top), (left, bottom)):
+            x0, y0 = x - INSET_LEFT, y - INSET_BELOW
+            x1, y1 = x + width, y + height + INSET_TITLE
+            inside = (points[:, 0] > x0) & (points[:, 0] < x1)
+            if not np.any(inside & (points[:, 1] > y0) & (points[:, 1] < y1)):
+                return (x, y, width, height)
+    width, height = INSET_SIZES[0]
+    return (1.0 - edge - width, bottom, width, height)
 
 
-def _inset_limits(v, force, off, model: ModelParams):
-    """Velocity and force ranges that hold the origin and every off-law sample."""
+def _inset_limits(v, force, off, model: ModelParams, main: Axes):
+    """Velocity and force ranges that hold the origin and every off-law sample.
+
+    They stay within those of the ``main`` axes: the inset zooms in, never out.
+    """
     span = float(np.max(np.abs(v))) or 1.0
     v_off = v[off]
     v_lo, v_hi = min(0.0, *v_off) if v_off.size else 0.0, max(0.0, *v_off) if v_off.size else 0.0
@@ -231,7 +251,8 @@ def _inset_limits(v, force, off, model: ModelParams):
     p_lo = min(*law, *force[near]) if near.any() else min(law)
     p_hi = max(*law, *force[near]) if near.any() else max(law)
     pad = 0.1 * ((p_hi - p_lo) or 1.0)
-    return (v_lo, v_hi), (p_lo - pad, p_hi + pad)
+    (x_lo, x_hi), (y_lo, y_hi) = main.get_xlim(), main.get_ylim()
+    return (max(v_lo, x_lo), min(v_hi, x_hi)), (max(p_lo - pad, y_lo), min(p_hi + pad, y_hi))
 
 
 def _draw_force(ax, v, force, crossing, off, model: ModelParams, v_min, v_max) -> None:
