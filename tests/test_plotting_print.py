@@ -185,3 +185,13 @@ def test_the_checks_find_each_defect():
     assert any("offset text" in d for d in defects)
     assert any("covers" in d for d in defects)
     assert any("outside the canvas" in d for d in defects)
+
+
+def test_an_inset_is_labelled_in_the_units_of_its_panel():
+    fig = _case_figures(CASES["tiny"])["force"]  # forces of 10^-4 and below
+    figure_defects(fig)  # draws it
+    main = fig.axes[0]
+    inset = main.child_axes[0]
+    assert main.get_ylabel().endswith(r"($\times 10^{-3}$)")
+    labels = [t.get_text() for t in inset.yaxis.get_ticklabels() if t.get_text()]
+    assert labels and all(len(label.lstrip("\N{MINUS SIGN}")) <= 4 for label in labels), labels

@@ -263,24 +263,30 @@ class _Scaled(mpl.ticker.ScalarFormatter):
         return ""
 
 
-def _linear_ticks(axis: Axis) -> None:
+def _linear_ticks(axis: Axis, exponent: int | None = None) -> int:
     """Plain tick labels, or labels in units of 10^n stated in the axis label.
 
     Where the largest value on a labelled axis is below 10^-2 or from 10^4
     up, its ticks are written in units of 10^n (n = the largest value's
-    order of magnitude) and the label ends in "(x10^n)"; every other axis is
-    labelled in plain numbers. No axis gets an offset text.
+    order of magnitude) and the label ends in "(x10^n)"; an unlabelled
+    axis takes the ``exponent`` of the axis it zooms into (an inset's);
+    every other axis is labelled in plain numbers. No axis gets an offset
+    text. Returns the n used (0 for plain numbers).
     """
-    size = float(np.max(np.abs(axis.get_view_interval())))
-    exponent = math.floor(math.log10(size)) if size > 0 else 0
     label = axis.get_label_text()
-    if label and not -3 < exponent < 4:
+    if exponent is None:
+        size = float(np.max(np.abs(axis.get_view_interval())))
+        exponent = math.floor(math.log10(size)) if size > 0 else 0
+        exponent = exponent if label and not -3 < exponent < 4 else 0
+    if exponent:
         axis.set_major_formatter(_Scaled(exponent))
-        axis.set_label_text(rf"{label} ($\times 10^{{{exponent}}}$)")
+        if label:
+            axis.set_label_text(rf"{label} ($\times 10^{{{exponent}}}$)")
     else:
         formatter = mpl.ticker.ScalarFormatter(useOffset=False)
         formatter.set_scientific(False)
         axis.set_major_formatter(formatter)
+    return exponent
 
 
 def _shown(subs: tuple[float, ...], lo: float, hi: float) -> int:
@@ -352,23 +358,29 @@ def finish(fig: Figure) -> None:
     """Set the ticks of every axis of ``fig`` once its data are drawn.
 
     Log axes get readable labels and minor ticks (:func:`_log_ticks`), linear
-    ones plain labels without an offset text (:func:`_linear_ticks`), and no
-    major tick stays a hair inside an axis end (:func:`_clear_corners`).
+    ones plain labels without an offset text (:func:`_linear_ticks`; an
+    inset in the units of its parent axes), and no major tick stays a hair
+    inside an axis end (:func:`_clear_corners`).
     """
-    todo: list[Any] = list(fig.axes)
+    todo: list[tuple[Any, list[int | None]]] = [(ax, [None, None]) for ax in fig.axes]
     while todo:
-        ax = todo.pop(0)
-        todo.extend(ax.child_axes)
+        ax, inherited = todo.pop(0)
         if not (ax.get_visible() and ax.axison):
             continue
         width, height = ax.get_position().size * fig.get_size_inches()
+        exponents: list[int | None] = []
         # room each tick label of a log axis needs: a number's width, a line's height
-        for axis, length, room in ((ax.xaxis, width, 0.4), (ax.yaxis, height, 0.18)):
+        for axis, length, room, exponent in (
+            (ax.xaxis, width, 0.4, inherited[0]),
+            (ax.yaxis, height, 0.18, inherited[1]),
+        ):
             if axis.get_scale() == "log":
                 _log_ticks(axis, length, room)
+                exponents.append(None)
             else:
-                _linear_ticks(axis)
+                exponents.append(_linear_ticks(axis, exponent))
             _clear_corners(ax, axis, length)
+        todo.extend((child, exponents) for child in ax.child_axes)
 
 
 def exact_under(ax, x: np.ndarray, y: np.ndarray) -> None:
