@@ -9,6 +9,7 @@ from __future__ import annotations
 import matplotlib as mpl
 import numpy as np
 import pandas as pd
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from piperobot.config import ModelParams
@@ -23,6 +24,9 @@ from piperobot.plotting.style import (
     TEXT_WIDTH,
     caption_below,
     exact_under,
+    finish,
+    legend_above,
+    legend_height,
     panels,
     title_above,
 )
@@ -53,10 +57,15 @@ def dynamics_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) ->
     with mpl.rc_context(STYLE):
         fig, axes = panels(
             TEXT_WIDTH,
-            0.62 * TEXT_WIDTH,
+            1.25,
             2,
             2,
-            dict(left=0.075, right=0.985, bottom=0.125, top=0.95, wspace=0.2, hspace=0.62),
+            left=0.5,
+            right=0.1,
+            bottom=0.52,
+            top=legend_height(2, 2) if exact is not None else 0.1,
+            wspace=0.5,
+            hspace=0.78,
         )
         for ax, (column, caption, ylabel) in zip(axes, contents, strict=True):
             if exact is not None:
@@ -68,6 +77,7 @@ def dynamics_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) ->
             caption_below(ax, caption)
         if exact is not None:
             _exact_legend(fig)
+        finish(fig)
     return fig
 
 
@@ -76,14 +86,7 @@ def _exact_legend(fig: Figure) -> None:
         mpl.lines.Line2D([], [], color=LINE_COLOR, linewidth=0.8),
         mpl.lines.Line2D([], [], color=EXACT_COLOR, linewidth=2.2),
     ]
-    fig.legend(
-        handles,
-        ["computed", "exact"],
-        loc="upper center",
-        ncols=2,
-        bbox_to_anchor=(0.5, 1.0),
-        handlelength=2.5,
-    )
+    legend_above(fig, handles, ["computed", "exact"], 2, handlelength=2.5)
 
 
 def phase_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) -> Figure:
@@ -102,10 +105,14 @@ def phase_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) -> Fi
     with mpl.rc_context(STYLE):
         fig, axes = panels(
             TEXT_WIDTH,
-            0.38 * TEXT_WIDTH,
+            1.48,
             1,
             3,
-            dict(left=0.07, right=0.99, bottom=0.28, top=0.9, wspace=0.32),
+            left=0.45,
+            right=0.08,
+            bottom=0.7,
+            top=legend_height(2, 2) if exact is not None else 0.1,
+            wspace=0.5,
         )
         for ax, (xcol, ycol, caption, xlabel, ylabel) in zip(axes, contents, strict=True):
             if exact is not None:
@@ -116,6 +123,7 @@ def phase_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) -> Fi
             caption_below(ax, caption)
         if exact is not None:
             _exact_legend(fig)
+        finish(fig)
     return fig
 
 
@@ -141,35 +149,98 @@ def force_figure(samples: pd.DataFrame, model: ModelParams, off: np.ndarray) -> 
     v = samples["v"].to_numpy()
     force = samples["P"].to_numpy()
     crossing = samples["crossing"].to_numpy()
+    entries = 2 + int(crossing.any()) + int(off.any())
     with mpl.rc_context(STYLE):
         fig, (ax,) = panels(
             0.55 * TEXT_WIDTH,
-            0.47 * TEXT_WIDTH,
+            2.5,
             1,
             1,
-            dict(left=0.14, right=0.975, bottom=0.12, top=0.975),
+            left=0.5,
+            right=0.1,
+            bottom=0.38,
+            top=legend_height(entries, 2),
         )
         ax.set_xlabel(r"$\dot{x}$")
         ax.set_ylabel("$P$")
         _draw_force(ax, v, force, crossing, off, model, v.min(), v.max())
         ax.axhline(0.0, color="0.6", linewidth=0.4, zorder=0)
         ax.axvline(0.0, color="0.6", linewidth=0.4, zorder=0)
-        ax.legend(loc="upper left", handlelength=1.8)
-        (v_lo, v_hi), (p_lo, p_hi) = _inset_limits(v, force, off, model)
-        inset = ax.inset_axes((0.6, 0.07, 0.37, 0.37))
+        # above the panel: the zero lines cross every corner of it
+        legend_above(fig, *ax.get_legend_handles_labels(), 2, handlelength=1.8)
+        (v_lo, v_hi), (p_lo, p_hi) = _inset_limits(v, force, off, model, ax)
+        inset = ax.inset_axes(_inset_place(ax))
         _draw_force(inset, v, force, crossing, off, model, v_lo, v_hi)
         inset.axhline(0.0, color="0.6", linewidth=0.4, zorder=0)
         inset.axvline(0.0, color="0.6", linewidth=0.4, zorder=0)
         inset.set_xlim(v_lo, v_hi)
         inset.set_ylim(p_lo, p_hi)
         inset.tick_params(labelsize=5.5)
+        # few ticks: the inset is an inch wide, its labels may take five digits
+        for axis in (inset.xaxis, inset.yaxis):
+            axis.set_major_locator(mpl.ticker.MaxNLocator(nbins=3, steps=[1, 2, 3, 4, 5, 10]))
         title_above(inset, "near the origin", 6.0)
         ax.indicate_inset_zoom(inset, edgecolor="0.4", linewidth=0.5)
+        finish(fig)
     return fig
 
 
-def _inset_limits(v, force, off, model: ModelParams):
-    """Velocity and force ranges that hold the origin and every off-law sample."""
+#: Sizes (width, height) the force figure's inset may take, largest first, and its
+#: room for tick labels (left, below) and title (above), in fractions of the main axes.
+INSET_SIZES = sorted(
+    ((w, h) for w in (0.37, 0.3, 0.24, 0.2) for h in (0.37, 0.3, 0.24, 0.2)),
+    key=lambda s: -s[0] * s[1],
+)
+INSET_LEFT = 0.09
+INSET_BELOW = 0.065
+INSET_TITLE = 0.065
+
+
+def _axes_points(ax: Axes) -> np.ndarray:
+    """Every line of ``ax`` as points in axes fractions: its vertices and its segments' points."""
+    parts = [np.empty((0, 2))]
+    to_axes = ax.transAxes.inverted()
+    for line in ax.lines:
+        xy = to_axes.transform(line.get_transform().transform(line.get_xydata()))
+        xy = xy[np.isfinite(xy).all(axis=1)]
+        if len(xy) > 1:
+            along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
+            at = np.arange(0.0, along[-1], 0.005)
+            parts.append(
+                np.column_stack([np.interp(at, along, xy[:, 0]), np.interp(at, along, xy[:, 1])])
+            )
+        parts.append(xy)
+    return np.concatenate(parts)
+
+
+def _inset_place(ax: Axes) -> tuple[float, float, float, float]:
+    """Find a corner of ``ax`` where the inset, its tick labels and title cover no line.
+
+    The inset's sizes are tried from the largest, each in the corners in
+    turn (lower right, upper left, upper right, lower left). Returns (x, y,
+    width, height) in axes fractions; the largest in the lower right corner
+    where no corner is free.
+    """
+    points = _axes_points(ax)
+    edge = 0.02
+    left, bottom = edge + INSET_LEFT, edge + INSET_BELOW
+    for width, height in INSET_SIZES:
+        right, top = 1.0 - edge - width, 1.0 - edge - INSET_TITLE - height
+        for x, y in ((right, bottom), (left, top), (right, top), (left, bottom)):
+            x0, y0 = x - INSET_LEFT, y - INSET_BELOW
+            x1, y1 = x + width, y + height + INSET_TITLE
+            inside = (points[:, 0] > x0) & (points[:, 0] < x1)
+            if not np.any(inside & (points[:, 1] > y0) & (points[:, 1] < y1)):
+                return (x, y, width, height)
+    width, height = INSET_SIZES[0]
+    return (1.0 - edge - width, bottom, width, height)
+
+
+def _inset_limits(v, force, off, model: ModelParams, main: Axes):
+    """Velocity and force ranges that hold the origin and every off-law sample.
+
+    They stay within those of the ``main`` axes: the inset zooms in, never out.
+    """
     span = float(np.max(np.abs(v))) or 1.0
     v_off = v[off]
     v_lo, v_hi = min(0.0, *v_off) if v_off.size else 0.0, max(0.0, *v_off) if v_off.size else 0.0
@@ -180,7 +251,8 @@ def _inset_limits(v, force, off, model: ModelParams):
     p_lo = min(*law, *force[near]) if near.any() else min(law)
     p_hi = max(*law, *force[near]) if near.any() else max(law)
     pad = 0.1 * ((p_hi - p_lo) or 1.0)
-    return (v_lo, v_hi), (p_lo - pad, p_hi + pad)
+    (x_lo, x_hi), (y_lo, y_hi) = main.get_xlim(), main.get_ylim()
+    return (max(v_lo, x_lo), min(v_hi, x_hi)), (max(p_lo - pad, y_lo), min(p_hi + pad, y_hi))
 
 
 def _draw_force(ax, v, force, crossing, off, model: ModelParams, v_min, v_max) -> None:
