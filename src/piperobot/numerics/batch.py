@@ -23,9 +23,9 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import Case
-from piperobot.numerics.integrators import newmark_stepper, reduced_step
+from piperobot.numerics.integrators import newmark_factors, newmark_stepper, reduced_step
 from piperobot.numerics.interpolation import hermite_interpolate
-from piperobot.numerics.methods import initial_acceleration, last_full_start, loop_samples
+from piperobot.numerics.methods import last_full_start, loop_samples, start_acceleration
 from piperobot.numerics.model import forward_phase
 
 
@@ -86,11 +86,13 @@ def drift_last_period_batch(cases: Sequence[Case]) -> np.ndarray:
 
 @dataclass
 class _Running:
-    """The cases still running: one entry per case in every array.
+    """The cases still running: one entry per case along the last axis of every array.
 
-    Besides the state, each case carries the signs of v and the
-    coefficient law (4) gives for its next step, so that a step only
-    recomputes the few coefficients that change.
+    Besides the state, each case carries what law (4) chose for its next
+    step: the sign of v the choice is for (+1.0 forward, -1.0 backward),
+    the coefficient c and the Newmark factor 1 + gamma T c, and the same
+    for either choice in a table (backward in row 0, forward in row 1), so
+    that a switch is a look-up.
     """
 
     case: np.ndarray  # position in the input sequence
@@ -98,67 +100,98 @@ class _Running:
     x: np.ndarray
     v: np.ndarray
     a: np.ndarray
-    positive: np.ndarray  # v > 0
-    negative: np.ndarray  # v < 0
-    forward: np.ndarray  # law (4) picks 2 h2 for the next step
-    c: np.ndarray  # coefficient of the next step
+    sign: np.ndarray
+    c: np.ndarray
+    denominator: np.ndarray
+    sign_table: np.ndarray  # shape (2, cases), as the three below
+    c_table: np.ndarray
+    denominator_table: np.ndarray
     T: np.ndarray
+    predictor_factor: np.ndarray  # (1 - gamma) T, from newmark_factors
+    beta_step_squared: np.ndarray  # beta T^2, from newmark_factors
     t_end: np.ndarray
     last_full_start: np.ndarray
     f: np.ndarray
     omega: np.ndarray
-    c_forward: np.ndarray
-    c_backward: np.ndarray
     improved: np.ndarray
     t_query: np.ndarray  # t_end - period until a step passes it, then +inf
     anchor: np.ndarray  # full steps end at anchor + steps * T (see step_loop)
     steps: np.ndarray  # full steps since anchor, as floats
 
     def keep(self, rows: np.ndarray) -> _Running:
-        """Restrict every array to ``rows`` (a boolean mask or an order)."""
-        return _Running(*(getattr(self, field.name)[rows] for field in fields(self)))
+        """Restrict every array to ``rows`` (indices, in the order wanted)."""
+        # take keeps the tables C-contiguous (indexing [..., rows] would not),
+        # so that choose_phase can look them up flattened without a copy
+        return _Running(*(getattr(self, f.name).take(rows, axis=-1) for f in fields(self)))
+
+    def choose_phase(self, rows: np.ndarray, forward: np.ndarray) -> None:
+        """Give ``rows`` the phase law (4) chose, ``forward`` (bool, one per row)."""
+        entries = forward * self.case.size + rows  # into the tables, flattened
+        for chosen, table in (
+            (self.sign, self.sign_table),
+            (self.c, self.c_table),
+            (self.denominator, self.denominator_table),
+        ):
+            chosen[rows] = table.ravel().take(entries)
+
+    def quiet_steps(self) -> int:
+        """Count the steps from now in which no case can start its last step or pass t_query.
+
+        Each step advances t by at most T (a full step, up to rounding) and a
+        case's last step starts after ``last_full_start``, so the case
+        nearest to either mark needs at least this many steps to reach it;
+        one step is kept in hand for the rounding of t.
+        """
+        margin = np.minimum(self.last_full_start, self.t_query) - self.t
+        fewest = float(np.min(margin / self.T))
+        return max(int(fewest) - 1, 0) if math.isfinite(fewest) else 0
 
 
 def _start(cases: Sequence[Case]) -> _Running:
-    def column(values) -> np.ndarray:
-        return np.array(list(values), dtype=np.float64)
-
-    models = [item.model for item in cases]
-    T = column(item.time_step for item in cases)
-    t_end = column(item.t_end for item in cases)
-    t_query = column(item.t_end - p.period for item, p in zip(cases, models, strict=True))
-    v, a = column(p.v0 for p in models), column(initial_acceleration(p) for p in models)
-    c_forward = column(2.0 * p.h2 for p in models)
-    c_backward = column(2.0 * p.h1 for p in models)
-    positive, negative = v > 0.0, v < 0.0
-    forward = forward_phase(v, a)
+    n = len(cases)
+    # one pass over the cases, one row of floats each
+    rows = [
+        (item.time_step, item.periods, p.period, p.f, p.omega, p.h1, p.h2, p.x0, p.v0)
+        for item in cases
+        for p in (item.model,)
+    ]
+    T, periods, period, f, omega, h1, h2, x0, v0 = np.array(rows, dtype=np.float64).reshape(n, 9).T
+    t_end = periods * period  # Case.t_end, operation for operation
+    t_query = t_end - period
+    c_forward, c_backward = 2.0 * h2, 2.0 * h1
+    a0 = start_acceleration(f, v0, c_forward, c_backward)
+    predictor_factor, _, beta_step_squared = newmark_factors(T, 0.0)
+    c_table = np.array([c_backward, c_forward])
     run = _Running(
-        case=np.arange(len(cases)),
-        t=np.zeros(len(cases)),
-        x=column(p.x0 for p in models),
-        v=v,
-        a=a,
-        positive=positive,
-        negative=negative,
-        forward=forward,
-        c=np.where(forward, c_forward, c_backward),
+        case=np.arange(n),
+        t=np.zeros(n),
+        x=x0,
+        v=v0.copy(),
+        a=a0,
+        sign=np.empty(n),
+        c=np.empty(n),
+        denominator=np.empty(n),
+        sign_table=np.array([np.full(n, -1.0), np.full(n, 1.0)]),
+        c_table=c_table,
+        denominator_table=newmark_factors(T, c_table)[1],
         T=T,
+        predictor_factor=predictor_factor,
+        beta_step_squared=beta_step_squared,
         t_end=t_end,
         last_full_start=last_full_start(t_end, T),
-        f=column(p.f for p in models),
-        omega=column(p.omega for p in models),
-        c_forward=c_forward,
-        c_backward=c_backward,
+        f=f,
+        omega=omega,
         improved=np.array([item.method == "improved" for item in cases], dtype=bool),
         # shorter than a period: no x(t_end - period), the drift stays NaN
         t_query=np.where(t_query >= 0.0, t_query, math.inf),
-        anchor=np.zeros(len(cases)),
-        steps=np.zeros(len(cases)),
+        anchor=np.zeros(n),
+        steps=np.zeros(n),
     )
+    run.choose_phase(np.arange(n), forward_phase(v0, a0))
     # Cases with the same phase step w*T (and method) share the phase w*t
     # of their steps, and np.sin runs about twice as fast when neighbouring
     # arguments fall in the same quarter period: keep such cases together.
-    return run.keep(np.lexsort((run.improved, run.omega * T)))
+    return run.keep(np.lexsort((run.improved, omega * T)))
 
 
 def _run(
@@ -170,6 +203,14 @@ def _run(
     (initial state included) is appended to ``history`` as the tuple
     ``(case, t, x, v, a, coef, crossing)`` of arrays, unless it is None;
     ``coef`` is the coefficient of the step that ended at the sample.
+
+    Most steps of most cases are full steps that keep the sign of v, and
+    the loop is written for them: whole-array arithmetic (the time, the
+    forcing, the Newmark update, and the product sign * v1 that tells which
+    cases left the sign their coefficient was chosen for), then work on
+    index arrays only for the few cases that left it. A case's last step
+    and the step past t_end - period are looked for only once
+    :meth:`_Running.quiet_steps` says that one of them can come.
     """
     run = _start(cases)
     x_end = np.full(len(cases), math.nan)
@@ -177,54 +218,104 @@ def _run(
     if history is not None:
         no_crossing = np.zeros(len(cases), dtype=bool)
         history.append((run.case, run.t, run.x, run.v, run.a, run.c.copy(), no_crossing))
+    # Scratch arrays, sliced to the cases still running: allocating arrays
+    # of this size costs about as much as the arithmetic on them. The time
+    # and the forcing (which the step turns into a1) take turns in two
+    # buffers each, so that a step never writes over the state it starts
+    # from; the samples of a history are kept, so there they are new arrays.
+    size = len(cases)
+    scratch, scratch_flags = np.empty(size), np.empty(size, dtype=bool)
+    turns = [(np.empty(size), np.empty(size)) for _ in range(2)]
+    quiet = 0
+    iteration = 0
     while run.case.size:
-        t, x, v, a = run.t, run.x, run.v, run.a
-        final = t > run.last_full_start
-        any_final = final.any()
-        steps = run.steps + 1.0
-        t1 = run.anchor + steps * run.T
-        if any_final:
-            s = np.where(final, run.t_end - t, run.T)
-            t1 = np.where(final, t + s, t1)
+        n = run.case.size
+        product, left_flags = scratch[:n], scratch_flags[:n]
+        if history is None:
+            t_buffer, force_buffer = (buffer[:n] for buffer in turns[iteration % 2])
         else:
-            s = run.T
-        x1, v1, a1 = newmark_stepper(s, run.c)(x, v, a, run.f * np.sin(run.omega * t1))
+            t_buffer, force_buffer = np.empty(n), np.empty(n)
+        iteration += 1
+        t, x, v, a = run.t, run.x, run.v, run.a
+        if quiet == 0:
+            quiet = run.quiet_steps()
+        watch = quiet == 0  # a case may take its last step or pass t_query now
+        quiet = max(quiet - 1, 0)
+        c = run.c
 
-        positive, negative = v1 > 0.0, v1 < 0.0
-        crossed = run.improved & ((run.positive & negative) | (run.negative & positive))
-        if crossed.any():
-            i = np.flatnonzero(crossed)
-            t1[i], x1[i], v1[i], a1[i] = reduced_step(
-                t[i], x[i], v[i], a[i], s[i], x1[i], v1[i], a1[i]
+        np.add(run.steps, 1.0, out=run.steps)
+        t1 = np.multiply(run.steps, run.T, out=t_buffer)
+        t1 += run.anchor
+        force = np.multiply(run.omega, t1, out=force_buffer)
+        np.sin(force, out=force)
+        force *= run.f
+        factors = (run.predictor_factor, run.denominator, run.beta_step_squared)
+        x1, v1, a1 = newmark_stepper(run.T, c, factors)(x, v, a, force)
+        final = np.flatnonzero(t > run.last_full_start) if watch else _NONE
+        if final.size:  # the last step, shortened to end at t_end
+            s_final = run.t_end[final] - t[final]
+            t1[final] = t[final] + s_final
+            force_final = run.f[final] * np.sin(run.omega[final] * t1[final])
+            x1[final], v1[final], a1[final] = newmark_stepper(s_final, c[final])(
+                x[final], v[final], a[final], force_final
             )
-            positive[i] = negative[i] = False
-            run.anchor[i], steps[i] = t1[i], 0.0
-        if any_final:
-            last = final & ~crossed
+
+        # the cases whose v1 left the sign their coefficient was chosen for:
+        # v1 <= 0 forward, v1 >= 0 backward (NaN goes on unseen: such a run
+        # is refused by check_finite or gives a NaN drift anyway)
+        np.multiply(run.sign, v1, out=product)
+        np.less_equal(product, 0.0, out=left_flags)
+        left = np.flatnonzero(left_flags)
+        # a strict change of sign: v0 had the phase's sign (it was not 0)
+        crossed = left[(product[left] < 0.0) & (v[left] != 0.0) & run.improved[left]]
+        if crossed.size:
+            s = run.T[crossed]
+            if final.size:  # a last step that crosses is reduced from its own length
+                at_end = np.isin(crossed, final, assume_unique=True)
+                s[at_end] = run.t_end[crossed[at_end]] - t[crossed[at_end]]
+            t1[crossed], x1[crossed], v1[crossed], a1[crossed] = reduced_step(
+                t[crossed],
+                x[crossed],
+                v[crossed],
+                a[crossed],
+                s,
+                x1[crossed],
+                v1[crossed],
+                a1[crossed],
+            )
+            run.anchor[crossed], run.steps[crossed] = t1[crossed], 0.0
+        if final.size:
+            last = np.setdiff1d(final, crossed, assume_unique=True)
             t1[last] = run.t_end[last]  # t + (t_end - t) can miss t_end by one rounding
 
-        passed = t1 > run.t_query
-        if passed.any():
+        if watch and (passed := np.flatnonzero(t1 > run.t_query)).size:
             # the step that contains t_end - period, picked as hermite_displacement does
-            j = np.flatnonzero(passed)
-            x_back[run.case[j]] = hermite_interpolate(
-                t[j], x[j], v[j], t1[j], x1[j], v1[j], run.t_query[j]
+            x_back[run.case[passed]] = hermite_interpolate(
+                t[passed],
+                x[passed],
+                v[passed],
+                t1[passed],
+                x1[passed],
+                v1[passed],
+                run.t_query[passed],
             )
-            run.t_query[j] = math.inf
+            run.t_query[passed] = math.inf
         if history is not None:
-            history.append((run.case, t1, x1, v1, a1, run.c.copy(), crossed))
+            crossing = np.zeros(n, dtype=bool)
+            crossing[crossed] = True
+            history.append((run.case, t1, x1, v1, a1, c.copy(), crossing))
 
-        # eq (4) for the next step; only the cases whose choice flips need a new c
-        forward = forward_phase(v1, a1)
-        flipped = forward != run.forward
-        if flipped.any():
-            k = np.flatnonzero(flipped)
-            run.c[k] = np.where(forward[k], run.c_forward[k], run.c_backward[k])
-        run.t, run.x, run.v, run.a, run.steps = t1, x1, v1, a1, steps
-        run.positive, run.negative, run.forward = positive, negative, forward
+        # eq (4) for the next step: only the cases that left their sign can switch
+        run.choose_phase(left, forward_phase(v1[left], a1[left]))
+        run.t, run.x, run.v, run.a = t1, x1, v1, a1
 
         # a full step ends short of t_end, so only a last step can finish a case
-        if any_final and (done := t1 >= run.t_end).any():
+        if final.size and (done := final[t1[final] >= run.t_end[final]]).size:
             x_end[run.case[done]] = x1[done]
-            run = run.keep(~done)
+            running = np.ones(n, dtype=bool)
+            running[done] = False
+            run = run.keep(np.flatnonzero(running))
     return x_end, x_back
+
+
+_NONE = np.zeros(0, dtype=np.intp)

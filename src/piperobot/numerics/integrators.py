@@ -26,13 +26,38 @@ GAMMA = 0.5
 Value = TypeVar("Value", float, np.ndarray)
 
 
-def newmark_stepper(s: Value, c: Value) -> Callable[..., tuple[Value, Value, Value]]:
+def newmark_factors(s: Value, c: Value) -> tuple[Value, Value, Value]:
+    """Return the factors of a Newmark step that depend on ``s`` and ``c`` alone.
+
+    ``((1 - gamma) s, 1 + gamma s c, beta s^2)``, each evaluated as the
+    formulas of spec section 2 write it.
+    """
+    return (1.0 - GAMMA) * s, 1.0 + GAMMA * s * c, BETA * (s * s)
+
+
+def newmark_stepper(
+    s: Value, c: Value, factors: tuple[Value, Value, Value] | None = None
+) -> Callable[..., tuple[Value, Value, Value]]:
     """Return the Newmark step (beta = 1/4, gamma = 1/2) of length ``s`` with coefficient ``c``.
 
-    The factors that depend on ``s`` and ``c`` alone are computed here once,
-    so a loop of equal steps pays only for the update itself. They are the
-    spec's subexpressions, evaluated in the same order as the formulas of
-    section 2, so the results equal those formulas to the last bit.
+    The factors that depend on ``s`` and ``c`` alone (:func:`newmark_factors`)
+    are computed once, here or by the caller, so a loop of equal steps pays
+    only for the update itself.
+
+    The update takes 12 operations where the formulas of spec section 2, as
+    written, take 17, and gives the same bits. With gamma = 1 - gamma = 1/2
+    and 1/2 - beta = beta = 1/4, both weighted sums of the accelerations are
+    a power of two times a0 + a1; a product with a power of two is exact, so
+    ``s (a0/2 + a1/2)`` equals ``(s/2) (a0 + a1)`` and
+    ``s^2 (a0/4 + a1/4)`` equals ``(s^2/4) (a0 + a1)`` to the last bit
+    (unless an acceleration is subnormal, below 2.2e-308, or a0 + a1
+    overflows). Another beta or gamma would need the formulas as written.
+
+    The update is written in augmented assignments: on floats they are the
+    plain arithmetic, on arrays they work in place, so a step on arrays
+    allocates two results and two temporaries instead of one array per
+    operation (an allocation of a large array can cost as much as the
+    operation). An array ``force1`` is overwritten: it becomes ``a1``.
 
     Parameters
     ----------
@@ -40,6 +65,9 @@ def newmark_stepper(s: Value, c: Value) -> Callable[..., tuple[Value, Value, Val
         Step length.
     c : float or ndarray
         Friction coefficient 2h, held over the step.
+    factors : tuple, optional
+        ``newmark_factors(s, c)``, when the caller keeps them (the batch
+        solver keeps them per case and renews them only where c changes).
 
     Returns
     -------
@@ -50,14 +78,28 @@ def newmark_stepper(s: Value, c: Value) -> Callable[..., tuple[Value, Value, Val
         step's end t1 = t0 + s. Floats and arrays (one entry per case) mix
         by numpy broadcasting.
     """
-    predictor_factor = (1.0 - GAMMA) * s
-    denominator = 1.0 + GAMMA * s * c
-    s_squared = s * s
+    if factors is None:
+        factors = newmark_factors(s, c)
+    predictor_factor, denominator, beta_s_squared = factors
 
     def step(x0: Value, v0: Value, a0: Value, force1: Value) -> tuple[Value, Value, Value]:
-        a1 = (force1 - c * (v0 + predictor_factor * a0)) / denominator
-        v1 = v0 + s * ((1.0 - GAMMA) * a0 + GAMMA * a1)
-        x1 = x0 + s * v0 + s_squared * ((0.5 - BETA) * a0 + BETA * a1)
+        # a1 = (force1 - c (v0 + (1 - gamma) s a0)) / (1 + gamma s c)
+        friction = predictor_factor * a0
+        friction += v0
+        friction *= c
+        a1 = force1
+        a1 -= friction
+        a1 /= denominator
+        # (1 - gamma) a0 + gamma a1 and (1/2 - beta) a0 + beta a1, up to a power of two
+        both = a0 + a1
+        # v1 = v0 + s ((1 - gamma) a0 + gamma a1)
+        v1 = predictor_factor * both
+        v1 += v0
+        # x1 = x0 + s v0 + s^2 ((1/2 - beta) a0 + beta a1)
+        x1 = s * v0
+        x1 += x0
+        both *= beta_s_squared
+        x1 += both
         return x1, v1, a1
 
     return step
@@ -88,6 +130,8 @@ def newmark_step(
         v1 = v0 + s ((1 - gamma) a0 + gamma a1),
         x1 = x0 + s v0 + s^2 ((1/2 - beta) a0 + beta a1).
     """
+    if isinstance(force1, np.ndarray):
+        force1 = force1.copy()  # the step overwrites an array force1
     return newmark_stepper(s, c)(x0, v0, a0, force1)
 
 

@@ -16,7 +16,7 @@ import pandas as pd
 
 from piperobot.config import MERGE_FRACTION, Case, ModelParams
 from piperobot.numerics.integrators import newmark_stepper, reduced_step
-from piperobot.numerics.model import forward_phase, friction_coefficient
+from piperobot.numerics.model import forward_phase
 from piperobot.numerics.samples import samples_frame
 
 
@@ -223,8 +223,17 @@ def _steps_keeping_sign(step, forward, t, x, v, a, anchor, k, T, last_start, f, 
 
 def initial_acceleration(p: ModelParams) -> float:
     """Acceleration at t = 0 from eq (1), with the coefficient law (4) picks there."""
-    force0 = p.f * math.sin(0.0)
-    return force0 - friction_coefficient(p, p.v0, force0) * p.v0
+    return float(start_acceleration(p.f, p.v0, 2.0 * p.h2, 2.0 * p.h1))
+
+
+def start_acceleration(f, v0, c_forward, c_backward):
+    """Acceleration at t = 0 from eq (1) of one model (floats) or many (arrays).
+
+    f sin(0) - c v0, with c = ``c_forward`` (2 h2) where law (4) picks it at
+    the start and ``c_backward`` (2 h1) elsewhere.
+    """
+    force0 = f * math.sin(0.0)
+    return force0 - np.where(forward_phase(v0, force0), c_forward, c_backward) * v0
 
 
 def _to_array(values: list) -> np.ndarray:
