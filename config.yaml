@@ -18,6 +18,9 @@ cases:
   # figures continue at 13, in the paper's appendix
   # e.g. - {steps_per_period: 160, method: improved}
   extra: []
+  # the cases with figures: false are simulated and scored chunk_size at a
+  # time, one job per chunk, writing the same files as a job per case would
+  chunk_size: 50
 
 # auto: build results/paper/main.pdf when latexmk is installed; always | never.
 # The text discusses the four cases of the grid above: a config without them

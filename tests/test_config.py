@@ -69,3 +69,46 @@ def test_the_default_config_holds_the_specs_design_study():
     assert study.n_points == 240 and study.n_chunks == 1
     big = DesignStudy(omega={"num": 25_000}, chunk_size=2_500)
     assert big.n_points == 100_000 and big.n_chunks == 40  # tens of jobs, not 10^5
+
+
+def _sweep(count: int, chunk_size: int = 50, figures: bool = False) -> PipelineConfig:
+    extra = [
+        {"name": f"s{k}", "steps_per_period": 40 + k, "method": "improved", "figures": figures}
+        for k in range(count)
+    ]
+    return PipelineConfig(cases={"extra": extra, "chunk_size": chunk_size})
+
+
+def test_cases_without_figures_go_to_chunks_in_figure_order():
+    config = PipelineConfig(
+        cases={
+            "grid": {"steps_per_period": [40], "figures": False},
+            "extra": [
+                {"name": "drawn", "steps_per_period": 50, "method": "improved"},
+                *(
+                    {"name": f"s{k}", "T": 0.1, "method": "improved", "figures": False}
+                    for k in range(4)
+                ),
+            ],
+            "chunk_size": 3,
+        }
+    )
+    assert config.cases.with_figures() == ["drawn"]
+    assert config.cases.chunks() == [
+        ["n40-conventional", "n40-improved", "s0"],
+        ["s1", "s2", "s3"],
+    ]
+
+
+def test_the_job_count_counts_a_chunk_as_one_job():
+    drawn, chunked = _sweep(200, figures=True), _sweep(200)
+    # a case with figures: simulate, score and draw; 200 without: 4 chunks
+    assert drawn.job_count() - chunked.job_count() == 3 * 200 - 4
+    assert _sweep(200, chunk_size=1).job_count() - chunked.job_count() == 200 - 4
+
+
+@pytest.mark.parametrize("bad", [0, -1, 10_001, 2.5, "50"])
+def test_a_bad_chunk_size_is_refused_with_its_path(bad):
+    with pytest.raises(ValidationError) as error:
+        PipelineConfig(cases={"chunk_size": bad})
+    assert error.value.errors()[0]["loc"][:2] == ("cases", "chunk_size")

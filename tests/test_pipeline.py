@@ -180,6 +180,48 @@ def test_editing_one_case_reruns_only_that_case(two_builds):
     }
 
 
+CHUNKED = """\
+cases:
+  chunk_size: 2
+  extra:
+    - {name: drawn, steps_per_period: 50, method: improved, model: {h2: 0.2}}
+    - {name: chunked, steps_per_period: 50, method: improved, model: {h2: 0.2}, figures: false}
+    - {name: other, steps_per_period: 30, method: conventional, figures: false}
+    - {name: third, T: 0.05, method: improved, model: {v0: 0.5}, figures: false}
+"""
+
+
+def test_cases_without_figures_run_in_chunks_that_write_the_same_files(tmp_path, two_builds):
+    root = built_copy(two_builds, tmp_path / "piperobot")
+    (root / "chunked.yaml").write_text(NO_PDF + CHUNKED)
+    assert planned_jobs(root, "--configfile", "chunked.yaml") == {
+        "all": 1,
+        "compute_metrics": 1,
+        "make_tables": 1,
+        "plot_case": 1,
+        "simulate_case": 1,
+        "simulate_chunk_0": 1,
+        "simulate_chunk_1": 1,
+    }
+    snakemake(root, "--configfile", "chunked.yaml")
+    results = root / "results"
+    # the same case twice: "drawn" in jobs of its own, "chunked" in chunk 0
+    for folder, ext in (("simulations", "parquet"), ("metrics", "json")):
+        ours = (results / folder / f"drawn.{ext}").read_bytes()
+        assert (results / folder / f"chunked.{ext}").read_bytes() == ours
+    assert not (results / "figures" / "chunked").exists()
+    assert list(pd.read_csv(results / "metrics.csv").case)[-3:] == ["chunked", "other", "third"]
+    assert planned_jobs(root, "--configfile", "chunked.yaml") == {}
+    # editing a case reruns its chunk and the table, nothing else
+    edited = CHUNKED.replace("{v0: 0.5}", "{v0: 0.4}")
+    (root / "edited.yaml").write_text(NO_PDF + edited)
+    assert planned_jobs(root, "--configfile", "edited.yaml") == {
+        "all": 1,
+        "make_tables": 1,
+        "simulate_chunk_1": 1,
+    }
+
+
 def test_a_case_in_front_of_the_grid_redraws_no_other_figure(tmp_path, two_builds):
     root = built_copy(two_builds, tmp_path / "piperobot")
     figures = root / "results" / "figures"

@@ -14,9 +14,10 @@ jobs: 100
 latency-wait: 60
 # CPUs a group job may use at once: its jobs run this many at a time
 cores: 2
-# per-case jobs (simulate, score, draw) go to Slurm 100 at a time, design
-# chunks 10 at a time: a sweep of thousands of cases is tens of Slurm jobs
-group-components: {cases: 100, design: 10}
+# per-case jobs (simulate, score, draw) go to Slurm 100 at a time, chunks of
+# cases without figures and design chunks 10 at a time: a sweep of thousands
+# of cases is tens of Slurm jobs
+group-components: {cases: 100, chunks: 10, design: 10}
 default-resources:
   # SET THESE TWO for your site: `sacctmgr show associations user=$USER
   # format=account` lists your accounts, `sinfo -s` the partitions. (With an

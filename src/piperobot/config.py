@@ -280,10 +280,16 @@ class ExtraCase(StrictModel):
 
 
 class CaseList(StrictModel):
-    """The cases of a pipeline run: a grid, then extra items."""
+    """The cases of a pipeline run: a grid, then extra items.
+
+    The cases without figures are simulated and scored ``chunk_size`` at a
+    time, in one job per chunk on the batch solver; the cases with figures
+    take a job each to simulate, to score and to draw.
+    """
 
     grid: Grid = Grid()
     extra: list[ExtraCase] = []
+    chunk_size: Annotated[int, Field(ge=1, le=MAX_CASES)] = 50
 
     @model_validator(mode="after")
     def _unique_ids(self) -> CaseList:
@@ -317,8 +323,15 @@ class CaseList(StrictModel):
 
     def with_figures(self) -> list[str]:
         """Ids of the cases that draw figures, in figure order."""
-        flags = [self.grid.figures] * len(self.grid_ids()) + [x.figures for x in self.extra]
-        return [i for i, drawn in zip(self.ids(), flags, strict=True) if drawn]
+        return [i for i, drawn in zip(self.ids(), self._figure_flags(), strict=True) if drawn]
+
+    def chunks(self) -> list[list[str]]:
+        """Ids of the cases without figures, in figure order, ``chunk_size`` to a chunk job."""
+        ids = [i for i, drawn in zip(self.ids(), self._figure_flags(), strict=True) if not drawn]
+        return [ids[k : k + self.chunk_size] for k in range(0, len(ids), self.chunk_size)]
+
+    def _figure_flags(self) -> list[bool]:
+        return [self.grid.figures] * len(self.grid_ids()) + [x.figures for x in self.extra]
 
 
 class PaperSettings(StrictModel):
@@ -546,7 +559,7 @@ class PipelineConfig(StrictModel):
         if jobs > MAX_JOBS:
             raise ValueError(
                 f"the config makes about {jobs:,} jobs, over the limit of {MAX_JOBS:,}; use "
-                "fewer cases or figures, or a larger studies.design.chunk_size"
+                "fewer cases or figures, or a larger cases.chunk_size or studies.design.chunk_size"
             )
         self.case_list()  # each case within its bounds, with its overrides applied
         if problem := self.studies.design.damping_problem(self.model):
@@ -556,12 +569,13 @@ class PipelineConfig(StrictModel):
     def job_count(self) -> int:
         """Jobs the pipeline makes of this config, counted before any is planned.
 
-        Two per case (simulate, score), one per case with figures, one per
-        design chunk and per step size of the grid, and a fixed few for the
-        studies and the paper.
+        Three per case with figures (simulate, score, draw), one per chunk
+        of the cases without figures, one per design chunk and per step size
+        of the grid, and a fixed few for the studies and the paper.
         """
-        cases, drawn = len(self.cases.ids()), len(self.cases.with_figures())
-        return 2 * cases + drawn + self.studies.design.n_chunks + len(self.cases.grid_steps()) + 16
+        drawn, chunks = len(self.cases.with_figures()), len(self.cases.chunks())
+        grid_steps = len(self.cases.grid_steps())
+        return 3 * drawn + chunks + self.studies.design.n_chunks + grid_steps + 16
 
     def case_list(self) -> dict[str, Case]:
         """Cases by id, in figure order: the grid, then the extra items."""

@@ -1,4 +1,6 @@
-# Per case: simulate, score against the exact solution, draw its three figures.
+# Per case with figures: simulate, score against the exact solution, draw its
+# three figures. The cases without figures are simulated and scored a chunk
+# at a time, one job per chunk, which writes the same files.
 
 
 rule simulate_case:
@@ -8,6 +10,8 @@ rule simulate_case:
         samples=outputs.SAMPLES,
     log:
         "results/logs/simulate_case/{case}.log",
+    wildcard_constraints:
+        case=DRAWN_CASE,
     group:
         "cases"
     params:
@@ -25,6 +29,8 @@ rule compute_metrics:
         metrics=outputs.METRICS,
     log:
         "results/logs/compute_metrics/{case}.log",
+    wildcard_constraints:
+        case=DRAWN_CASE,
     group:
         "cases"
     params:
@@ -43,6 +49,8 @@ rule plot_case:
         **case_figures("png"),
     log:
         "results/logs/plot_case/{case}.log",
+    wildcard_constraints:
+        case=DRAWN_CASE,
     group:
         "cases"
     params:
@@ -50,3 +58,26 @@ rule plot_case:
         case=case_json,
     script:
         "../scripts/plot_case.py"
+
+
+for chunk, ids in enumerate(CASE_CHUNKS):
+
+    rule:
+        name:
+            f"simulate_chunk_{chunk}"
+        input:
+            code=script_code("simulate_chunk"),
+        output:
+            samples=expand(outputs.SAMPLES, case=ids),
+            metrics=expand(outputs.METRICS, case=ids),
+        log:
+            f"results/logs/simulate_chunk/{chunk}.log",
+        group:
+            "chunks"
+        params:
+            environment=ENVIRONMENT,
+            chunk=chunk,
+            ids=ids,
+            cases=[CASES[case_id].model_dump_json() for case_id in ids],
+        script:
+            "../scripts/simulate_chunk.py"

@@ -2,6 +2,7 @@
 # package files each stage depends on, and the output paths of the rules.
 import copy
 import os
+import re
 import shutil
 import sys
 from pathlib import Path
@@ -65,6 +66,11 @@ if not (workflow.remote_exec or workflow.subprocess_exec):
 CASES = SETTINGS.case_list()
 CASE_IDS = list(CASES)
 DRAWN = SETTINGS.cases.with_figures()
+# The cases without figures, a chunk job each (cases.chunk_size of them)
+CASE_CHUNKS = SETTINGS.cases.chunks()
+# simulate_case, compute_metrics and plot_case make the files of the cases
+# with figures only; a chunk job makes those of the others
+DRAWN_CASE = "|".join(re.escape(case_id) for case_id in DRAWN) or "(?!)"
 GRID_STEPS = SETTINGS.cases.grid_steps()
 GRID_CASES = SETTINGS.cases.grid_ids()
 STUDY_FIGURE_FILES = [

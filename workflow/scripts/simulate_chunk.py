@@ -1,0 +1,17 @@
+"""Simulate and score one chunk of the cases without figures; write each case's files."""
+
+from piperobot.atomic import write_text
+from piperobot.config import Case
+from piperobot.io import write_samples
+from piperobot.jobs import job_log
+from piperobot.metrics import metrics_json
+from piperobot.studies.chunks import simulate_and_score
+
+with job_log(snakemake.log[0], f"simulate_chunk {snakemake.params.chunk}") as log:
+    cases = [Case.model_validate_json(text) for text in snakemake.params.cases]
+    out = snakemake.output
+    results = zip(snakemake.params.ids, cases, simulate_and_score(cases), strict=True)
+    for k, (case_id, case, (samples, metrics)) in enumerate(results):
+        write_samples(samples, case, out.samples[k])
+        write_text(metrics_json(metrics), out.metrics[k])
+        log.info("%s: %d samples, %s", case_id, len(samples), metrics)
