@@ -9,7 +9,13 @@ with the same workflow profile. The difference is the work of the pipeline
 itself. Every round runs the four timings in turn; reported are medians over
 ``--repeats`` rounds and the ratios of the medians.
 
+With ``--against OTHER``, the cold build of ``--configfile`` (default: the
+paper without the PDF) in a fresh copy of this checkout is timed beside the
+same build in a fresh copy of the checkout OTHER (say, a clone of main
+before a change), alternating within each round, with the jobs each ran:
+
     python benchmarks/bench_pipeline.py [--repeats 5] [--cores 2]
+    python benchmarks/bench_pipeline.py --against ../main --configfile configs/design-large.yaml
 """
 
 from __future__ import annotations
@@ -26,7 +32,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from checkout import REPO, checkout  # noqa: E402
+from checkout import GENERATED, REPO, checkout  # noqa: E402
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 NO_PDF = "paper: {pdf: never}\n"
@@ -83,12 +89,67 @@ def floor_workflow(root: Path, dest: Path, cores: int) -> int:
     return len(rules)
 
 
+def cold_build(source: Path, dest: Path, cores: str, configfile: Path | None) -> tuple[float, int]:
+    """Time a cold build of ``configfile`` in a copy of ``source`` at ``dest``, with its jobs."""
+    shutil.copytree(source, dest, ignore=GENERATED)
+    configs = [dest / "nopdf.yaml"]
+    configs[0].write_text(NO_PDF)
+    if configfile:
+        configs.append(dest / "bench.yaml")
+        configs[1].write_text(configfile.read_text())
+    start = time.perf_counter()
+    result = subprocess.run(
+        [*SNAKEMAKE, cores, "--configfile", *(p.name for p in configs)],
+        cwd=dest,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    elapsed = time.perf_counter() - start
+    done = [line for line in result.stderr.splitlines() if "steps (100%) done" in line]
+    return elapsed, int(done[-1].split()[2]) if done else -1
+
+
+def against(other: Path, configfile: Path | None, cores: str, repeats: int) -> None:
+    """Time cold builds of this checkout and of ``other`` side by side, alternating."""
+    times: dict[str, list[float]] = {"other": [], "this": []}
+    jobs = {}
+    for _ in range(repeats):
+        for name, source in (("other", other), ("this", REPO)):
+            with tempfile.TemporaryDirectory() as tmp:
+                elapsed, jobs[name] = cold_build(
+                    source, Path(tmp) / "piperobot", cores, configfile
+                )
+            times[name].append(elapsed)
+    what = configfile or "the paper"
+    print(
+        f"## cold snakemake {cores} of {what}, no PDF (medians of {repeats} rounds, alternating)"
+    )
+    for name, label in (("other", str(other)), ("this", "this checkout")):
+        values = times[name]
+        print(
+            f"{label:40s} {statistics.median(values):7.1f} s (min {min(values):.1f}, "
+            f"max {max(values):.1f}), {jobs[name]} jobs"
+        )
+    paired = [t / o for t, o in zip(times["this"], times["other"], strict=True)]
+    ratio = statistics.median(times["this"]) / statistics.median(times["other"])
+    print(
+        f"this / other: ratio of medians {ratio:.2f}, "
+        f"paired per round {', '.join(f'{r:.2f}' for r in paired)}"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--cores", type=int, default=2)
+    parser.add_argument("--against", type=Path, help="another checkout to time beside this one")
+    parser.add_argument("--configfile", type=Path, help="with --against: the config to build")
     args = parser.parse_args()
     cores = f"-c{args.cores}"
+    if args.against:
+        against(args.against.resolve(), args.configfile, cores, args.repeats)
+        return
     times: dict[str, list[float]] = {"cold": [], "floor_cold": [], "noop": [], "floor_noop": []}
     jobs = None
     for _ in range(args.repeats):
