@@ -7,19 +7,31 @@
    formula in one function (target: at most 1.3).
 2. The exact solution over 200 periods against scipy's ``solve_ivp``
    (DOP853, terminal events at v = 0, rtol 1e-12), with their agreement.
+3. One case through the command line, ``piperobot simulate
+   --steps-per-period 100000 --periods 10 --method improved`` (10^6 steps to
+   a Parquet file), against the inline loop of part 1 over as many steps,
+   each in a process of its own (so both start with the memory a new
+   process has). The start-up of each (the interpreter, the imports, the
+   command's fixed metadata) is that of the same process for 10 steps,
+   timed in the same round and subtracted. Beside it, where the command's
+   time goes, from its parts run in this process.
 
 Every timing is the median of ``--repeats`` runs; the candidates alternate
 within each round so that a slow moment of the machine hits all of them.
 
-    python benchmarks/bench_core.py [--repeats 9]
+    python benchmarks/bench_core.py [--repeats 9] [--parts 123]
 """
 
 from __future__ import annotations
 
 import argparse
+import inspect
 import math
+import os
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -28,7 +40,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from reference_ivp import solve_ivp_reference  # noqa: E402
 
+from piperobot.atomic import write_output  # noqa: E402
 from piperobot.config import Case, ModelParams  # noqa: E402
+from piperobot.io import SCHEMA, content_digest, samples_bytes  # noqa: E402
 from piperobot.numerics.exact import solve_exact  # noqa: E402
 from piperobot.numerics.integrators import newmark_step  # noqa: E402
 from piperobot.numerics.methods import simulate, step_loop  # noqa: E402
@@ -89,7 +103,7 @@ def bench_stepping(repeats: int) -> None:
     for _ in range(repeats):
         dt, result = timed(step_loop, STEP_CASE)
         times["piperobot step_loop"].append(dt)
-        n_steps = len(result[0]) - 1
+        n_steps = len(result.t) - 1
         times["piperobot simulate"].append(timed(simulate, STEP_CASE)[0])
         times["plain loop"].append(timed(plain_loop, N_STEPS, T, c, p.f, p.omega)[0])
         times["inline loop"].append(timed(inline_loop, N_STEPS, T, c, p.f, p.omega)[0])
@@ -135,12 +149,125 @@ def bench_exact(repeats: int) -> None:
     print(f"max |v diff|               {np.max(np.abs(v - v_ref)):.2e}")
 
 
+#: The command of part 3, and the same for a run of 10 steps (its start-up).
+CLI = [str(Path(sys.executable).with_name("piperobot")), "simulate", "--method", "improved"]
+CLI_RUN = ["--steps-per-period", "100000", "--periods", "10"]
+CLI_STARTUP = ["--steps-per-period", "10", "--periods", "1"]
+
+
+def run_command(args: list[str]) -> float:
+    start = time.perf_counter()
+    subprocess.run([*CLI, *args], check=True, capture_output=True)
+    return time.perf_counter() - start
+
+
+def command_parts(out: Path) -> dict[str, float]:
+    """Time the parts of the command's work on the case of part 3, in this process."""
+    import pyarrow as pa
+
+    parts = {}
+    start = time.perf_counter()
+    samples = simulate(STEP_CASE)
+    parts["simulate (loop, arrays, check, frame)"] = time.perf_counter() - start
+    start = time.perf_counter()
+    record = step_loop(STEP_CASE)
+    parts["  of which step_loop"] = time.perf_counter() - start
+    del record
+    start = time.perf_counter()
+    pa.Table.from_pandas(samples, schema=SCHEMA, preserve_index=False)
+    parts["  Arrow table from the frame"] = time.perf_counter() - start
+    start = time.perf_counter()
+    content_digest(samples)
+    parts["  content digest (SHA-256)"] = time.perf_counter() - start
+    start = time.perf_counter()
+    data = samples_bytes(samples, STEP_CASE)
+    parts["Parquet bytes (table, digest, write)"] = time.perf_counter() - start
+    start = time.perf_counter()
+    write_output(data, out)
+    parts["write the file"] = time.perf_counter() - start
+    return parts
+
+
+def run_loop(loop, steps: int) -> float:
+    """Time ``loop`` (inline_loop or plain_loop) over ``steps`` steps in a process of its own."""
+    p = STEP_CASE.model
+    code = "\n".join(
+        [
+            "import math",
+            "from piperobot.numerics.integrators import newmark_step",
+            inspect.getsource(loop),
+            f"{loop.__name__}({steps}, {STEP_CASE.time_step!r}, {2 * p.h2!r}, {p.f!r}, "
+            f"{p.omega!r})",
+        ]
+    )
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-c", code], check=True)
+    return time.perf_counter() - start
+
+
+def bench_command(repeats: int) -> None:
+    runs = {
+        "piperobot simulate": lambda steps, out: run_command(
+            [*(CLI_RUN if steps == N_STEPS else CLI_STARTUP), "--out", out]
+        ),
+        "inline loop": lambda steps, out: run_loop(inline_loop, steps),
+        "plain loop (newmark_step)": lambda steps, out: run_loop(plain_loop, steps),
+    }
+    times: dict[tuple[str, int], list[float]] = {
+        (name, steps): [] for name in runs for steps in (N_STEPS, 10)
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "case.parquet")
+        for _ in range(repeats):
+            for (name, steps), values in times.items():
+                values.append(runs[name](steps, out))
+        parts = command_parts(Path(tmp) / "parts.parquet")
+    m = {key: statistics.median(values) for key, values in times.items()}
+    work = {name: m[name, N_STEPS] - m[name, 10] for name in runs}
+    print(
+        f"\n## piperobot simulate {' '.join(CLI_RUN)} --method improved ({N_STEPS} steps) "
+        f"against plain loops, each a new process (median of {repeats}, interleaved)"
+    )
+    print(f"{'':28s} {'10^6 steps':>10s} {'10 steps':>9s} {'difference':>11s}")
+    for name in runs:
+        print(f"{name:28s} {m[name, N_STEPS]:9.3f}s {m[name, 10]:8.3f}s {work[name]:10.3f}s")
+
+    def paired(reference: str) -> list[float]:
+        return [
+            (c - cs) / (r - rs)
+            for c, cs, r, rs in zip(
+                times["piperobot simulate", N_STEPS],
+                times["piperobot simulate", 10],
+                times[reference, N_STEPS],
+                times[reference, 10],
+                strict=True,
+            )
+        ]
+
+    for reference in ("inline loop", "plain loop (newmark_step)"):
+        ratios = paired(reference)
+        print(
+            f"command / {reference}, start-up subtracted: "
+            f"{work['piperobot simulate'] / work[reference]:.2f} (medians); paired per round "
+            f"median {statistics.median(ratios):.2f}, range {min(ratios):.2f}-{max(ratios):.2f}"
+        )
+    print("target: command / inline loop <= 1.2")
+    print("where the command's time goes (each part once, in this process):")
+    for name, seconds in parts.items():
+        print(f"  {name:40s} {seconds:7.3f} s")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=9)
+    parser.add_argument("--parts", default="123", help="which parts to run, e.g. 3")
     args = parser.parse_args()
-    bench_stepping(args.repeats)
-    bench_exact(args.repeats)
+    if "1" in args.parts:
+        bench_stepping(args.repeats)
+    if "2" in args.parts:
+        bench_exact(args.repeats)
+    if "3" in args.parts:
+        bench_command(args.repeats)
 
 
 if __name__ == "__main__":

@@ -27,18 +27,25 @@ from __future__ import annotations
 import contextlib
 import fcntl
 import hashlib
+import io
 import os
 import stat
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
+from typing import BinaryIO, cast
 
 
 class OutputError(ValueError):
     """An output path that cannot be written; the message is one line."""
 
 
-def write_output(data: bytes, path: str | Path) -> None:
+def write_output(data: bytes | Callable[[BinaryIO], object], path: str | Path) -> None:
     """Write ``data`` to ``path`` by the rules of this module's docstring.
+
+    ``data`` is the bytes, or a function that writes them to the binary
+    stream it is given (so that a large file goes to the disk as it is made,
+    without a copy of it in memory first).
 
     Raises
     ------
@@ -50,7 +57,7 @@ def write_output(data: bytes, path: str | Path) -> None:
     if info is not None and (stat.S_ISCHR(info.st_mode) or stat.S_ISFIFO(info.st_mode)):
         try:
             with open(target, "wb") as stream:
-                _write_all(stream, data)
+                _write(stream, data)
         except OSError as error:
             raise OutputError(f"{text}: {error.strerror}") from None
         return
@@ -109,12 +116,40 @@ def _destination(text: str) -> tuple[Path, os.stat_result | None]:
     return target, info
 
 
-def _write_all(stream, data: bytes) -> None:
+def _write(stream: BinaryIO, data: bytes | Callable[[BinaryIO], object]) -> None:
+    """Write the bytes, or let the function write them, each piece through :func:`_write_all`."""
+    if callable(data):
+        data(cast(BinaryIO, _Pieces(stream)))
+    else:
+        _write_all(stream, data)
+
+
+def _write_all(stream: BinaryIO, data: bytes) -> None:
     """Write the bytes; a seam where the tests stop a writer half way."""
     stream.write(data)
 
 
-def _replace_atomically(data: bytes, target: Path, info: os.stat_result | None) -> None:
+class _Pieces(io.RawIOBase):
+    """A binary stream that hands every piece written to it to :func:`_write_all`."""
+
+    def __init__(self, stream: BinaryIO) -> None:
+        super().__init__()
+        self._stream = stream
+
+    def writable(self) -> bool:
+        return True
+
+    def write(self, piece) -> int:
+        _write_all(self._stream, piece)
+        return len(piece)
+
+    def tell(self) -> int:
+        return self._stream.tell()
+
+
+def _replace_atomically(
+    data: bytes | Callable[[BinaryIO], object], target: Path, info: os.stat_result | None
+) -> None:
     prefix = _temporary_prefix(target)
     remove_stale_temporaries(target)
     fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=prefix, suffix=".tmp")
@@ -130,7 +165,7 @@ def _replace_atomically(data: bytes, target: Path, info: os.stat_result | None) 
             mode = 0o666 & ~umask
         os.fchmod(fd, mode)
         with os.fdopen(os.dup(fd), "wb") as stream:
-            _write_all(stream, data)
+            _write(stream, data)
         os.replace(tmp, target)
     except BaseException:
         with contextlib.suppress(OSError):

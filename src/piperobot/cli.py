@@ -389,6 +389,11 @@ COMMANDS: dict[str, Callable[[argparse.Namespace], int | None]] = {
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status."""
+    # A command writes one file and ends: Arrow's default allocator (mimalloc)
+    # takes about 0.3 s longer to write a 10^6-sample file the first time in
+    # a process than the system's does (the bytes are the same). Set before
+    # pyarrow is imported; a value the user set is kept.
+    os.environ.setdefault("ARROW_DEFAULT_MEMORY_POOL", "system")
     try:
         # from here Ctrl-C raises, so that a write in progress cleans up after itself
         signal.signal(signal.SIGINT, signal.default_int_handler)

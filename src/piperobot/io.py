@@ -14,10 +14,13 @@ non-finite numbers, times that go backwards, or an end other than the run's.
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import os
+from collections.abc import Callable
 from importlib.metadata import version
 from pathlib import Path
+from typing import BinaryIO
 
 import numpy as np
 import pandas as pd
@@ -68,12 +71,24 @@ def content_digest(frame: pd.DataFrame) -> str:
 
 def samples_bytes(samples: pd.DataFrame, run: Case | ExactRun) -> bytes:
     """Serialize ``samples`` and their run description to Parquet bytes."""
+    buffer = io.BytesIO()
+    _samples_writer(samples, run)(buffer)
+    return buffer.getvalue()
+
+
+def _samples_writer(samples: pd.DataFrame, run: Case | ExactRun) -> Callable[[BinaryIO], None]:
     table = pa.Table.from_pandas(samples, schema=SCHEMA, preserve_index=False)
-    return _parquet_bytes(table, content_digest(samples), _KIND[type(run)], run.model_dump_json())
+    return _parquet_writer(table, content_digest(samples), _KIND[type(run)], run.model_dump_json())
 
 
-def _parquet_bytes(table: pa.Table, digest: str, kind: str, description: str) -> bytes:
-    """Parquet bytes with page checksums and the metadata that does not vary."""
+def _parquet_writer(
+    table: pa.Table, digest: str, kind: str, description: str
+) -> Callable[[BinaryIO], None]:
+    """Return a function that writes ``table`` as Parquet, with page checksums and fixed metadata.
+
+    The bytes are the same on any stream; :func:`piperobot.atomic.write_output`
+    gives it the file, so that a large table is not held in memory twice.
+    """
     metadata = {
         "piperobot.kind": kind,
         "piperobot.run": description,
@@ -81,14 +96,12 @@ def _parquet_bytes(table: pa.Table, digest: str, kind: str, description: str) ->
         "piperobot.environment": environment_id(),
         "piperobot.versions": json.dumps(library_versions(), sort_keys=True),
     }
-    sink = pa.BufferOutputStream()
-    pq.write_table(
-        table.replace_schema_metadata(metadata),
-        sink,
-        compression="zstd",
-        write_page_checksum=True,
-    )
-    return sink.getvalue().to_pybytes()
+    table = table.replace_schema_metadata(metadata)
+
+    def write(stream: BinaryIO) -> None:
+        pq.write_table(table, stream, compression="zstd", write_page_checksum=True)
+
+    return write
 
 
 def write_samples(samples: pd.DataFrame, run: Case | ExactRun, path: str | Path) -> None:
@@ -103,7 +116,7 @@ def write_samples(samples: pd.DataFrame, run: Case | ExactRun, path: str | Path)
     path : str or Path
         Destination, handled by :func:`piperobot.atomic.write_output`.
     """
-    write_output(samples_bytes(samples, run), path)
+    write_output(_samples_writer(samples, run), path)
 
 
 def read_samples(path: str | Path) -> tuple[pd.DataFrame, Case | ExactRun]:
@@ -202,7 +215,7 @@ def write_table(frame: pd.DataFrame, description: str, path: str | Path) -> None
         Destination.
     """
     table = pa.Table.from_pandas(frame, preserve_index=False)
-    write_output(_parquet_bytes(table, content_digest(frame), "table", description), path)
+    write_output(_parquet_writer(table, content_digest(frame), "table", description), path)
 
 
 def read_table(path: str | Path) -> tuple[pd.DataFrame, str]:

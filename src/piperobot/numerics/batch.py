@@ -160,7 +160,7 @@ def _start(cases: Sequence[Case]) -> _Running:
     t_query = t_end - period
     c_forward, c_backward = 2.0 * h2, 2.0 * h1
     a0 = start_acceleration(f, v0, c_forward, c_backward)
-    predictor_factor, _, beta_step_squared = newmark_factors(T, 0.0)
+    predictor_factor, _, beta_step_squared = newmark_factors(T, np.zeros(n))
     c_table = np.array([c_backward, c_forward])
     run = _Running(
         case=np.arange(n),

@@ -9,6 +9,7 @@ point (paper eqs 9-12), and stores that point as a sample.
 from __future__ import annotations
 
 import math
+from array import array
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -45,7 +46,10 @@ def simulate(case: Case) -> pd.DataFrame:
         When the state overflows to an infinity or NaN.
     """
     run = step_loop(case)
-    t, x, v, a = (_to_array(values) for values in (run.t, run.x, run.v, run.a))
+    # the arrays share the record's memory: no copy of a million floats
+    t, x, v, a = (
+        np.frombuffer(values, dtype=np.float64) for values in (run.t, run.x, run.v, run.a)
+    )
     crossing = np.zeros(len(t), dtype=bool)
     crossing[run.crossing_rows] = True
     # the coefficient is constant over each stretch that starts at a row of coef_rows
@@ -116,8 +120,10 @@ class LoopRecord:
 
     Attributes
     ----------
-    t, x, v, a : list of float
-        The samples, the initial state first.
+    t, x, v, a : array.array of doubles ('d')
+        The samples, the initial state first: C doubles in a growing buffer,
+        not a list of float objects, so that a long run holds 8 bytes a
+        value and becomes an ndarray without a copy.
     coef_rows, coefs : list
         The coefficient of the steps: ``coefs[k]`` for the samples from row
         ``coef_rows[k]`` up to the next such row (row 0: the first step's).
@@ -125,10 +131,10 @@ class LoopRecord:
         Rows of the zero-velocity points inserted by the improved method.
     """
 
-    t: list[float]
-    x: list[float]
-    v: list[float]
-    a: list[float]
+    t: array
+    x: array
+    v: array
+    a: array
     coef_rows: list[int] = field(default_factory=list)
     coefs: list[float] = field(default_factory=list)
     crossing_rows: list[int] = field(default_factory=list)
@@ -154,11 +160,13 @@ def step_loop(case: Case) -> LoopRecord:
     last_start = last_full_start(t_end, T)
 
     t, x, v, a = 0.0, p.x0, p.v0, initial_acceleration(p)
-    run = LoopRecord([t], [x], [v], [a])
+    run = LoopRecord(array("d", [t]), array("d", [x]), array("d", [v]), array("d", [a]))
     # full steps end at anchor + k T, counted from the last sample that ended
     # no full step (the start, a zero of v): a sum of k steps would drift by
-    # k roundings and leave a sliver of a last step on long runs
-    anchor, k = 0.0, 0
+    # k roundings and leave a sliver of a last step on long runs. k is a
+    # float (whole numbers are exact far beyond MAX_STEPS), so that k T costs
+    # no conversion from int
+    anchor, k = 0.0, 0.0
     while t < t_end:
         forward = bool(forward_phase(v, a))
         c = c_forward if forward else c_backward
@@ -171,7 +179,7 @@ def step_loop(case: Case) -> LoopRecord:
         )
         if left is not None:  # a full step that leaves the sign
             s, (x1, v1, a1) = T, left
-            k += 1
+            k += 1.0
             t1 = anchor + k * T
         else:  # the last step, shortened to end at t_end (the fast path stops short of it)
             s = t_end - t
@@ -180,7 +188,7 @@ def step_loop(case: Case) -> LoopRecord:
         if improved and ((v < 0.0 < v1) or (v > 0.0 > v1)):
             t1, x1, v1, a1 = reduced_step(t, x, v, a, s, x1, v1, a1)
             run.crossing_rows.append(len(run.t))
-            anchor, k = t1, 0
+            anchor, k = t1, 0.0
         run.t.append(t1)
         run.x.append(x1)
         run.v.append(v1)
@@ -208,11 +216,11 @@ def _steps_keeping_sign(step, forward, t, x, v, a, anchor, k, T, last_start, f, 
     # bound once: a method lookup per append would cost a tenth of the loop
     t_append, x_append, v_append, a_append = run.t.append, run.x.append, run.v.append, run.a.append
     while t <= last_start:
-        t1 = anchor + (k + 1) * T
+        t1 = anchor + (k + 1.0) * T
         x1, v1, a1 = step(x, v, a, f * sin(omega * t1))
         if sign * v1 <= 0.0:
             return t, x, v, a, k, (x1, v1, a1)
-        t, k = t1, k + 1
+        t, k = t1, k + 1.0
         x, v, a = x1, v1, a1  # (three names swap without building a tuple)
         t_append(t)
         x_append(x)
@@ -234,7 +242,3 @@ def start_acceleration(f, v0, c_forward, c_backward):
     """
     force0 = f * math.sin(0.0)
     return force0 - np.where(forward_phase(v0, force0), c_forward, c_backward) * v0
-
-
-def _to_array(values: list) -> np.ndarray:
-    return np.fromiter(values, dtype=np.float64, count=len(values))
