@@ -89,6 +89,16 @@ def floor_workflow(root: Path, dest: Path, cores: int) -> int:
     return len(rules)
 
 
+def result_bytes(root: Path) -> dict[str, bytes]:
+    """Every file under ``root/results`` but the logs, by its path there."""
+    results = root / "results"
+    return {
+        str(p.relative_to(results)): p.read_bytes()
+        for p in sorted(results.rglob("*"))
+        if p.is_file() and "logs" not in p.relative_to(results).parts
+    }
+
+
 def cold_build(source: Path, dest: Path, cores: str, configfile: Path | None) -> tuple[float, int]:
     """Time a cold build of ``configfile`` in a copy of ``source`` at ``dest``, with its jobs."""
     shutil.copytree(source, dest, ignore=GENERATED)
@@ -113,13 +123,13 @@ def cold_build(source: Path, dest: Path, cores: str, configfile: Path | None) ->
 def against(other: Path, configfile: Path | None, cores: str, repeats: int) -> None:
     """Time cold builds of this checkout and of ``other`` side by side, alternating."""
     times: dict[str, list[float]] = {"other": [], "this": []}
-    jobs = {}
+    jobs, files = {}, {}
     for _ in range(repeats):
         for name, source in (("other", other), ("this", REPO)):
             with tempfile.TemporaryDirectory() as tmp:
-                elapsed, jobs[name] = cold_build(
-                    source, Path(tmp) / "piperobot", cores, configfile
-                )
+                root = Path(tmp) / "piperobot"
+                elapsed, jobs[name] = cold_build(source, root, cores, configfile)
+                files[name] = result_bytes(root)
             times[name].append(elapsed)
     what = configfile or "the paper"
     print(
@@ -131,6 +141,15 @@ def against(other: Path, configfile: Path | None, cores: str, repeats: int) -> N
             f"{label:40s} {statistics.median(values):7.1f} s (min {min(values):.1f}, "
             f"max {max(values):.1f}), {jobs[name]} jobs"
         )
+    differ = sorted(
+        path
+        for path in files["other"].keys() | files["this"].keys()
+        if files["other"].get(path) != files["this"].get(path)
+    )
+    print(
+        f"results (logs aside): {len(files['this'])} files, "
+        + (f"{len(differ)} differ: {', '.join(differ[:10])}" if differ else "the same bytes")
+    )
     paired = [t / o for t, o in zip(times["this"], times["other"], strict=True)]
     ratio = statistics.median(times["this"]) / statistics.median(times["other"])
     print(
