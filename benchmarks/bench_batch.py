@@ -274,6 +274,83 @@ def floor_operations() -> dict[str, int]:
     return counting.calls
 
 
+def numba_drift_kernel():
+    """The drift-only batch as a numba kernel, a case at a time, or None without numba.
+
+    A measurement, not a second solver: law (4), the Newmark factors, the
+    reduced step and the Hermite step are the package's own functions
+    compiled by numba; the Newmark update is written out here in the
+    package's 12 operations. Its drifts are compared with the batch solver's.
+    """
+    try:
+        import numba
+    except ImportError:
+        return None
+    from piperobot.numerics.integrators import newmark_factors, reduced_step
+    from piperobot.numerics.interpolation import hermite_interpolate
+
+    law = numba.njit(forward_phase)
+    factors = numba.njit(newmark_factors)
+    reduce = numba.njit(reduced_step)
+    hermite = numba.njit(hermite_interpolate)
+
+    @numba.njit(cache=False)
+    def drifts(T, t_end, last_start, t_query, f, omega, c_fw, c_bw, improved, x0, v0, a0):
+        out = np.empty(T.size)
+        for i in range(T.size):
+            t, x, v, a, anchor, k, back = 0.0, x0[i], v0[i], a0[i], 0.0, 0.0, np.nan
+            query = t_query[i] if t_query[i] >= 0.0 else np.inf
+            while t < t_end[i]:
+                c = c_fw[i] if law(v, a) else c_bw[i]
+                final = t > last_start[i]
+                if final:
+                    s = t_end[i] - t
+                    t1 = t + s
+                else:
+                    s = T[i]
+                    t1 = anchor + (k + 1.0) * s
+                predictor, denominator, beta_s2 = factors(s, c)
+                a1 = (f[i] * np.sin(omega[i] * t1) - c * (v + predictor * a)) / denominator
+                both = a + a1
+                v1 = v + predictor * both
+                x1 = x + s * v + beta_s2 * both
+                if improved[i] and ((v < 0.0 < v1) or (v > 0.0 > v1)):
+                    t1, x1, v1, a1 = reduce(t, x, v, a, s, x1, v1, a1)
+                    anchor, k = t1, 0.0
+                elif final:
+                    t1 = t_end[i]
+                else:
+                    k += 1.0
+                if t1 > query:
+                    back = hermite(t, x, v, t1, x1, v1, query)
+                    query = np.inf
+                t, x, v, a = t1, x1, v1, a1
+            out[i] = x - back
+        return out
+
+    return drifts
+
+
+def numba_inputs(cases: list[Case]) -> tuple[np.ndarray, ...]:
+    models = [c.model for c in cases]
+    T = np.array([c.time_step for c in cases])
+    t_end = np.array([c.t_end for c in cases])
+    return (
+        T,
+        t_end,
+        t_end - T - MERGE_FRACTION * T,
+        np.array([c.t_end - p.period for c, p in zip(cases, models, strict=True)]),
+        np.array([p.f for p in models]),
+        np.array([p.omega for p in models]),
+        np.array([2.0 * p.h2 for p in models]),
+        np.array([2.0 * p.h1 for p in models]),
+        np.array([c.method == "improved" for c in cases]),
+        np.array([p.x0 for p in models]),
+        np.array([p.v0 for p in models]),
+        np.array([initial_acceleration(p) for p in models]),
+    )
+
+
 def phase_order(cases: list[Case]) -> np.ndarray:
     """The order the batch solver runs the cases in (phase step, then method)."""
     return np.lexsort(
@@ -308,6 +385,11 @@ def bench_stepping(repeats: int) -> None:
         f"simulate_batch, {SAVED_CASES}": lambda: simulate_batch(saved),
         f"simulate loop, {SAVED_CASES}": lambda: [simulate(c) for c in saved],
     }
+    kernel = numba_drift_kernel()
+    if kernel is not None:
+        inputs = numba_inputs(cases)
+        compile_time = timed(kernel, *inputs)[0]  # the first call compiles
+        candidates["numba kernel"] = lambda: kernel(*inputs)
     times = {name: [] for name in [*candidates, "single-case step_loop"]}
     results = {}
     for _ in range(repeats):
@@ -328,6 +410,8 @@ def bench_stepping(repeats: int) -> None:
     rates = {name: case_steps / median for name, median in medians.items()}
     rates["single-case step_loop"] = single_case_steps / medians["single-case step_loop"]
     rates["numpy floor"] = floor_steps * N_CASES / medians["numpy floor"]
+    if kernel is not None:
+        rates["numba kernel"] = case_steps / medians["numba kernel"]
     saved_steps = sum(len(frame) - 1 for frame in results[f"simulate_batch, {SAVED_CASES}"])
     for name in (f"simulate_batch, {SAVED_CASES}", f"simulate loop, {SAVED_CASES}"):
         rates[name] = saved_steps / medians[name]
@@ -366,6 +450,16 @@ def bench_stepping(repeats: int) -> None:
         f"range {min(floor_ratio):.2f}-{max(floor_ratio):.2f} (paired per round; target <= 1.25)"
     )
     print(f"batch vs plain loop drifts: max rel diff {agree:.1e}; sorted input {agree_sorted:.1e}")
+    if kernel is None:
+        print("numba kernel: numba is not installed (optional; see numba_drift_kernel)")
+    else:
+        import numba
+
+        same = np.nanmax(np.abs(results["numba kernel"] - drift) / np.abs(drift))
+        print(
+            f"numba kernel (numba {numba.__version__}): first call (compiling) "
+            f"{compile_time:.2f} s; drifts against the batch's: max rel diff {same:.1e}"
+        )
 
 
 def design_points() -> list[ModelParams]:
