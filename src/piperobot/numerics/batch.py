@@ -149,7 +149,8 @@ class _Running:
 
 def _start(cases: Sequence[Case]) -> _Running:
     n = len(cases)
-    # one pass over the cases, one row of floats each
+    # one pass over the cases, one row of floats each (the columns are views
+    # of it until keep() below takes them apart)
     rows = [
         (item.time_step, item.periods, p.period, p.f, p.omega, p.h1, p.h2, p.x0, p.v0)
         for item in cases
@@ -166,7 +167,7 @@ def _start(cases: Sequence[Case]) -> _Running:
         case=np.arange(n),
         t=np.zeros(n),
         x=x0,
-        v=v0.copy(),
+        v=v0,
         a=a0,
         sign=np.empty(n),
         c=np.empty(n),
@@ -192,6 +193,10 @@ def _start(cases: Sequence[Case]) -> _Running:
     # of their steps, and np.sin runs about twice as fast when neighbouring
     # arguments fall in the same quarter period: keep such cases together.
     return run.keep(np.lexsort((run.improved, omega * T)))
+
+
+#: No rows: the last steps of an iteration in which none can come.
+_NONE = np.zeros(0, dtype=np.intp)
 
 
 def _run(
@@ -316,6 +321,3 @@ def _run(
             running[done] = False
             run = run.keep(np.flatnonzero(running))
     return x_end, x_back
-
-
-_NONE = np.zeros(0, dtype=np.intp)
