@@ -53,3 +53,24 @@ def test_reduced_step_on_arrays_equals_the_scalar_step():
     for k in range(40):
         scalar = reduced_step(*(float(q[k]) for q in (t0, x0, v0, a0, s, x1, v1, a1)))
         assert (t[k], x[k], v, a[k]) == scalar
+
+
+def test_the_step_gives_the_bits_of_the_spec_formulas_as_written():
+    # the package takes 12 operations where the formulas of spec section 2
+    # take 17; the weights 1/2 and 1/4 are powers of two, so the results are
+    # the same to the last bit wherever nothing is subnormal or overflows
+    rng = np.random.default_rng(11)
+    n = 200_000
+    x0, v0, a0, force1 = rng.normal(size=(4, n)) * 10.0 ** rng.uniform(-100, 100, size=(4, n))
+    s, c = 10.0 ** rng.uniform(-6, 1, n), rng.uniform(0.0, 50.0, n)
+    gamma, beta = 0.5, 0.25
+    a1 = (force1 - c * (v0 + (1 - gamma) * s * a0)) / (1 + gamma * s * c)
+    v1 = v0 + s * ((1 - gamma) * a0 + gamma * a1)
+    x1 = x0 + s * v0 + s * s * ((0.5 - beta) * a0 + beta * a1)
+    ours = newmark_step(x0, v0, a0, s, c, force1)
+    for got, spec in zip(ours, (x1, v1, a1), strict=True):
+        assert np.array_equal(got, spec)
+    # and on floats, case by case
+    for k in range(0, n, 997):
+        args = (float(q[k]) for q in (x0, v0, a0, s, c, force1))
+        assert newmark_step(*args) == (x1[k], v1[k], a1[k])
