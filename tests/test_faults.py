@@ -632,8 +632,8 @@ def test_ctrl_c_while_the_command_starts_is_quiet(tmp_path):
         child.send_signal(signal.SIGINT)
         _, err = child.communicate(timeout=60)
         # before the package's first line Python itself may still fail ("Fatal
-        # Python error: init_import_site"); once in the package, never our frames
-        assert child.returncode != 0, (delay, err)
+        # Python error: init_import_site") or swallow the signal in importlib's
+        # lock callback ("Exception ignored") and run on; never our frames
         assert not re.search(rb"piperobot/[\w/]+\.py", err), (delay, err)
     # once numpy is loaded (inside main, past every start-up), our own quiet exit
     child = subprocess.Popen(
