@@ -6,7 +6,8 @@ generated workflow with the same jobs and the same dependencies (read from
 ``snakemake --d3dag``), where each job is a ``script:`` that imports what the
 real job's script imports (the same library stack) and writes one file, run
 with the same workflow profile. The difference is the work of the pipeline
-itself. Every round runs the four timings in turn; reported are medians over
+itself. Every round runs the four timings in turn, after building the jobs
+of :data:`SOLVER_WORK` on both sides (timed on their own); reported are medians over
 ``--repeats`` rounds and the ratios of the medians.
 
 With ``--against OTHER``, the cold build of ``--configfile`` (default: the
@@ -36,6 +37,9 @@ from checkout import GENERATED, REPO, checkout  # noqa: E402
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 NO_PDF = "paper: {pdf: never}\n"
+#: Jobs whose time is real solver work (scipy's solvers run many times over),
+#: built before the timed cold builds on both sides and timed on their own.
+SOLVER_WORK = ("compute_workprecision",)
 
 
 def timed(cwd: Path, *args: str) -> float:
@@ -52,8 +56,12 @@ def script_imports(script: Path) -> list[str]:
     ]
 
 
-def floor_workflow(root: Path, dest: Path, cores: int) -> int:
-    """Write the floor workflow of the pipeline in ``root`` to ``dest``; return its job count."""
+def floor_workflow(root: Path, dest: Path, cores: int) -> tuple[int, list[str]]:
+    """Write the floor workflow of the pipeline in ``root`` to ``dest``.
+
+    Returns its job count and the outputs of the jobs that stand for
+    :data:`SOLVER_WORK`.
+    """
     dag = subprocess.run(
         [*SNAKEMAKE, f"-c{cores}", "--d3dag", "--configfile", "nopdf.yaml"],
         cwd=root,
@@ -86,7 +94,8 @@ def floor_workflow(root: Path, dest: Path, cores: int) -> int:
     (dest / "Snakefile").write_text(
         f'import os\nos.environ["PYTHONPATH"] = "{REPO / "src"}"\n\n' + "\n".join(lines)
     )
-    return len(rules)
+    solver_work = [f"out/{job}.txt" for job, rule in rules.items() if rule in SOLVER_WORK]
+    return len(rules), solver_work
 
 
 def result_bytes(root: Path) -> dict[str, bytes]:
@@ -169,14 +178,23 @@ def main() -> None:
     if args.against:
         against(args.against.resolve(), args.configfile, cores, args.repeats)
         return
-    times: dict[str, list[float]] = {"cold": [], "floor_cold": [], "noop": [], "floor_noop": []}
+    times: dict[str, list[float]] = {
+        "cold": [],
+        "floor_cold": [],
+        "noop": [],
+        "floor_noop": [],
+        "solver_work": [],
+    }
     jobs = None
     for _ in range(args.repeats):
         with tempfile.TemporaryDirectory() as tmp:
             root = checkout(Path(tmp) / "piperobot")
             (root / "nopdf.yaml").write_text(NO_PDF)
             floor = Path(tmp) / "floor"
-            jobs = floor_workflow(root, floor, args.cores)
+            jobs, floor_solver_work = floor_workflow(root, floor, args.cores)
+            config = ["--configfile", "nopdf.yaml"]
+            times["solver_work"].append(timed(root, cores, *config, *SOLVER_WORK))
+            timed(floor, cores, *floor_solver_work)
             times["cold"].append(timed(root, cores, "--configfile", "nopdf.yaml"))
             times["floor_cold"].append(timed(floor, cores))
             times["noop"].append(timed(root, cores, "--configfile", "nopdf.yaml"))
@@ -184,7 +202,8 @@ def main() -> None:
     median = {name: statistics.median(values) for name, values in times.items()}
     print(
         f"## snakemake {cores}, everything but the PDF, {jobs} jobs "
-        f"(medians of {args.repeats} rounds)"
+        f"(medians of {args.repeats} rounds; {', '.join(SOLVER_WORK)} built before 'cold' "
+        "on both sides)"
     )
     for kind in ("cold", "noop"):
         ours, floor = times[kind], times[f"floor_{kind}"]
@@ -194,6 +213,11 @@ def main() -> None:
             f"floor {statistics.median(floor):6.2f} s (min {min(floor):.2f}, max {max(floor):.2f})"
             f"   ratio {median[kind] / median['floor_' + kind]:.2f}"
         )
+    work = times["solver_work"]
+    print(
+        f"{', '.join(SOLVER_WORK)} alone {median['solver_work']:6.2f} s "
+        f"(min {min(work):.2f}, max {max(work):.2f})"
+    )
 
 
 if __name__ == "__main__":
