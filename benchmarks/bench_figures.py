@@ -64,7 +64,7 @@ def tasks(results: Path) -> dict[str, tuple[Draw, Draw | None]]:
         found[f"case {case_id}"] = (
             lambda out, s=s, case=case: saved(before.case_figures(s, case), out, save_before),
             lambda out, s=s, case=case: saved(
-                case_plots.case_figures(case_figure_data(s, case), case.model), out, save_figure
+                case_plots.case_figures(case_figure_data(s, case), case), out, save_figure
             ),
         )
     for steps in (40, 80):

@@ -1,6 +1,7 @@
 """The LaTeX of the cases (latex.cases): tables, numbers, figure floats."""
 
 import json
+import math
 import re
 
 import pytest
@@ -13,7 +14,7 @@ from piperobot.latex.cases import (
     figures_tex,
     tables_tex,
 )
-from piperobot.latex.text import latex_escape, macros_tex
+from piperobot.latex.text import latex_escape, macros_tex, step_label
 from piperobot.metrics import compute_metrics, metrics_frame, metrics_json
 from piperobot.numerics.methods import simulate
 from piperobot.outputs import figure_numbers
@@ -35,7 +36,7 @@ def test_tables_have_one_row_per_case_in_long_tables(paper_metrics):
     for case_id in cases:
         assert text.count(rf"\texttt{{{case_id}}}") == 3
     # the errors in siunitx columns: one format a column, headers braced as text
-    assert text.count("S[table-format=-1.2e-2]") == 8
+    assert text.count("S[table-format=-1.2e-2,print-zero-exponent]") == 8
     assert r"{max $|x - x_\mathrm{exact}|$}" in text
     exact_row = next(line for line in text.splitlines() if line.startswith("exact solution"))
     assert f"{metrics.drift_per_period_exact.iloc[0]:.4g}" in exact_row
@@ -109,7 +110,7 @@ def test_figures_tex_numbers_figures_by_the_papers_rule():
     drawn = list(cases)[1:]  # the first case draws nothing
     text = figures_tex(cases, drawn, figure_numbers(drawn, []))
     assert r"\@namedef{casefig@n40-conventional}" not in text
-    assert r"\setcounter{figure}{0}\begin{figure}" in text  # n40-improved: Fig 1
+    assert r"\setcounter{figure}{0}\begin{figure}[\casefigureplace]" in text  # n40-improved
     assert r"\includegraphics[width=\textwidth]{figures/n80-improved/dynamics.pdf}" in text
     assert r"\label{fig:n80-improved-force}" in text
 
@@ -139,3 +140,35 @@ def test_undefined_values_print_as_a_dash_and_the_text_says_so(overrides):
     assert undefined, "each of these configs leaves some metric undefined"
     assert "---" in texts["tables"] + texts["macros"]
     assert "undefined for its case" in texts["macros"]
+
+
+def test_a_step_per_period_is_written_with_the_cases_omega():
+    fast = Case(steps_per_period=40, model={"omega": 3.0})
+    slow = Case(steps_per_period=40, model={"omega": 0.3})
+    assert step_label(fast) == r"$2\pi/120$" and step_label(slow) == r"$2\pi/12$"
+    assert fast.time_step == pytest.approx(2 * math.pi / 120, rel=1e-15)
+    assert step_label(Case(steps_per_period=40)) == r"$2\pi/40$"
+
+
+def test_cases_of_other_models_have_their_exact_values_in_a_row_below():
+    cases = {
+        "slow": Case(steps_per_period=40, model={"omega": 0.5}),
+        "fast": Case(steps_per_period=40, model={"omega": 2.0}),
+    }
+    metrics = metrics_frame({i: compute_metrics(simulate(c), c) for i, c in cases.items()})
+    state = tables_tex(metrics, cases).split(r"\end{longtable}")[0]
+    rows = [r for r in state.splitlines() if r.startswith((r"\texttt", " & exact"))]
+    assert [r.split(" & ")[1] for r in rows] == ["improved", "exact"] * 2
+    assert "(" not in "".join(rows)  # no values in parentheses, which widen the table
+    for case_id, row in zip(cases, rows[1::2], strict=True):
+        assert row.split(" & ")[4] == str(
+            int(metrics.set_index("case").at[case_id, "n_crossings_exact"])
+        )
+
+
+def test_the_appendix_sets_its_figures_in_order_without_a_page_each():
+    cases = {"a": Case(steps_per_period=40), "b": Case(steps_per_period=80)}
+    text = appendix_tex(cases, ["a", "b"])
+    assert r"\renewcommand{\casefigureplace}{H}" in text
+    assert text.index(r"\casefigureplace}{H}") < text.index(r"\casefigures{a}")
+    assert text.count(r"\clearpage") == 1  # before the appendix only

@@ -62,6 +62,24 @@ def test_bad_config_stops_the_dry_run_before_anything_is_written(tmp_path):
     assert not (root / "results").exists()
 
 
+def test_the_job_count_is_what_snakemake_plans(tmp_path):
+    root = checkout(tmp_path / "piperobot")
+    extra = "".join(
+        f"    - {{name: s{k}, steps_per_period: {30 + k}, figures: {str(k < 2).lower()}}}\n"
+        for k in range(60)
+    )
+    configs = {
+        "config.yaml": "",
+        "sweep.yaml": "cases:\n  chunk_size: 25\n  extra:\n" + extra,
+        "design.yaml": "studies: {design: {chunk_size: 100}}\n",
+    }
+    for name, text in configs.items():
+        (root / name).write_text((root / name).read_text() if name == "config.yaml" else text)
+        planned = sum(planned_jobs(root, "--configfile", name).values())
+        expected = load_config_files([root / "config.yaml", root / name]).job_count()
+        assert planned == expected, name
+
+
 def test_rebuilds_are_identical_to_the_byte(two_builds):
     first, second = (result_files(root) for root in two_builds)
     assert "paper/main.pdf" in first

@@ -13,7 +13,7 @@ from piperobot.studies.cases import case_figure_data
 
 def test_case_figures_have_the_papers_panels_and_stable_bytes(tmp_path):
     case = PipelineConfig().case_list()["n40-improved"]
-    figures = case_figures(case_figure_data(simulate(case), case), case.model)
+    figures = case_figures(case_figure_data(simulate(case), case), case)
     dynamics, phase, force = figures["dynamics"], figures["phase"], figures["force"]
     captions = [t.get_text() for ax in dynamics.axes for t in ax.texts]
     assert captions == [

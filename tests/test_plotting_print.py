@@ -74,7 +74,7 @@ CASES = {**CONFIG, **EDGE}
 
 
 def _case_figures(case):
-    return case_figures(case_figure_data(simulate(case), case), case.model)
+    return case_figures(case_figure_data(simulate(case), case), case)
 
 
 @pytest.mark.parametrize("case_id", list(CASES))

@@ -281,6 +281,11 @@ class ExtraCase(StrictModel):
         return self
 
 
+#: Jobs of every config: each study's computation and figure, the design map's
+#: gather and summary, the tables, the PDF and ``all``.
+FIXED_JOBS = 13
+
+
 class CaseList(StrictModel):
     """The cases of a pipeline run: a grid, then extra items.
 
@@ -592,11 +597,12 @@ class PipelineConfig(StrictModel):
 
         Three per case with figures (simulate, score, draw), one per chunk
         of the cases without figures, one per design chunk and per step size
-        of the grid, and a fixed few for the studies and the paper.
+        of the grid, and :data:`FIXED_JOBS` for the studies and the paper
+        (one fewer without the PDF).
         """
         drawn, chunks = len(self.cases.with_figures()), len(self.cases.chunks())
         grid_steps = len(self.cases.grid_steps())
-        return 3 * drawn + chunks + self.studies.design.n_chunks + grid_steps + 16
+        return 3 * drawn + chunks + self.studies.design.n_chunks + grid_steps + FIXED_JOBS
 
     def case_list(self) -> dict[str, Case]:
         """Cases by id, in figure order: the grid, then the extra items."""

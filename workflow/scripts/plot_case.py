@@ -10,6 +10,6 @@ with job_log(snakemake.log[0], f"plot_case {snakemake.wildcards.case}") as log:
     case = Case.model_validate_json(snakemake.params.case)
     samples = read_input_samples(snakemake.input.samples, case)
     out = snakemake.output
-    for kind, figure in case_figures(case_figure_data(samples, case), case.model).items():
+    for kind, figure in case_figures(case_figure_data(samples, case), case).items():
         save_figure(figure, out[f"{kind}_pdf"], out[f"{kind}_png"])
         log.info("%s figure: %s", kind, out[f"{kind}_pdf"])

@@ -29,8 +29,8 @@ CASE_CAPTIONS = {
     "phase": "Phase-plane curves: velocity against displacement, acceleration against "
     "velocity, and velocity times acceleration against displacement; wide light curves: exact",
     "force": r"Friction force $P = f\sin\omega t - \ddot{x}$ applied by the integrator against "
-    r"the velocity; wide light lines: the law~\eqref{eq:law}; crosses: samples off the "
-    "law{zero}; the inset spans every off-law sample",
+    r"the velocity; wide light lines: the law~\eqref{eq:law}; crosses (where there are "
+    "any): samples off the law{zero}; the inset spans the origin and every off-law sample",
 }
 #: What the force figure of an improved run shows besides (a conventional run has no such points).
 ZERO_VELOCITY_POINTS = "; circles: the zero-velocity points of the reduced steps"
@@ -58,11 +58,11 @@ ERROR_GROUPS = (
     (
         "Errors against the exact solution",
         (
-            ("x_end_error", r"$x(t_\mathrm{end})$"),
-            ("drift_per_period_error", "drift"),
+            ("x_end_error", r"error in $x(t_\mathrm{end})$"),
+            ("drift_per_period_error", "error in drift"),
             ("max_abs_x_error", r"max $|x - x_\mathrm{exact}|$"),
             ("max_abs_v_error", r"max $|\dot{x} - \dot{x}_\mathrm{exact}|$"),
-            ("crossing_time_error", "switch time"),
+            ("crossing_time_error", "switch-time error"),
         ),
     ),
     (
@@ -132,19 +132,20 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
         rows += [" & ".join(exact_cells) + r" \\", r"\midrule"]
     for case_id in cases:
         cells = case_cells(case_id)
+        exact_cells = ["", "exact", ""]
         for name, exact, _, _ in STATE_COLUMNS:
-            cell = number[name](table.at[case_id, name])
-            if exact and not shared_exact:
-                cell += f" ({number[name](table.at[case_id, exact])})"
-            cells.append(cell)
+            cells.append(number[name](table.at[case_id, name]))
+            exact_cells.append(number[name](table.at[case_id, exact]) if exact else "")
         rows.append(" & ".join(cells) + r" \\")
+        if not shared_exact:  # a row of its own: in parentheses the table would not fit
+            rows.append(" & ".join(exact_cells) + r" \\[2pt]")
     state_caption = (
         r"State of each case at $t_\mathrm{end}$: steps taken, sign changes of the velocity, "
         "displacement, velocity and drift over the last period"
         + (
             ", with the exact solution in the first row."
             if shared_exact
-            else "; exact values in parentheses."
+            else "; under each case, the exact solution of its model."
         )
     )
     state = longtable(
@@ -166,8 +167,9 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
             + r" \\"
             for case_id in cases
         ]
-        # one format a column: mantissa and power of ten, aligned on the decimal point
-        columns = "l" + "S[table-format=-1.2e-2]" * len(group)
+        # one format a column: mantissa and power of ten (10^0 too), aligned on the
+        # decimal point
+        columns = "l" + "S[table-format=-1.2e-2,print-zero-exponent]" * len(group)
         errors.append(longtable(columns, f"{title}: {caption}", label, head, rows))
     return "\n".join([state, *errors])
 
@@ -267,6 +269,8 @@ def figures_tex(cases: Mapping[str, Case], drawn: list[str], numbers: Mapping[st
         r"\newcommand{\casefigures}[1]{\ifcsname casefig@#1\endcsname"
         r"\csname casefig@#1\endcsname\else"
         r"\PackageError{piperobot}{No figures of case #1}{}\fi}",
+        # floats in the text; in the appendix, where no text runs beside them, in order (H)
+        r"\providecommand{\casefigureplace}{tbp}",
     ]
     for case_id, case in cases.items():
         if case_id not in drawn:
@@ -281,7 +285,7 @@ def figures_tex(cases: Mapping[str, Case], drawn: list[str], numbers: Mapping[st
             path = in_results(case_figure(kind, "pdf", case_id))
             blocks.append(
                 rf"\setcounter{{figure}}{{{numbers[f'{case_id}/{kind}'] - 1}}}"
-                r"\begin{figure}[tbp]\centering"
+                r"\begin{figure}[\casefigureplace]\centering"
                 rf"\includegraphics[width={width}]{{{path}}}"
                 rf"\caption{{{_caption(kind, case)} ({where}).}}"
                 rf"\label{{{case_figure_label(case_id, kind)}}}"
@@ -295,20 +299,25 @@ def figures_tex(cases: Mapping[str, Case], drawn: list[str], numbers: Mapping[st
 
 
 def appendix_tex(cases: Mapping[str, Case], drawn: list[str]) -> str:
-    """Write the appendix: the figures of every drawn case beyond the paper's four, a page each."""
+    """Write the appendix: the figures of every drawn case beyond the paper's four.
+
+    They are set in order where they stand (``H``), as many to a page as fit:
+    as floats they would leave the heading alone on a page and most pages
+    part-empty, with no text to fill them.
+    """
     others = [i for i in cases if i in drawn and i not in PAPER_CASES]
     if not others:
         return "% No cases beyond the paper's own have figures.\n"
     lines = [
         r"\clearpage",
         r"\appendix",
+        r"\renewcommand{\casefigureplace}{H}",
         r"\section{Figures of the further cases}\label{sec:appendix}",
         "The figures of the cases beyond the paper's four, in the order of the config, "
         "numbered as the paper's rule continues.",
         "",
     ]
-    for case_id in others:
-        lines += [rf"\casefigures{{{case_id}}}", r"\clearpage"]
+    lines += [rf"\casefigures{{{case_id}}}" for case_id in others]
     return "\n".join(lines) + "\n"
 
 

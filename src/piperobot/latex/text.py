@@ -79,9 +79,13 @@ def _scientific(text: str) -> str:
 
 
 def step_label(case: Case) -> str:
-    r"""``$2\pi/40$`` or ``$0.05$``: the time step T of a case."""
+    r"""``$2\pi/40$`` or ``$0.05$``: the time step T of a case.
+
+    ``steps_per_period`` N gives T = 2 pi / (N omega): ``$2\pi/120$`` for N =
+    40 at omega = 3 (N omega to six significant digits).
+    """
     if case.steps_per_period is not None:
-        return rf"$2\pi/{case.steps_per_period}$"
+        return rf"$2\pi/{case.steps_per_period * case.model.omega:.6g}$"
     return rf"${case.T:g}$"
 
 

@@ -12,13 +12,13 @@ import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from piperobot.config import ModelParams
+from piperobot.config import Case, ModelParams
 from piperobot.outputs import FIGURE_KINDS
 from piperobot.plotting.style import (
     CROSSING_COLOR,
     EXACT_COLOR,
     LAW_COLOR,
-    LINE_COLOR,
+    METHOD_COLORS,
     OFF_LAW_COLOR,
     STYLE,
     TEXT_WIDTH,
@@ -33,7 +33,9 @@ from piperobot.plotting.style import (
 from piperobot.studies.cases import CaseFigureData
 
 
-def dynamics_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) -> Figure:
+def dynamics_figure(
+    samples: pd.DataFrame, exact: pd.DataFrame | None = None, method: str = "improved"
+) -> Figure:
     """Four panels against time: a) x, b) v, c) a, d) v*a.
 
     Parameters
@@ -42,7 +44,10 @@ def dynamics_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) ->
         Computed samples (columns of spec section 4).
     exact : pandas.DataFrame, optional
         Exact samples on a fine grid, drawn wide and light underneath.
+    method : str
+        The friction method of the samples, which gives their colour.
     """
+    color = METHOD_COLORS[method]
     contents = [
         ("x", "a) displacement", "$x$"),
         ("v", "b) velocity", r"$\dot{x}$"),
@@ -70,27 +75,33 @@ def dynamics_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) ->
         for ax, (column, caption, ylabel) in zip(axes, contents, strict=True):
             if exact is not None:
                 exact_under(ax, exact["t"].to_numpy(), exact[column].to_numpy())
-            ax.plot(t, samples[column].to_numpy(), color=LINE_COLOR, zorder=2)
+            ax.plot(t, samples[column].to_numpy(), color=color, zorder=2)
             ax.set_xlim(t[0], t[-1])
             ax.set_xlabel("$t$", labelpad=1)
             ax.set_ylabel(ylabel, labelpad=2)
             caption_below(ax, caption)
         if exact is not None:
-            _exact_legend(fig)
+            _exact_legend(fig, color)
         finish(fig)
     return fig
 
 
-def _exact_legend(fig: Figure) -> None:
+def _exact_legend(fig: Figure, color: str) -> None:
     handles = [
-        mpl.lines.Line2D([], [], color=LINE_COLOR, linewidth=0.8),
+        mpl.lines.Line2D([], [], color=color, linewidth=0.8),
         mpl.lines.Line2D([], [], color=EXACT_COLOR, linewidth=2.2),
     ]
     legend_above(fig, handles, ["computed", "exact"], 2, handlelength=2.5)
 
 
-def phase_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) -> Figure:
-    """Three phase trajectories: a) v(x), b) a(v), c) v*a(x); exact ones underneath."""
+def phase_figure(
+    samples: pd.DataFrame, exact: pd.DataFrame | None = None, method: str = "improved"
+) -> Figure:
+    """Three phase trajectories: a) v(x), b) a(v), c) v*a(x); exact ones underneath.
+
+    The arguments are those of :func:`dynamics_figure`.
+    """
+    color = METHOD_COLORS[method]
     contents = [
         ("x", "v", "a) velocity against displacement", "$x$", r"$\dot{x}$"),
         ("v", "a", "b) acceleration against velocity", r"$\dot{x}$", r"$\ddot{x}$"),
@@ -117,17 +128,19 @@ def phase_figure(samples: pd.DataFrame, exact: pd.DataFrame | None = None) -> Fi
         for ax, (xcol, ycol, caption, xlabel, ylabel) in zip(axes, contents, strict=True):
             if exact is not None:
                 exact_under(ax, exact[xcol].to_numpy(), exact[ycol].to_numpy())
-            ax.plot(samples[xcol].to_numpy(), samples[ycol].to_numpy(), color=LINE_COLOR, zorder=2)
+            ax.plot(samples[xcol].to_numpy(), samples[ycol].to_numpy(), color=color, zorder=2)
             ax.set_xlabel(xlabel, labelpad=1)
             ax.set_ylabel(ylabel, labelpad=2)
             caption_below(ax, caption)
         if exact is not None:
-            _exact_legend(fig)
+            _exact_legend(fig, color)
         finish(fig)
     return fig
 
 
-def force_figure(samples: pd.DataFrame, model: ModelParams, off: np.ndarray) -> Figure:
+def force_figure(
+    samples: pd.DataFrame, model: ModelParams, off: np.ndarray, method: str = "improved"
+) -> Figure:
     """Friction force P against velocity, the law (2) underneath, an inset at the origin.
 
     Parameters
@@ -138,14 +151,18 @@ def force_figure(samples: pd.DataFrame, model: ModelParams, off: np.ndarray) -> 
         The model, for the two branches of the law.
     off : ndarray of bool, shape (n,)
         The samples off the law (:func:`piperobot.metrics.off_law`).
+    method : str
+        The friction method of the samples, which gives their colour.
 
     Notes
     -----
     The samples are points joined in time order. The law P = 2 h2 v (v > 0),
     2 h1 v (v < 0) is drawn wide and light under them, so both stay visible;
     samples off the law are marked with crosses, the zero-velocity points of
-    the improved method with circles. The inset spans every off-law sample.
+    the improved method with wider circles around them. The inset spans
+    every off-law sample; a frame on the main axes shows where it zooms in.
     """
+    color = METHOD_COLORS[method]
     v = samples["v"].to_numpy()
     force = samples["P"].to_numpy()
     crossing = samples["crossing"].to_numpy()
@@ -163,14 +180,14 @@ def force_figure(samples: pd.DataFrame, model: ModelParams, off: np.ndarray) -> 
         )
         ax.set_xlabel(r"$\dot{x}$")
         ax.set_ylabel("$P$")
-        _draw_force(ax, v, force, crossing, off, model, v.min(), v.max())
+        _draw_force(ax, v, force, crossing, off, model, v.min(), v.max(), color)
         ax.axhline(0.0, color="0.6", linewidth=0.4, zorder=0)
         ax.axvline(0.0, color="0.6", linewidth=0.4, zorder=0)
         # above the panel: the zero lines cross every corner of it
         legend_above(fig, *ax.get_legend_handles_labels(), 2, handlelength=1.8)
         (v_lo, v_hi), (p_lo, p_hi) = _inset_limits(v, force, off, model, ax)
         inset = ax.inset_axes(_inset_place(ax))
-        _draw_force(inset, v, force, crossing, off, model, v_lo, v_hi)
+        _draw_force(inset, v, force, crossing, off, model, v_lo, v_hi, color)
         inset.axhline(0.0, color="0.6", linewidth=0.4, zorder=0)
         inset.axvline(0.0, color="0.6", linewidth=0.4, zorder=0)
         inset.set_xlim(v_lo, v_hi)
@@ -180,7 +197,10 @@ def force_figure(samples: pd.DataFrame, model: ModelParams, off: np.ndarray) -> 
         for axis in (inset.xaxis, inset.yaxis):
             axis.set_major_locator(mpl.ticker.MaxNLocator(nbins=3, steps=[1, 2, 3, 4, 5, 10]))
         title_above(inset, "near the origin", 6.0)
-        ax.indicate_inset_zoom(inset, edgecolor="0.4", linewidth=0.5)
+        # a frame without the connecting lines, which would cross the inset's title
+        ax.indicate_inset(
+            (v_lo, p_lo, v_hi - v_lo, p_hi - p_lo), edgecolor="0.4", linewidth=0.5, alpha=1.0
+        )
         finish(fig)
     return fig
 
@@ -194,6 +214,8 @@ INSET_SIZES = sorted(
 INSET_LEFT = 0.09
 INSET_BELOW = 0.065
 INSET_TITLE = 0.065
+#: Least distance of the inset and its labels from a line's centre (wide lines, markers).
+INSET_CLEAR = 0.03
 
 
 def _axes_points(ax: Axes) -> np.ndarray:
@@ -218,22 +240,26 @@ def _inset_place(ax: Axes) -> tuple[float, float, float, float]:
 
     The inset's sizes are tried from the largest, each in the corners in
     turn (lower right, upper left, upper right, lower left). Returns (x, y,
-    width, height) in axes fractions; the largest in the lower right corner
-    where no corner is free.
+    width, height) in axes fractions; where no corner is free, the place
+    that covers the fewest points of the lines.
     """
     points = _axes_points(ax)
-    edge = 0.02
+    best: tuple[int, tuple[float, float, float, float]] | None = None
+    edge = 0.035  # clear of the main axes' inward ticks
     left, bottom = edge + INSET_LEFT, edge + INSET_BELOW
     for width, height in INSET_SIZES:
         right, top = 1.0 - edge - width, 1.0 - edge - INSET_TITLE - height
         for x, y in ((right, bottom), (left, top), (right, top), (left, bottom)):
-            x0, y0 = x - INSET_LEFT, y - INSET_BELOW
-            x1, y1 = x + width, y + height + INSET_TITLE
+            x0, y0 = x - INSET_LEFT - INSET_CLEAR, y - INSET_BELOW - INSET_CLEAR
+            x1, y1 = x + width + INSET_CLEAR, y + height + INSET_TITLE + INSET_CLEAR
             inside = (points[:, 0] > x0) & (points[:, 0] < x1)
-            if not np.any(inside & (points[:, 1] > y0) & (points[:, 1] < y1)):
+            covered = int(np.count_nonzero(inside & (points[:, 1] > y0) & (points[:, 1] < y1)))
+            if not covered:
                 return (x, y, width, height)
-    width, height = INSET_SIZES[0]
-    return (1.0 - edge - width, bottom, width, height)
+            if best is None or covered < best[0]:
+                best = (covered, (x, y, width, height))
+    assert best is not None
+    return best[1]
 
 
 def _inset_limits(v, force, off, model: ModelParams, main: Axes):
@@ -255,7 +281,7 @@ def _inset_limits(v, force, off, model: ModelParams, main: Axes):
     return (max(v_lo, x_lo), min(v_hi, x_hi)), (max(p_lo - pad, y_lo), min(p_hi + pad, y_hi))
 
 
-def _draw_force(ax, v, force, crossing, off, model: ModelParams, v_min, v_max) -> None:
+def _draw_force(ax, v, force, crossing, off, model: ModelParams, v_min, v_max, color) -> None:
     backward, forward = np.array([min(v_min, 0.0), 0.0]), np.array([0.0, max(v_max, 0.0)])
     law = {"color": LAW_COLOR, "linewidth": 2.6, "solid_capstyle": "butt", "zorder": 1}
     ax.plot(forward, 2 * model.h2 * forward, label="law (2)", **law)
@@ -263,7 +289,7 @@ def _draw_force(ax, v, force, crossing, off, model: ModelParams, v_min, v_max) -
     ax.plot(
         v,
         force,
-        color=LINE_COLOR,
+        color=color,
         marker="o",
         markersize=1.5,
         linewidth=0.45,
@@ -276,12 +302,12 @@ def _draw_force(ax, v, force, crossing, off, model: ModelParams, v_min, v_max) -
             force[crossing],
             linestyle="none",
             marker="o",
-            markersize=3.2,
+            markersize=5.0,  # wider than a cross, so that one at the same place stays seen
             markerfacecolor="none",
             markeredgecolor=CROSSING_COLOR,
             markeredgewidth=0.6,
             label="zero-velocity points",
-            zorder=3,
+            zorder=5,
         )
     if off.any():
         ax.plot(
@@ -297,11 +323,14 @@ def _draw_force(ax, v, force, crossing, off, model: ModelParams, v_min, v_max) -
         )
 
 
-def case_figures(data: CaseFigureData, model: ModelParams) -> dict[str, Figure]:
-    """Draw the three figures of a case, by kind (:data:`piperobot.outputs.FIGURE_KINDS`)."""
+def case_figures(data: CaseFigureData, case: Case) -> dict[str, Figure]:
+    """Draw the three figures of a case, by kind (:data:`piperobot.outputs.FIGURE_KINDS`).
+
+    The computed curves take the colour of the case's method.
+    """
     figures = {
-        "dynamics": dynamics_figure(data.samples, data.exact),
-        "phase": phase_figure(data.samples, data.exact),
-        "force": force_figure(data.samples, model, data.off_law),
+        "dynamics": dynamics_figure(data.samples, data.exact, case.method),
+        "phase": phase_figure(data.samples, data.exact, case.method),
+        "force": force_figure(data.samples, case.model, data.off_law, case.method),
     }
     return {kind: figures[kind] for kind in FIGURE_KINDS}

@@ -286,7 +286,7 @@ SENSITIVITY_TITLES = {
     "force_error_origin": "force-law residual at the switches",
     "force_error_later": "force-law residual after the first period",
     "max_abs_x_error": r"largest $|x - x_\mathrm{exact}|$",
-    "drift_per_period_error": "drift over the last period, |error|",
+    "drift_per_period_error": r"drift over the last period, $|$error$|$",
     "crossing_time_error": "switch-time error",
 }
 
@@ -410,7 +410,10 @@ def workprecision_figure(frame: pd.DataFrame, cost: str, cost_label: str) -> Fig
         for ax, column, label in zip(
             axes,
             ("max_abs_x_error", "drift_rel_error"),
-            (r"largest $|x - x_\mathrm{exact}|$", "drift over the last period, |relative error|"),
+            (
+                r"largest $|x - x_\mathrm{exact}|$",
+                r"drift over the last period, $|$relative error$|$",
+            ),
             strict=True,
         ):
             log_axes(ax)

@@ -97,7 +97,6 @@ SOLVER_COLORS = {
     "RK23": GREY,
     "BDF": OFF_LAW_COLOR,
 }
-LINE_COLOR = METHOD_COLORS["improved"]
 #: The zero-velocity points of a case: black, no method's colour.
 CROSSING_COLOR = "k"
 

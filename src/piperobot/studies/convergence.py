@@ -24,7 +24,7 @@ ORDER_METRICS = (
     ("max_abs_v_error", "largest velocity error"),
     ("x_end_error", r"$|x(t_\mathrm{end})$ error$|$"),
     ("drift_per_period_error", "$|$drift error$|$"),
-    ("crossing_time_error", "switch time error"),
+    ("crossing_time_error", "switch-time error"),
     ("force_error_origin", "force residual at the switches"),
 )
 
