@@ -110,7 +110,7 @@ def test_figures_tex_numbers_figures_by_the_papers_rule():
     drawn = list(cases)[1:]  # the first case draws nothing
     text = figures_tex(cases, drawn, figure_numbers(drawn, []))
     assert r"\@namedef{casefig@n40-conventional}" not in text
-    assert r"\setcounter{figure}{0}\begin{figure}[\casefigureplace]" in text  # n40-improved
+    assert r"\setcounter{figure}{0}\casefigurebegin" in text  # n40-improved
     assert r"\includegraphics[width=\textwidth]{figures/n80-improved/dynamics.pdf}" in text
     assert r"\label{fig:n80-improved-force}" in text
 
@@ -169,6 +169,6 @@ def test_cases_of_other_models_have_their_exact_values_in_a_row_below():
 def test_the_appendix_sets_its_figures_in_order_without_a_page_each():
     cases = {"a": Case(steps_per_period=40), "b": Case(steps_per_period=80)}
     text = appendix_tex(cases, ["a", "b"])
-    assert r"\renewcommand{\casefigureplace}{H}" in text
-    assert text.index(r"\casefigureplace}{H}") < text.index(r"\casefigures{a}")
+    assert r"\renewcommand{\casefigurebegin}{\begin{figure}[H]}" in text
+    assert text.index(r"\casefigurebegin}{") < text.index(r"\casefigures{a}")
     assert text.count(r"\clearpage") == 1  # before the appendix only

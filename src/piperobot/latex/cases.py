@@ -270,7 +270,7 @@ def figures_tex(cases: Mapping[str, Case], drawn: list[str], numbers: Mapping[st
         r"\csname casefig@#1\endcsname\else"
         r"\PackageError{piperobot}{No figures of case #1}{}\fi}",
         # floats in the text; in the appendix, where no text runs beside them, in order (H)
-        r"\providecommand{\casefigureplace}{tbp}",
+        r"\providecommand{\casefigurebegin}{\begin{figure}[tbp]}",
     ]
     for case_id, case in cases.items():
         if case_id not in drawn:
@@ -285,7 +285,7 @@ def figures_tex(cases: Mapping[str, Case], drawn: list[str], numbers: Mapping[st
             path = in_results(case_figure(kind, "pdf", case_id))
             blocks.append(
                 rf"\setcounter{{figure}}{{{numbers[f'{case_id}/{kind}'] - 1}}}"
-                r"\begin{figure}[\casefigureplace]\centering"
+                r"\casefigurebegin\centering"
                 rf"\includegraphics[width={width}]{{{path}}}"
                 rf"\caption{{{_caption(kind, case)} ({where}).}}"
                 rf"\label{{{case_figure_label(case_id, kind)}}}"
@@ -311,7 +311,7 @@ def appendix_tex(cases: Mapping[str, Case], drawn: list[str]) -> str:
     lines = [
         r"\clearpage",
         r"\appendix",
-        r"\renewcommand{\casefigureplace}{H}",
+        r"\renewcommand{\casefigurebegin}{\begin{figure}[H]}",
         r"\section{Figures of the further cases}\label{sec:appendix}",
         "The figures of the cases beyond the paper's four, in the order of the config, "
         "numbered as the paper's rule continues.",
