@@ -43,7 +43,8 @@ RATIOS = (
 )
 
 #: Columns of the state table: metric, exact counterpart, header, format
-#: (``digits``: as many significant digits as tell the column's values apart).
+#: (``digits``: as many decimals as tell the column's values apart, aligned on
+#: the decimal point).
 STATE_COLUMNS = (
     ("n_steps", None, "steps", "int"),
     ("n_crossings", "n_crossings_exact", "sign changes", "int"),
@@ -51,8 +52,8 @@ STATE_COLUMNS = (
     ("v_end", "v_end_exact", r"$\dot{x}(t_\mathrm{end})$", "digits"),
     ("drift_per_period", "drift_per_period_exact", "drift", "digits"),
 )
-#: Fewest and most significant digits of a ``digits`` column.
-DIGITS = (3, 10)
+#: Fewest and most decimals of a ``digits`` column.
+DECIMALS = (2, 9)
 #: The error tables: (title, ((metric, header), ...)), with their labels and captions.
 ERROR_GROUPS = (
     (
@@ -119,11 +120,14 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
         case = cases[case_id]
         return [case_tex(case_id), case.method, step_label(case)]
 
-    state_head = ["case", "method", "$T$", *[head for _, _, head, _ in STATE_COLUMNS]]
+    state_head = ["case", "method", "$T$"]
+    state_columns = "lll"
     number: dict[str, Callable[[object], str]] = {}
-    for name, exact, _, kind in STATE_COLUMNS:
+    for name, exact, head, kind in STATE_COLUMNS:
         shown = [table[name], table[exact]] if exact else [table[name]]
-        number[name] = _column_format(pd.concat(shown).to_numpy(), kind)
+        number[name], column = _column_format(pd.concat(shown).to_numpy(), kind)
+        state_head.append(f"{{{head}}}" if column.startswith("S") else head)
+        state_columns += column
     rows = []
     if shared_exact:
         exact_cells = ["exact solution", "", ""]
@@ -149,7 +153,7 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
         )
     )
     state = longtable(
-        "lll" + "r" * len(STATE_COLUMNS),
+        state_columns,
         state_caption,
         "tab:state",
         [" & ".join(state_head) + r" \\"],
@@ -371,21 +375,33 @@ def _caption(kind: str, case: Case) -> str:
     return CASE_CAPTIONS[kind].replace("{zero}", zero)
 
 
-def _column_format(values, kind: str) -> Callable[[object], str]:
-    """Choose a column's format: ``kind``, or for ``digits`` the fewest digits that separate.
+def _column_format(values, kind: str) -> tuple[Callable[[object], str], str]:
+    """Choose a column's format and its column type: ``kind`` (right-aligned), or ``digits``.
 
-    ``digits`` takes the fewest significant digits (at least 3) that tell the
-    column's distinct values apart.
+    ``digits`` takes the fewest decimals (from 2 to 9) that tell the column's
+    distinct values apart, the same for every row, in a siunitx ``S``
+    column aligned on the decimal point.
     """
     if kind != "digits":
-        return lambda value: format_number(value, kind)  # type: ignore[arg-type]
+        return (lambda value: format_number(value, kind)), "r"  # type: ignore[arg-type]
     finite = {float(v) for v in values if v is not None and math.isfinite(v)}
-    low, high = DIGITS
-    digits = next(
-        (d for d in range(low, high + 1) if len({f"{v:.{d}g}" for v in finite}) == len(finite)),
+    low, high = DECIMALS
+    decimals = next(
+        (d for d in range(low, high + 1) if len({f"{v:.{d}f}" for v in finite}) == len(finite)),
         high,
     )
-    return lambda value: format_number(value, "sig", digits)  # type: ignore[arg-type]
+
+    def cell(value: object) -> str:
+        if value is None or not math.isfinite(float(value)):  # type: ignore[arg-type]
+            return "{---}"
+        text = f"{float(value):.{decimals}f}"  # type: ignore[arg-type]
+        # "-0.000" would read as a value below zero
+        return text.removeprefix("-") if float(text) == 0 else text
+
+    shown = [cell(v) for v in finite]
+    whole = max((len(t.split(".")[0].lstrip("-")) for t in shown), default=1)
+    sign = "-" if any(t.startswith("-") for t in shown) else ""
+    return cell, f"S[table-format={sign}{whole}.{decimals}]"
 
 
 def _siunitx(value: object) -> str:
