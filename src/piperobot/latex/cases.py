@@ -47,7 +47,12 @@ RATIOS = (
 #: the decimal point).
 STATE_COLUMNS = (
     ("n_steps", None, "steps", "int"),
-    ("n_crossings", "n_crossings_exact", "sign changes", "int"),
+    (
+        "n_crossings",
+        "n_crossings_exact",
+        r"\begin{tabular}[b]{@{}r@{}}sign\\changes\end{tabular}",
+        "int",
+    ),
     ("x_end", "x_end_exact", r"$x(t_\mathrm{end})$", "digits"),
     ("v_end", "v_end_exact", r"$\dot{x}(t_\mathrm{end})$", "digits"),
     ("drift_per_period", "drift_per_period_exact", "drift", "digits"),
