@@ -181,7 +181,7 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
         columns = "l" + "S[table-format=-1.2e-2,print-zero-exponent]" * len(group)
         errors.append(longtable(columns, f"{title}: {caption}", label, head, rows))
     # narrower gaps: eight columns of up to nine decimals fit the text width
-    state = "{\\setlength{\\tabcolsep}{4pt}%\n" + state + "}"
+    state = "{\\setlength{\\tabcolsep}{3.5pt}%\n" + state + "}"
     return "\n".join([state, *errors])
 
 
