@@ -98,6 +98,7 @@ def longtable(columns: str, caption: str, label: str, head: list[str], rows: lis
         *head,
         r"\midrule",
         r"\endfirsthead",
+        r"\caption[]{(continued)}\\",  # the same number on each page it runs onto
         r"\toprule",
         *head,
         r"\midrule",

@@ -170,7 +170,7 @@ def residuals_figure(residuals: Residuals) -> Figure:
         for method, ax in panel.items():
             log_axes(ax, x=False)
             ax.axhline(floor, color="0.3", linewidth=0.6, linestyle="--", zorder=2)
-            ax.set_ylabel(r"$|P - 2h\dot{x}|$")
+            ax.set_ylabel(r"$\left|P - 2h\dot{x}\right|$")
             title_above(ax, method)
         axes[0].set_xlim(-0.01 * t_end, 1.01 * t_end)
         axes[0].set_ylim(floor / 4, None)
@@ -285,8 +285,8 @@ def convergence_figure(errors: pd.DataFrame, metrics: Sequence[tuple[str, str]])
 SENSITIVITY_TITLES = {
     "force_error_origin": "force-law residual at the switches",
     "force_error_later": "force-law residual after the first period",
-    "max_abs_x_error": r"largest $|x - x_\mathrm{exact}|$",
-    "drift_per_period_error": r"drift over the last period, $|$error$|$",
+    "max_abs_x_error": r"largest $\left|x - x_\mathrm{exact}\right|$",
+    "drift_per_period_error": "drift over the last period, absolute error",
     "crossing_time_error": "switch-time error",
 }
 
@@ -411,8 +411,8 @@ def workprecision_figure(frame: pd.DataFrame, cost: str, cost_label: str) -> Fig
             axes,
             ("max_abs_x_error", "drift_rel_error"),
             (
-                r"largest $|x - x_\mathrm{exact}|$",
-                r"drift over the last period, $|$relative error$|$",
+                r"largest $\left|x - x_\mathrm{exact}\right|$",
+                "drift over the last period, absolute relative error",
             ),
             strict=True,
         ):
@@ -544,7 +544,7 @@ def design_error_figure(table: pd.DataFrame) -> Figure:
                 )
             title_above(ax, rf"$h_2/h_1 = {ratio:g}$")
             ax.set_xlabel(r"$\omega$", labelpad=1)
-            ax.set_ylabel(r"$|$drift error$|$ (%)")
+            ax.set_ylabel("absolute drift error (%)")
         for ax in axes[len(ratios) :]:
             ax.set_visible(False)
         handles, labels = axes[0].get_legend_handles_labels()

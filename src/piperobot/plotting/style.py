@@ -300,7 +300,7 @@ def _log_ticks(axis: Axis, length: float, room: float) -> None:
 
     Labels at 1, 2 and 5 of each decade and minor ticks between them, where
     the axis has ``room`` inches for each of those labels; labels at every
-    integer of the decade where it spans too little for two of them (at
+    integer of the decade where it spans too little for three of them (at
     round numbers where it spans less than from one integer to the next);
     otherwise labels at the decades, with minor ticks up to four decades.
     """
@@ -316,7 +316,7 @@ def _log_ticks(axis: Axis, length: float, room: float) -> None:
     minor: tuple[float, ...] = (3.0, 4.0, 6.0, 7.0, 8.0, 9.0)
     count = _shown((1.0, 2.0, 5.0), lo, hi)
     every = tuple(float(k) for k in range(1, 10))
-    if count < 2:
+    if count < 3:  # two labels of 1, 2 and 5 are too few to read a value off
         major, minor = ticker.LogLocator(subs=every, numticks=999), ()
         if _shown(every, lo, hi) < 2:
             major = ticker.MaxNLocator(nbins=3)
