@@ -170,7 +170,7 @@ def residuals_figure(residuals: Residuals) -> Figure:
         for method, ax in panel.items():
             log_axes(ax, x=False)
             ax.axhline(floor, color="0.3", linewidth=0.6, linestyle="--", zorder=2)
-            ax.set_ylabel(r"$\left|P - 2h\dot{x}\right|$")
+            ax.set_ylabel(r"$|P - 2h\dot{x}|$")
             title_above(ax, method)
         axes[0].set_xlim(-0.01 * t_end, 1.01 * t_end)
         axes[0].set_ylim(floor / 4, None)
@@ -285,7 +285,7 @@ def convergence_figure(errors: pd.DataFrame, metrics: Sequence[tuple[str, str]])
 SENSITIVITY_TITLES = {
     "force_error_origin": "force-law residual at the switches",
     "force_error_later": "force-law residual after the first period",
-    "max_abs_x_error": r"largest $\left|x - x_\mathrm{exact}\right|$",
+    "max_abs_x_error": r"largest absolute error in $x$",
     "drift_per_period_error": "drift over the last period, absolute error",
     "crossing_time_error": "switch-time error",
 }
@@ -411,7 +411,7 @@ def workprecision_figure(frame: pd.DataFrame, cost: str, cost_label: str) -> Fig
             axes,
             ("max_abs_x_error", "drift_rel_error"),
             (
-                r"largest $\left|x - x_\mathrm{exact}\right|$",
+                r"largest absolute error in $x$",
                 "drift over the last period, absolute relative error",
             ),
             strict=True,
