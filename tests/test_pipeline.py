@@ -65,7 +65,8 @@ def test_bad_config_stops_the_dry_run_before_anything_is_written(tmp_path):
 def test_the_job_count_is_what_snakemake_plans(tmp_path):
     root = checkout(tmp_path / "piperobot")
     extra = "".join(
-        f"    - {{name: s{k}, steps_per_period: {30 + k}, figures: {str(k < 2).lower()}}}\n"
+        f"    - {{name: s{k}, steps_per_period: {30 + k}, method: improved, "
+        f"figures: {str(k < 2).lower()}}}\n"
         for k in range(60)
     )
     configs = {
