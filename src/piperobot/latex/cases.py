@@ -128,10 +128,10 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
     state_head = ["case", "method", "$T$"]
     state_columns = "lll"
     number: dict[str, Callable[[object], str]] = {}
-    for name, exact, head, kind in STATE_COLUMNS:
+    for name, exact, header, kind in STATE_COLUMNS:
         shown = [table[name], table[exact]] if exact else [table[name]]
         number[name], column = _column_format(pd.concat(shown).to_numpy(), kind)
-        state_head.append(f"{{{head}}}" if column.startswith("S") else head)
+        state_head.append(f"{{{header}}}" if column.startswith("S") else header)
         state_columns += column
     rows = []
     if shared_exact:
@@ -390,7 +390,7 @@ def _column_format(values, kind: str) -> tuple[Callable[[object], str], str]:
     column aligned on the decimal point.
     """
     if kind != "digits":
-        return (lambda value: format_number(value, kind)), "r"  # type: ignore[arg-type]
+        return (lambda value: format_number(value, kind)), "r"
     finite = {float(v) for v in values if v is not None and math.isfinite(v)}
     low, high = DECIMALS
     decimals = next(
