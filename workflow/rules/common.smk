@@ -137,8 +137,11 @@ def study_figures(name, key="", **labels):
     prefix = f"{key}_" if key else ""
 
     def report_labels(wildcards):
-        shown = {label: text.format(**wildcards) for label, text in labels.items()}
-        return {**shown, "figure": report_figure_number(name.format(**wildcards))}
+        # one label: the report (Snakemake 9.27.1) makes a second label with two
+        # values into a toggle, and then fails to show a table of two figures
+        shown = [f"{label} {text.format(**wildcards)}" for label, text in labels.items()]
+        number = report_figure_number(name.format(**wildcards))
+        return {"figure": ", ".join([number, *shown])}
 
     return {
         f"{prefix}pdf": outputs.study_figure(name, "pdf"),
