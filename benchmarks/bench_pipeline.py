@@ -192,8 +192,10 @@ def main() -> None:
             (root / "nopdf.yaml").write_text(NO_PDF)
             floor = Path(tmp) / "floor"
             jobs, floor_solver_work = floor_workflow(root, floor, args.cores)
-            config = ["--configfile", "nopdf.yaml"]
-            times["solver_work"].append(timed(root, cores, *config, *SOLVER_WORK))
+            # the targets first: --configfile takes every word after it
+            times["solver_work"].append(
+                timed(root, cores, *SOLVER_WORK, "--configfile", "nopdf.yaml")
+            )
             timed(floor, cores, *floor_solver_work)
             times["cold"].append(timed(root, cores, "--configfile", "nopdf.yaml"))
             times["floor_cold"].append(timed(floor, cores))

@@ -10,6 +10,7 @@ followed through the root's table of lazy exports, :data:`piperobot.EXPORTS`.
 from __future__ import annotations
 
 import ast
+import functools
 from pathlib import Path
 
 PACKAGE = "piperobot"
@@ -71,6 +72,7 @@ def code_files(script: str | Path, src: str | Path) -> list[Path]:
     """
     src = Path(src)
     exports = root_exports(src)
+    exports_key = tuple(sorted(exports.items()))
     todo = sorted(imported_modules(Path(script).read_text(encoding="utf-8"), exports))
     seen: set[str] = set()
     files: set[Path] = set()
@@ -85,5 +87,17 @@ def code_files(script: str | Path, src: str | Path) -> list[Path]:
         files.add(path)
         parts = module.split(".")
         parents = [".".join(parts[:k]) for k in range(1, len(parts))]
-        todo += parents + sorted(imported_modules(path.read_text(encoding="utf-8"), exports))
+        todo += parents + sorted(_module_imports(path, path.stat().st_mtime_ns, exports_key))
     return sorted(files)
+
+
+@functools.cache
+def _module_imports(
+    path: Path, mtime_ns: int, exports: tuple[tuple[str, str], ...]
+) -> frozenset[str]:
+    """:func:`imported_modules` of one file, parsed once per version of it.
+
+    The Snakefile asks for the code files of every rule, and the rules share
+    most modules: parsing each once makes a no-op run a second shorter.
+    """
+    return frozenset(imported_modules(path.read_text(encoding="utf-8"), dict(exports)))
