@@ -426,32 +426,30 @@ def _best_per_target(
     cheapest solver of ``solve_ivp``.
     """
     values: dict[tuple[str, str], str] = {}
+
+    def cheapest(rows: pd.DataFrame, key: str, nobody: str) -> pd.Series | None:
+        """Write the cheapest of ``rows`` and its cost under ``key``; return its row."""
+        if rows.empty:
+            values["wp", key], values["wp", f"{key}_{unit}"] = nobody, "nothing"
+            return None
+        row = rows.loc[rows["cost"].idxmin()]
+        values["wp", key] = _series_tex(str(row["label"]))
+        values["wp", f"{key}_{unit}"] = show(float(row["cost"]))
+        return row
+
     for target, name in TARGET_NAMES.items():
         at = reach[(reach["target"] == target) & reach["reached"]]
         mine = at[at["label"] == "improved Newmark"]
-        if at.empty:
-            values["wp", f"{prefix}best_{name}"] = "no series"
-            values["wp", f"{prefix}best_{name}_{unit}"] = "nothing"
-        else:
-            best = at.loc[at["cost"].idxmin()]
-            values["wp", f"{prefix}best_{name}"] = _series_tex(str(best["label"]))
-            values["wp", f"{prefix}best_{name}_{unit}"] = show(float(best["cost"]))
+        best = cheapest(at, f"{prefix}best_{name}", "no series")
         values["wp", f"{prefix}improved_{name}_{unit}"] = (
             show(float(mine["cost"].iloc[0])) if len(mine) else "not reached"
         )
         values["wp", f"{prefix}factor_{name}"] = (
             format_number(float(mine["cost"].iloc[0]) / float(best["cost"]), "num3")
-            if len(mine)
+            if len(mine) and best is not None
             else "---"
         )
-        ivp = at[at["integrator"] == "solve_ivp"]
-        if ivp.empty:
-            values["wp", f"{prefix}ivp_best_{name}"] = "no solver"
-            values["wp", f"{prefix}ivp_best_{name}_{unit}"] = "nothing"
-        else:
-            fastest = ivp.loc[ivp["cost"].idxmin()]
-            values["wp", f"{prefix}ivp_best_{name}"] = _series_tex(str(fastest["label"]))
-            values["wp", f"{prefix}ivp_best_{name}_{unit}"] = show(float(fastest["cost"]))
+        cheapest(at[at["integrator"] == "solve_ivp"], f"{prefix}ivp_best_{name}", "no solver")
     return values
 
 
