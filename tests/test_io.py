@@ -5,6 +5,7 @@ import os
 
 import numpy as np
 import pandas as pd
+import pyarrow.parquet as pq
 import pytest
 
 from piperobot.config import Case, ExactRun
@@ -56,6 +57,19 @@ def test_same_input_gives_same_bytes(tmp_path):
     write_samples(simulate(case), case, tmp_path / "a.parquet")
     write_samples(simulate(case), case, tmp_path / "b.parquet")
     assert (tmp_path / "a.parquet").read_bytes() == (tmp_path / "b.parquet").read_bytes()
+
+
+def test_computed_columns_are_stored_plain(tmp_path, samples):
+    # a dictionary of float values that hardly repeat would be built and dropped
+    write_samples(samples, CASE, tmp_path / "a.parquet")
+    row_group = pq.ParquetFile(tmp_path / "a.parquet").metadata.row_group(0)
+    encodings = {
+        row_group.column(i).path_in_schema: row_group.column(i).encodings
+        for i in range(row_group.num_columns)
+    }
+    assert set(encodings) == set(samples.columns)
+    for name, encoding in encodings.items():
+        assert not any("DICTIONARY" in e for e in encoding), (name, encoding)
 
 
 BAD_VALUES = {

@@ -97,9 +97,18 @@ def _parquet_writer(
         "piperobot.versions": json.dumps(library_versions(), sort_keys=True),
     }
     table = table.replace_schema_metadata(metadata)
+    # Computed numbers hardly repeat: a dictionary page for them is built, then
+    # dropped as too large, at twice the writing time of the plain encoding.
+    dictionary_columns = [f.name for f in table.schema if not pa.types.is_floating(f.type)]
 
     def write(stream: BinaryIO) -> None:
-        pq.write_table(table, stream, compression="zstd", write_page_checksum=True)
+        pq.write_table(
+            table,
+            stream,
+            compression="zstd",
+            write_page_checksum=True,
+            use_dictionary=dictionary_columns,
+        )
 
     return write
 

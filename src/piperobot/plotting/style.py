@@ -59,6 +59,9 @@ STYLE: dict[Any, Any] = {
     "patch.linewidth": 0.5,
     "savefig.dpi": 200,  # the PNGs are for screens (the HTML report); the PDFs are vector
     "pdf.fonttype": 42,
+    # the PDF writer sizes its font subsets by ps.fonttype: at Type 3's 256, a
+    # minus sign or a Greek letter puts a second copy of the face in the file
+    "ps.fonttype": 42,
     "svg.hashsalt": "piperobot",
 }
 #: Full text width of a journal page, in inches.
