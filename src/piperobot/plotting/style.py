@@ -382,7 +382,23 @@ def finish(fig: Figure) -> None:
             else:
                 exponents.append(_linear_ticks(axis, exponent))
             _clear_corners(ax, axis, length)
+            _freeze_ticks(axis)
         todo.extend((child, exponents) for child in ax.child_axes)
+
+
+def _freeze_ticks(axis: Axis) -> None:
+    """Fix the ticks and labels the locators and formatters chose for the final limits.
+
+    The layout is fixed, so each of the two formats would otherwise ask the
+    locators and formatters again for the same answer.
+    """
+    ticker = mpl.ticker
+    major = axis.get_majorticklocs().tolist()
+    labels = axis.get_major_formatter().format_ticks(major)
+    minor = axis.get_minorticklocs().tolist()
+    axis.set_major_locator(ticker.FixedLocator(major))
+    axis.set_major_formatter(ticker.FixedFormatter(labels))
+    axis.set_minor_locator(ticker.FixedLocator(minor) if minor else ticker.NullLocator())
 
 
 def exact_under(ax, x: np.ndarray, y: np.ndarray) -> None:
