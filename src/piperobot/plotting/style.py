@@ -362,9 +362,11 @@ def finish(fig: Figure) -> None:
     Log axes get readable labels and minor ticks (:func:`_log_ticks`), linear
     ones plain labels without an offset text (:func:`_linear_ticks`; an
     inset in the units of its parent axes), and no major tick stays a hair
-    inside an axis end (:func:`_clear_corners`).
+    inside an axis end (:func:`_clear_corners`). Then the ticks are fixed
+    (:func:`_freeze_ticks`), once every limit is final (shared axes widen together).
     """
     todo: list[tuple[Any, list[int | None]]] = [(ax, [None, None]) for ax in fig.axes]
+    finished: list[Axis] = []
     while todo:
         ax, inherited = todo.pop(0)
         if not (ax.get_visible() and ax.axison):
@@ -382,8 +384,10 @@ def finish(fig: Figure) -> None:
             else:
                 exponents.append(_linear_ticks(axis, exponent))
             _clear_corners(ax, axis, length)
-            _freeze_ticks(axis)
+            finished.append(axis)
         todo.extend((child, exponents) for child in ax.child_axes)
+    for axis in finished:
+        _freeze_ticks(axis)
 
 
 def _freeze_ticks(axis: Axis) -> None:
