@@ -7,7 +7,13 @@ from hypothesis import strategies as st
 
 from piperobot.config import DesignStudy, ModelParams
 from piperobot.numerics import steady
-from piperobot.numerics.exact import Phase, _next_switch, iter_phases, solve_exact
+from piperobot.numerics.exact import (
+    Phase,
+    _next_switch,
+    iter_phases,
+    solve_exact,
+    velocity_of_phase,
+)
 from piperobot.numerics.steady import (
     WEAK_DAMPING,
     drift_exact_last_period,
@@ -216,6 +222,59 @@ def test_batch_period_map_and_its_switches_equal_the_single_point_ones(starts):
         # to sqrt(eps) ~ 1.5e-8 of P only; a wrong switch shows at 1e-3
         np.testing.assert_allclose(switches[i], times, rtol=0, atol=switch_tolerance)
         event(f"{sum(not math.isnan(t) for t in times)} switches")
+
+
+phase_floats = st.floats(-50.0, 50.0, **finite)
+
+
+@settings(derandomize=True, max_examples=100, deadline=None)
+@given(
+    st.lists(
+        st.tuples(
+            st.floats(0.05, 20.0),  # omega
+            phase_floats,  # f
+            st.floats(0.0, 100.0),  # t0
+            phase_floats,  # v0
+            st.floats(0.0, 10.0),  # c
+            st.sampled_from([-1.0, 1.0]),  # sign
+            st.floats(0.0, 20.0),  # t - t0
+        ),
+        min_size=1,
+        max_size=6,
+    )
+)
+def test_batch_velocity_has_the_bits_of_velocity_of_phase(rows):
+    # the batch keeps its own copy of the arithmetic, with the t-free
+    # constants computed once per phase: it must give the very same floats
+    omega, f, t0, v0, c, sign, tau = (np.array(column) for column in zip(*rows, strict=True))
+    t = t0 + tau
+    zeros = np.zeros(len(t))
+    walk = steady._Walk(
+        point=np.arange(len(t)),
+        omega=omega,
+        f=f,
+        c_forward=c,
+        c_backward=c,
+        t_end=t,
+        t_query=zeros,
+        t0=t0,
+        x0=zeros,
+        v0=v0,
+        sign=sign,
+        c=c,
+        damping=zeros,
+    )
+    phases = steady._phases(walk)
+    expected = sign * velocity_of_phase(omega, f, t0, v0, c, t)
+    g, slope = steady._signed_velocity_and_slope(phases, t)
+    assert np.array_equal(g, expected)
+    assert np.array_equal(slope, sign * f * np.sin(omega * t) - c * expected)
+    # and on a grid of times, one row per phase
+    grid = t0[:, None] + np.linspace(0.0, 1.0, 5) * tau[:, None]
+    expected = sign[:, None] * velocity_of_phase(
+        omega[:, None], f[:, None], t0[:, None], v0[:, None], c[:, None], grid
+    )
+    assert np.array_equal(steady._signed_velocity(phases, grid), expected)
 
 
 @pytest.mark.parametrize(

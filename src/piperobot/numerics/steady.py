@@ -29,7 +29,6 @@ from piperobot.numerics.exact import (
     phase_state,
     solve_exact,
     state_of_phase,
-    velocity_of_phase,
 )
 
 #: The fixed point is accepted once the Newton correction is below this
@@ -510,8 +509,17 @@ def _displacement(walk: _Walk, t: np.ndarray) -> np.ndarray:
 
 
 def _phases(walk: _Walk) -> tuple[np.ndarray, ...]:
-    """Return what :func:`_signed_velocity` needs of the current phases."""
-    return walk.omega, walk.f, walk.t0, walk.v0, walk.c, walk.sign
+    """Return what :func:`_signed_velocity` needs of the current phases.
+
+    Besides the phases' own arrays, the constants of
+    :func:`~piperobot.numerics.exact.velocity_of_phase` that do not depend
+    on t: the gain k = f / (c^2 + w^2) and the forced velocity at t0,
+    computed once per phase instead of at every time the root search tries.
+    """
+    w, f, t0, c = walk.omega, walk.f, walk.t0, walk.c
+    k = f / (c * c + w * w)
+    forced_0 = k * (c * np.sin(w * t0) - w * np.cos(w * t0))
+    return w, f, t0, walk.v0, c, walk.sign, k, forced_0
 
 
 def _signed_velocity(phases: tuple[np.ndarray, ...], t: np.ndarray) -> np.ndarray:
@@ -520,19 +528,34 @@ def _signed_velocity(phases: tuple[np.ndarray, ...], t: np.ndarray) -> np.ndarra
     ``phases`` is :func:`_phases` of a walk; ``t`` has one entry or one
     row per point.
     """
-    omega, f, t0, v0, c, sign = phases
+    return _signed_velocity_and_sine(phases, t)[0]
+
+
+def _signed_velocity_and_sine(
+    phases: tuple[np.ndarray, ...], t: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Return g at ``t`` and sin(wt), which the slope needs too.
+
+    The arithmetic of :func:`~piperobot.numerics.exact.velocity_of_phase`,
+    operation for operation (a test holds them to the same bits), with its
+    t-free constants taken from ``phases``.
+    """
     if np.ndim(t) == 2:
-        omega, f, t0, v0, c, sign = (a[:, None] for a in (omega, f, t0, v0, c, sign))
-    return sign * velocity_of_phase(omega, f, t0, v0, c, t)
+        phases = tuple(a[:, None] for a in phases)
+    w, _, t0, v0, c, sign, k, forced_0 = phases
+    decay = np.exp(-c * (t - t0))
+    sine = np.sin(w * t)
+    forced_t = k * (c * sine - w * np.cos(w * t))
+    return sign * (v0 * decay + (forced_t - forced_0 * decay)), sine
 
 
 def _signed_velocity_and_slope(
     phases: tuple[np.ndarray, ...], t: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """Return g and g' = sign * a = sign * f sin(wt) - c g at ``t`` (one entry per point)."""
-    omega, f, _, _, c, sign = phases
-    g = _signed_velocity(phases, t)
-    return g, sign * f * np.sin(omega * t) - c * g
+    _, f, _, _, c, sign, _, _ = phases
+    g, sine = _signed_velocity_and_sine(phases, t)
+    return g, sign * f * sine - c * g
 
 
 def _next_switches(walk: _Walk, guess: np.ndarray | None = None) -> np.ndarray:
@@ -551,7 +574,8 @@ def _next_switches(walk: _Walk, guess: np.ndarray | None = None) -> np.ndarray:
     first = np.floor(walk.t0 / half) + 1.0
     width = max(1, int((np.ceil(walk.t_end / half) - first).max()) + 1)
     t_grid = np.minimum((first[:, None] + np.arange(width)) * half[:, None], walk.t_end[:, None])
-    g_grid = _signed_velocity(_phases(walk), t_grid)
+    phases = _phases(walk)
+    g_grid = _signed_velocity(phases, t_grid)
     t_grid = np.concatenate([walk.t0[:, None], t_grid], axis=1)
     g_grid = np.concatenate([(walk.sign * walk.v0)[:, None], g_grid], axis=1)
     v_scale = np.abs(walk.v0) + 2.0 * np.abs(walk.f) / np.sqrt(walk.c**2 + walk.omega**2)
@@ -563,6 +587,7 @@ def _next_switches(walk: _Walk, guess: np.ndarray | None = None) -> np.ndarray:
         return t_switch
     if len(rows) < len(walk.t0):
         walk, t_grid, g_grid, bad = walk.take(rows), t_grid[rows], g_grid[rows], bad[rows]
+        phases = tuple(a[rows] for a in phases)
         guess = None if guess is None else guess[rows]
     # as exact._first_bracket: from the first value below the noise back
     # to the last one >= 0 (values between -noise and 0 are a touch)
@@ -576,7 +601,7 @@ def _next_switches(walk: _Walk, guess: np.ndarray | None = None) -> np.ndarray:
     t = np.where(g_lo > 0.0, lo + g_lo / (g_lo - g_hi) * (hi - lo), lo + 0.5 * (hi - lo))
     if guess is not None:
         t = np.where((lo < guess) & (guess < hi), guess, t)
-    t_switch[rows] = _locate_roots(_phases(walk), lo, hi, t)
+    t_switch[rows] = _locate_roots(phases, lo, hi, t)
     return t_switch
 
 
@@ -586,26 +611,24 @@ def _locate_roots(
     """:func:`exact._locate_root` for each point: the zero of g in [lo, hi], from ``t``.
 
     Newton's method on the analytic derivative, falling back to bisection
-    whenever a step leaves the bracket; each point stops by the same rules
-    and drops out.
+    whenever a step leaves the bracket; each point stops by the same rules.
+    A point that has stopped keeps its root but stays in the arrays: on a
+    chunk's few hundred points, taking the others apart would cost more
+    numpy calls than the iterations left.
     """
     root = t.copy()
-    rows = np.arange(len(t))
+    found = np.zeros(len(t), dtype=bool)
     with np.errstate(divide="ignore", invalid="ignore"):
         for _ in range(200):
             g, dg = _signed_velocity_and_slope(phases, t)
             lo, hi = np.where(g > 0.0, t, lo), np.where(g < 0.0, t, hi)
             step = g / dg
             done = (g == 0.0) | (hi - lo <= 2.0 * np.spacing(hi)) | (abs(step) <= np.spacing(t))
+            np.copyto(root, t, where=done & ~found)
+            found |= done
+            if found.all():
+                return root
             t_new = t - step
-            t_new = np.where((lo < t_new) & (t_new < hi), t_new, lo + 0.5 * (hi - lo))
-            if done.any():
-                root[rows[done]] = t[done]
-                if done.all():
-                    return root
-                keep = ~done
-                rows, lo, hi, t_new = rows[keep], lo[keep], hi[keep], t_new[keep]
-                phases = tuple(a[keep] for a in phases)
-            t = t_new
-    root[rows] = t
+            t = np.where((lo < t_new) & (t_new < hi), t_new, lo + 0.5 * (hi - lo))
+    np.copyto(root, t, where=~found)
     return root
