@@ -174,7 +174,9 @@ def test_omega_axes_are_labelled_at_1_2_and_5_with_minor_ticks():
         shown = [ax for ax in fig.axes if ax.get_visible()]
         for labels in _labels(fig, lambda ax: ax.xaxis)[: len(shown)]:
             assert labels == ["0.1", "0.2", "0.5", "1", "2", "5"]
-        assert all(len(ax.xaxis.get_minorticklocs()) > 0 for ax in shown)
+        for ax in shown:  # drawn as marks by plotting.style.finish
+            marks = [a for a in ax.get_children() if a.get_gid() == "minor x ticks"]
+            assert marks and all(len(line.get_xdata()) > 0 for line in marks[0].lines)
 
 
 def test_residual_figure_colours_the_method_and_marks_the_step_size():

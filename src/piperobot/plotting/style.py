@@ -14,11 +14,13 @@ from typing import Any
 
 import matplotlib as mpl
 import numpy as np
+from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.axis import Axis
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.backends.backend_pdf import FigureCanvasPdf
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
 #: Shared look: serif text at the size of a journal's captions, thin lines,
 #: inward ticks on all sides, no chart junk.
@@ -386,23 +388,79 @@ def finish(fig: Figure) -> None:
             _clear_corners(ax, axis, length)
             finished.append(axis)
         todo.extend((child, exponents) for child in ax.child_axes)
-    for axis in finished:
-        _freeze_ticks(axis)
+    # shared axes share their locators: read every axis's minor ticks before any is fixed
+    minor = [axis.get_minorticklocs() for axis in finished]
+    for axis, locs in zip(finished, minor, strict=True):
+        _freeze_ticks(axis, locs)
 
 
-def _freeze_ticks(axis: Axis) -> None:
+def _freeze_ticks(axis: Axis, minor: np.ndarray) -> None:
     """Fix the ticks and labels the locators and formatters chose for the final limits.
 
     The layout is fixed, so each of the two formats would otherwise ask the
-    locators and formatters again for the same answer.
+    locators and formatters again for the same answer. ``minor`` are the
+    minor ticks chosen, drawn by :func:`_minor_marks`.
     """
     ticker = mpl.ticker
     major = axis.get_majorticklocs().tolist()
     labels = axis.get_major_formatter().format_ticks(major)
-    minor = axis.get_minorticklocs().tolist()
     axis.set_major_locator(ticker.FixedLocator(major))
     axis.set_major_formatter(ticker.FixedFormatter(labels))
-    axis.set_minor_locator(ticker.FixedLocator(minor) if minor else ticker.NullLocator())
+    axis.set_minor_locator(ticker.NullLocator())
+    _minor_marks(axis, minor)
+
+
+class _MinorTicks(Artist):
+    """The minor tick marks of one axis: a line of marks per side, drawn where the axis draws.
+
+    Not a Line2D of the axes, so that ``ax.lines`` keeps only the data.
+    """
+
+    def __init__(self, lines: list[Line2D], zorder: float, gid: str) -> None:
+        super().__init__()
+        self.lines = lines
+        self.set(zorder=zorder, gid=gid)
+
+    def draw(self, renderer: Any) -> None:
+        """Draw the marks of every side."""
+        if self.get_visible():
+            for line in self.lines:
+                line.draw(renderer)
+
+
+def _minor_marks(axis: Axis, locs: np.ndarray) -> None:
+    """Draw the minor ticks of ``axis`` at ``locs`` as one line of tick marks per side.
+
+    A minor tick has no label, yet matplotlib builds a Tick for each (two
+    lines, two texts) and draws its mark on its own; a log axis has dozens.
+    The marks are copied from a Tick that matplotlib styles itself, so they
+    look the same, and only those inside the view are drawn, as the axis
+    would.
+    """
+    ax = axis.axes
+    scale = axis.get_transform()
+    lo, hi = sorted(scale.transform(np.array(axis.get_view_interval(), dtype=float)))
+    at = scale.transform(np.asarray(locs, dtype=float))
+    slack = 1e-10 * (hi - lo)
+    locs = np.asarray(locs, dtype=float)[(at >= lo - slack) & (at <= hi + slack)]
+    if not locs.size:
+        return
+    tick = axis.get_minor_ticks(1)[0]
+    lines = []
+    for line in (tick.tick1line, tick.tick2line):
+        if not line.get_visible():
+            continue
+        # the side, in axes units: ([0], [0]) at one end, 1 in place of a 0 at the other
+        x, y = (float(np.asarray(values)[0]) for values in line.get_data())
+        if axis is ax.xaxis:
+            marks = Line2D(locs, np.full(locs.size, y))
+        else:
+            marks = Line2D(np.full(locs.size, x), locs)
+        marks.update_from(line)
+        marks.set(transform=line.get_transform(), clip_on=False)
+        lines.append(marks)
+    letter = "x" if axis is ax.xaxis else "y"
+    ax.add_artist(_MinorTicks(lines, axis.get_zorder(), f"minor {letter} ticks"))
 
 
 def exact_under(ax, x: np.ndarray, y: np.ndarray) -> None:
