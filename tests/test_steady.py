@@ -20,6 +20,7 @@ from piperobot.numerics.steady import (
     drift_steady_exact,
     exact_drifts,
     exact_drifts_batch,
+    last_switches_batch,
     period_map,
 )
 from piperobot.studies.design import design_points, point_model
@@ -222,6 +223,42 @@ def test_batch_period_map_and_its_switches_equal_the_single_point_ones(starts):
         # to sqrt(eps) ~ 1.5e-8 of P only; a wrong switch shows at 1e-3
         np.testing.assert_allclose(switches[i], times, rtol=0, atol=switch_tolerance)
         event(f"{sum(not math.isnan(t) for t in times)} switches")
+
+
+@settings(derandomize=True, max_examples=60, deadline=None)
+@given(st.lists(batch_models, min_size=1, max_size=6), st.integers(1, 40))
+def test_batch_last_switches_are_those_of_the_whole_solution(models, periods):
+    backward, forward = last_switches_batch(models, periods)
+    for i, p in enumerate(models):
+        expected = solve_exact(p, periods * p.period).last_switches()
+        for got, want in zip((backward[i], forward[i]), expected, strict=True):
+            assert math.isnan(got) == math.isnan(want), (p, periods)
+            if math.isnan(want):
+                continue
+            # the batch finds the last period's switches to the rounding of
+            # their time in it and adds (periods - 1) P; the whole solution
+            # carries absolute time: a few ulps of t_end apart (measured 2e-16
+            # of it). A switch in the first period can be the double root of a
+            # start at rest, which either code locates to sqrt(eps) of P only.
+            tolerance = 1e-8 * p.period if want < p.period else 1e-14 * periods * p.period
+            assert abs(got - want) <= tolerance, (p, periods, got, want)
+        event(f"{sum(math.isnan(t) for t in expected)} kinds without a switch")
+
+
+@pytest.mark.parametrize(
+    "p",
+    [
+        ModelParams(h2=0.0),  # forward for good: touches zero, never switches
+        ModelParams(h2=0.0, v0=-0.5),  # one switch into the forward phase, in the first period
+        ModelParams(f=0.0, v0=0.3),  # decays without a switch
+        ModelParams(omega=20.0, h1=0.01, h2=0.01),  # weakly damped: solved whole
+    ],
+)
+def test_batch_last_switches_where_the_last_period_has_none_of_a_kind(p):
+    got = last_switches_batch([p, ModelParams()], 30)
+    expected = solve_exact(p, 30 * p.period).last_switches()
+    assert np.array_equal(np.array(got)[:, 0], expected, equal_nan=True)
+    assert not np.isnan(np.array(got)[:, 1]).any()  # the default model switches both ways
 
 
 phase_floats = st.floats(-50.0, 50.0, **finite)

@@ -181,16 +181,16 @@ def last_switch_offsets(exact: ExactSolution, T: float) -> tuple[float, float]:
         (v turns negative, 2h = 2 h1) and of the last one into the forward
         phase; NaN where there is none.
     """
-    switches = exact.switch_times
-    backward = exact.coefs[1:] == 2.0 * exact.params.h1
-    offsets = []
-    for times in (switches[backward], switches[~backward]):
-        if not times.size:
-            offsets.append(math.nan)
-            continue
-        steps = times[-1] / T
-        offsets.append(float(steps - math.floor(steps)))
-    return offsets[0], offsets[1]
+    backward, forward = exact.last_switches()
+    return step_offset(backward, T), step_offset(forward, T)
+
+
+def step_offset(t: float, T: float) -> float:
+    """Position of time ``t`` inside its step of length ``T`` from 0, in [0, 1); NaN for NaN."""
+    if math.isnan(t):
+        return math.nan
+    steps = t / T
+    return float(steps - math.floor(steps))
 
 
 #: A sample lies on the friction law when |P - 2h v| is at most this fraction

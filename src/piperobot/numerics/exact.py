@@ -147,6 +147,19 @@ class ExactSolution:
         """Times where the velocity changes sign, shape (m - 1,)."""
         return self.starts[1:]
 
+    def last_switches(self) -> tuple[float, float]:
+        """Return the times of the last switches into the backward and the forward phase.
+
+        A switch goes into the backward phase where the phase it starts has
+        2h = 2 h1. NaN where there is none.
+        """
+        backward = self.coefs[1:] == 2.0 * self.params.h1
+        last = [
+            float(times[-1]) if times.size else math.nan
+            for times in (self.switch_times[backward], self.switch_times[~backward])
+        ]
+        return last[0], last[1]
+
     def phase_index(self, t, side: Literal["left", "right"] = "right") -> np.ndarray:
         """Index of the phase in force at ``t``.
 

@@ -326,6 +326,63 @@ def exact_drifts_batch(
     return last, steady
 
 
+def last_switches_batch(
+    models: Sequence[ModelParams], periods: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """:meth:`~piperobot.numerics.exact.ExactSolution.last_switches` of many runs at once.
+
+    Each run goes from t = 0 to ``periods`` periods. Its last period starts
+    from the velocity the period map reaches after the others (the
+    iteration of :func:`exact_drifts_batch`); its switches are those the
+    map finds, moved to absolute time. Where the last period holds no
+    switch of a kind the last one lies further back: such runs, and weakly
+    damped ones, are solved whole by :func:`solve_exact`.
+
+    Parameters
+    ----------
+    models : sequence of ModelParams
+        The models and their initial states.
+    periods : int
+        Duration in whole periods, at least 1, the same for all.
+
+    Returns
+    -------
+    backward, forward : ndarray, shape (len(models),)
+        Time of each run's last switch into the backward phase (the phase
+        with 2h = 2 h1) and into the forward one; NaN where there is none.
+    """
+    points = _Points.of(models)
+    weak = 0.5 * np.minimum(points.c_forward, points.c_backward) * points.period < WEAK_DAMPING
+    rows = np.flatnonzero(~weak)
+    points = points.take(rows)
+    v = np.array([models[i].v0 for i in rows.tolist()], dtype=np.float64)
+    if periods > 1:
+        v = _iterate_batch(points, v, periods - 1)[0]
+    switches = _period_maps(points, v)[1]
+    # the phases alternate from the first, whose direction _walk_phases picks
+    # by this rule: switch k (from 0) returns to that direction where k is odd
+    first_forward = np.where(v != 0.0, v > 0.0, points.f * points.omega > 0.0)
+    k = np.arange(switches.shape[1])
+    into_forward = first_forward[:, None] != (k % 2 == 0)
+    coefficient = np.where(into_forward, points.c_forward[:, None], points.c_backward[:, None])
+    start = (periods - 1) * points.period
+    found = ~np.isnan(switches)
+    last = []
+    for kind in (
+        coefficient == points.c_backward[:, None],
+        coefficient != points.c_backward[:, None],
+    ):
+        local = np.where(found & kind, switches, -math.inf).max(axis=1)
+        last.append(np.where(local > -math.inf, start + local, math.nan))
+    backward, forward = (np.full(len(models), math.nan) for _ in range(2))
+    backward[rows], forward[rows] = last
+    missing = np.flatnonzero(np.isnan(backward) | np.isnan(forward) | weak)
+    for i in missing.tolist():
+        p = models[i]
+        backward[i], forward[i] = solve_exact(p, periods * p.period).last_switches()
+    return backward, forward
+
+
 def _iterate_batch(
     points: _Points, v: np.ndarray, count: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

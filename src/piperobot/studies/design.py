@@ -29,11 +29,10 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import Case, DesignStudy, Forcing, Method, ModelParams
-from piperobot.metrics import last_switch_offsets
+from piperobot.metrics import step_offset
 from piperobot.numerics.batch import drift_last_period_batch
-from piperobot.numerics.exact import solve_exact
 from piperobot.numerics.model import quasi_static_velocity
-from piperobot.numerics.steady import exact_drifts_batch
+from piperobot.numerics.steady import exact_drifts_batch, last_switches_batch
 
 #: Columns of the design table, in order (spec section 9, and ``forcing``).
 DESIGN_COLUMNS = (
@@ -432,24 +431,33 @@ def switch_offsets(
         each method where the map has it, else NaN).
     """
     part = table[(table["h_ratio"] == h_ratio) & (table["forcing"] == "constant")]
+    # one row per (omega, steps_per_period), both ascending, a column per method
+    errors = (
+        part.set_index(["omega", "steps_per_period", "method"])["drift_rel_error"]
+        .unstack("method")
+        .reindex(columns=["conventional", "improved"])
+    )
+    omegas = np.unique(part["omega"].to_numpy())
+    models = [point_model(model, float(omega), h_ratio) for omega in omegas]
+    backward, forward = last_switches_batch(models, study.periods)
+    at = {float(omega): i for i, omega in enumerate(omegas)}
     rows = []
-    for omega, at_omega in part.groupby("omega", sort=True):
-        p = point_model(model, float(omega), h_ratio)
-        exact = solve_exact(p, study.periods * p.period)
-        for n, runs in at_omega.groupby("steps_per_period", sort=True):
-            backward, forward = last_switch_offsets(exact, p.period / n)
-            errors = runs.set_index("method")["drift_rel_error"]
-            rows.append(
-                {
-                    "omega": float(omega),
-                    "h_ratio": h_ratio,
-                    "steps_per_period": int(n),
-                    "offset_backward": backward,
-                    "offset_forward": forward,
-                    "conventional_error": float(errors.get("conventional", math.nan)),
-                    "improved_error": float(errors.get("improved", math.nan)),
-                }
-            )
+    for (omega, n), (conventional, improved) in zip(
+        errors.index, errors.itertuples(index=False), strict=True
+    ):
+        i = at[float(omega)]
+        T = models[i].period / n
+        rows.append(
+            {
+                "omega": float(omega),
+                "h_ratio": h_ratio,
+                "steps_per_period": int(n),
+                "offset_backward": step_offset(float(backward[i]), T),
+                "offset_forward": step_offset(float(forward[i]), T),
+                "conventional_error": float(conventional),
+                "improved_error": float(improved),
+            }
+        )
     return pd.DataFrame(rows)
 
 
