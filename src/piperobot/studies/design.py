@@ -340,9 +340,53 @@ def refine_largest_errors(
         ``evaluations`` (runs the search took for this row).
     """
     # from rest the unbalance errors are the constant ones (scales_from_constant)
-    copied = scales_from_constant(model) and {"constant", "unbalance"} <= set(table["forcing"])
-    searched = table[table["forcing"] == "constant"] if copied else table
-    searches = []  # per candidate: [key, h_ratio, lo, hi, best omega, best error]
+    return refine_largest_errors_of([table], study, model)[0]
+
+
+def refine_largest_errors_of(
+    tables: Sequence[pd.DataFrame], study: DesignStudy, model: ModelParams
+) -> list[pd.DataFrame]:
+    """:func:`refine_largest_errors` of several tables at once, one batch run a round for all.
+
+    The searches of all tables advance together: each round's runs go
+    through a single call of :func:`drift_runs`, whose cost is mostly its
+    time steps, not its runs.
+    """
+    # per candidate: [key, h_ratio, lo, hi, best omega, best error], per table
+    searches = [_refine_candidates(table, model) for table in tables]
+    evaluations = [dict.fromkeys([item[0] for item in found], 0) for found in searches]
+    every = [(k, item) for k, found in enumerate(searches) for item in found]
+    for _ in range(REFINE_ROUNDS):
+        grids = [np.linspace(item[2], item[3], REFINE_POINTS) for _, item in every]
+        runs = [
+            (point_model(model, float(w), item[1], item[0][0]), int(item[0][2]), item[0][1])
+            for (_, item), grid in zip(every, grids, strict=True)
+            for w in grid
+        ]
+        drift, last, _ = drift_runs(runs, study.periods)
+        errors = _relative(drift - last, last).reshape(len(every), REFINE_POINTS)
+        for (k, item), grid, error in zip(every, grids, errors, strict=True):
+            evaluations[k][item[0]] += REFINE_POINTS
+            j = int(np.argmax(np.nan_to_num(np.abs(error), nan=-np.inf)))
+            if abs(error[j]) > abs(item[5]):
+                item[4], item[5] = float(grid[j]), float(error[j])
+            # the next bracket: the neighbours of the best point of the round
+            item[2], item[3] = grid[max(j - 1, 0)], grid[min(j + 1, REFINE_POINTS - 1)]
+    return [
+        _refined_rows(table, model, found, counted)
+        for table, found, counted in zip(tables, searches, evaluations, strict=True)
+    ]
+
+
+def _copies_constant(table: pd.DataFrame, model: ModelParams) -> bool:
+    """Whether the unbalance rows of ``table`` repeat the constant ones' relative errors."""
+    return scales_from_constant(model) and {"constant", "unbalance"} <= set(table["forcing"])
+
+
+def _refine_candidates(table: pd.DataFrame, model: ModelParams) -> list[list]:
+    """Return the local maxima of each series to refine, the largest first."""
+    searched = table[table["forcing"] == "constant"] if _copies_constant(table, model) else table
+    searches = []
     for key, group in searched.groupby(["forcing", "method", "steps_per_period"], sort=False):
         found = []
         for ratio, line in group.groupby("h_ratio", sort=False):
@@ -357,26 +401,16 @@ def refine_largest_errors(
                 found.append([key, float(ratio), lo, hi, float(w[i]), float(e[i])])
         found.sort(key=lambda item: -abs(item[5]))
         searches += found[:REFINE_CANDIDATES]
-    evaluations = dict.fromkeys([item[0] for item in searches], 0)
-    for _ in range(REFINE_ROUNDS):
-        grids = [np.linspace(item[2], item[3], REFINE_POINTS) for item in searches]
-        runs = [
-            (point_model(model, float(w), item[1], item[0][0]), int(item[0][2]), item[0][1])
-            for item, grid in zip(searches, grids, strict=True)
-            for w in grid
-        ]
-        drift, last, _ = drift_runs(runs, study.periods)
-        errors = _relative(drift - last, last).reshape(len(searches), REFINE_POINTS)
-        for item, grid, error in zip(searches, grids, errors, strict=True):
-            evaluations[item[0]] += REFINE_POINTS
-            j = int(np.argmax(np.nan_to_num(np.abs(error), nan=-np.inf)))
-            if abs(error[j]) > abs(item[5]):
-                item[4], item[5] = float(grid[j]), float(error[j])
-            # the next bracket: the neighbours of the best point of the round
-            item[2], item[3] = grid[max(j - 1, 0)], grid[min(j + 1, REFINE_POINTS - 1)]
-    grid_largest = largest_errors(table)
+    return searches
+
+
+def _refined_rows(
+    table: pd.DataFrame, model: ModelParams, searches: list[list], evaluations: dict
+) -> pd.DataFrame:
+    """Return the rows of :func:`refine_largest_errors` from its finished searches."""
+    copied = _copies_constant(table, model)
     rows = []
-    for row in grid_largest.itertuples():
+    for row in largest_errors(table).itertuples():
         key = ("constant" if copied else row.forcing, row.method, row.steps_per_period)
         found = [item for item in searches if item[0] == key]
         # a series whose errors are all undefined has nothing to refine
@@ -540,9 +574,12 @@ def design_summary(
     """
     own = model.h2 / model.h1 if model.h1 else math.nan
     ratio = own if own in study.h_ratio else study.h_ratio[0]
+    largest, largest_half = refine_largest_errors_of(
+        [table, every_other_frequency(table)], study, model
+    )
     return {
-        "largest": refine_largest_errors(table, study, model),
-        "largest_half": refine_largest_errors(every_other_frequency(table), study, model),
+        "largest": largest,
+        "largest_half": largest_half,
         "offsets": switch_offsets(table, study, model, ratio),
         "trends": velocity_trends(table),
         "signs": sign_changes(table),
