@@ -18,9 +18,11 @@ from piperobot.studies.design import (
     design_omegas,
     design_points,
     design_table,
+    every_other_frequency,
     largest_errors,
     point_model,
     refine_largest_errors,
+    refine_largest_errors_of,
     scales_from_constant,
     switch_offsets,
     velocity_trends,
@@ -203,6 +205,17 @@ def test_refinement_finds_at_least_the_grid_maximum_and_moves_under_one_percent(
     exact = solve_exact(model, 30 * model.period)
     x = exact(np.array([exact.t_end - model.period, exact.t_end]))[0]
     assert (drift - (x[1] - x[0])) / (x[1] - x[0]) == pytest.approx(a.drift_rel_error, rel=1e-9)
+
+
+def test_refinements_sharing_their_runs_give_what_each_gives_alone(small_table):
+    # the full and the half grid advance in one batch run a round: no
+    # search may see the other's runs
+    half = every_other_frequency(small_table)
+    together = refine_largest_errors_of([small_table, half], SMALL, ModelParams())
+    alone = [refine_largest_errors(t, SMALL, ModelParams()) for t in (small_table, half)]
+    for got, expected in zip(together, alone, strict=True):
+        pd.testing.assert_frame_equal(got, expected)
+    assert not together[0].equals(together[1])  # the two grids refine to other places
 
 
 def test_refined_unbalance_rows_repeat_the_constant_ones_from_rest(small_table):
