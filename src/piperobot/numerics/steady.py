@@ -270,6 +270,18 @@ class _Points(NamedTuple):
     def take(self, rows) -> _Points:
         return _Points(*(a[rows] for a in self))
 
+    def weakly_damped(self) -> np.ndarray:
+        """Whether min(h1, h2) * P < WEAK_DAMPING, for each point (exact_drifts_batch)."""
+        return 0.5 * np.minimum(self.c_forward, self.c_backward) * self.period < WEAK_DAMPING
+
+    def starts_forward(self, v: np.ndarray) -> np.ndarray:
+        """Whether a period started at velocity ``v`` (one per point) starts forward.
+
+        At rest at t = 0 the force f sin(0) is 0 and its derivative f w gives
+        the direction, as in exact._starts_forward.
+        """
+        return np.where(v != 0.0, v > 0.0, self.f * self.omega > 0.0)
+
 
 def exact_drifts_batch(
     models: Sequence[ModelParams], periods: float
@@ -299,7 +311,7 @@ def exact_drifts_batch(
     points = _Points.of(models)
     v0 = np.array([p.v0 for p in models], dtype=np.float64)
     last, steady = np.full(len(v0), math.nan), np.full(len(v0), math.nan)
-    weak = 0.5 * np.minimum(points.c_forward, points.c_backward) * points.period < WEAK_DAMPING
+    weak = points.weakly_damped()
     for i in np.flatnonzero(weak).tolist():
         last[i], steady[i] = exact_drifts(models[i], periods)
     batch = np.flatnonzero(~weak)
@@ -352,16 +364,16 @@ def last_switches_batch(
         with 2h = 2 h1) and into the forward one; NaN where there is none.
     """
     points = _Points.of(models)
-    weak = 0.5 * np.minimum(points.c_forward, points.c_backward) * points.period < WEAK_DAMPING
+    weak = points.weakly_damped()
     rows = np.flatnonzero(~weak)
     points = points.take(rows)
     v = np.array([models[i].v0 for i in rows.tolist()], dtype=np.float64)
     if periods > 1:
         v = _iterate_batch(points, v, periods - 1)[0]
     switches = _period_maps(points, v)[1]
-    # the phases alternate from the first, whose direction _walk_phases picks
-    # by this rule: switch k (from 0) returns to that direction where k is odd
-    first_forward = np.where(v != 0.0, v > 0.0, points.f * points.omega > 0.0)
+    # the phases alternate from the first (as _walk_phases picks it): switch
+    # k (from 0) returns to its direction where k is odd
+    first_forward = points.starts_forward(v)
     k = np.arange(switches.shape[1])
     into_forward = first_forward[:, None] != (k % 2 == 0)
     coefficient = np.where(into_forward, points.c_forward[:, None], points.c_backward[:, None])
@@ -497,9 +509,7 @@ def _walk_phases(
     first guesses of them in the same form.
     """
     n = len(v_start)
-    # at rest at t = 0 the force f sin(0) is 0 and its derivative f w
-    # gives the direction, as in exact._starts_forward
-    forward = np.where(v_start != 0.0, v_start > 0.0, points.f * points.omega > 0.0)
+    forward = points.starts_forward(v_start)
     zeros = np.zeros(n)
     walk = _Walk(
         point=np.arange(n),
