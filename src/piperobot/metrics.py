@@ -186,7 +186,20 @@ def last_switch_offsets(exact: ExactSolution, T: float) -> tuple[float, float]:
 
 
 def step_offset(t: float, T: float) -> float:
-    """Position of time ``t`` inside its step of length ``T`` from 0, in [0, 1); NaN for NaN."""
+    """Position of time ``t`` inside its step, steps of length ``T`` counted from 0.
+
+    Parameters
+    ----------
+    t : float
+        A time, or NaN.
+    T : float
+        The step length.
+
+    Returns
+    -------
+    float
+        The offset in [0, 1) of ``t`` in its step, as a fraction of T; NaN for NaN.
+    """
     if math.isnan(t):
         return math.nan
     steps = t / T

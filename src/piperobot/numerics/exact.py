@@ -150,8 +150,11 @@ class ExactSolution:
     def last_switches(self) -> tuple[float, float]:
         """Return the times of the last switches into the backward and the forward phase.
 
-        A switch goes into the backward phase where the phase it starts has
-        2h = 2 h1. NaN where there is none.
+        Returns
+        -------
+        backward, forward : float
+            The last switch into a phase with 2h = 2 h1, and the last one
+            into any other phase; NaN where there is none.
         """
         backward = self.coefs[1:] == 2.0 * self.params.h1
         last = [

@@ -346,11 +346,25 @@ def refine_largest_errors(
 def refine_largest_errors_of(
     tables: Sequence[pd.DataFrame], study: DesignStudy, model: ModelParams
 ) -> list[pd.DataFrame]:
-    """:func:`refine_largest_errors` of several tables at once, one batch run a round for all.
+    """Compute :func:`refine_largest_errors` of several tables at once.
 
     The searches of all tables advance together: each round's runs go
     through a single call of :func:`drift_runs`, whose cost is mostly its
     time steps, not its runs.
+
+    Parameters
+    ----------
+    tables : sequence of pandas.DataFrame
+        Design tables (say, the map and every other frequency of it).
+    study : DesignStudy
+        Their settings (periods).
+    model : ModelParams
+        The config's model.
+
+    Returns
+    -------
+    list of pandas.DataFrame
+        :func:`refine_largest_errors` of each table, in order.
     """
     # per candidate: [key, h_ratio, lo, hi, best omega, best error], per table
     searches = [_refine_candidates(table, model) for table in tables]
