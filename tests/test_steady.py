@@ -154,6 +154,7 @@ FLOOR = 1e-14
 # but only when some other test files ran first (numpy's vectorised loops
 # treating such values by the alignment of an array is the likely cause)
 finite = dict(allow_subnormal=False)
+EPS = np.finfo(np.float64).eps
 friction = st.one_of(st.floats(0.05, 5.0), st.floats(0.0, 5.0, **finite), st.just(0.0))
 batch_models = st.builds(
     ModelParams,
@@ -235,12 +236,17 @@ def test_batch_last_switches_are_those_of_the_whole_solution(models, periods):
             assert math.isnan(got) == math.isnan(want), (p, periods)
             if math.isnan(want):
                 continue
-            # the batch finds the last period's switches to the rounding of
-            # their time in it and adds (periods - 1) P; the whole solution
-            # carries absolute time: a few ulps of t_end apart (measured 2e-16
-            # of it). A switch in the first period can be the double root of a
-            # start at rest, which either code locates to sqrt(eps) of P only.
-            tolerance = 1e-8 * p.period if want < p.period else 1e-14 * periods * p.period
+            # a switch is where v = 0: a rounding error dv of the velocity
+            # moves it by dv / |a|, with a = f sin(wt) there, and both codes
+            # know v to a few hundred ulps of its scale |v0| + |f|/w (a thousand
+            # below); the batch adds (periods - 1) P to a time in the last
+            # period, the whole solution carries absolute time: a few ulps of
+            # t_end (1e-14 of it below). Measured at most 3% of this bound in
+            # 6,000 random cases; a touch-like double root (a near 0) is
+            # located to sqrt(eps) only, and the bound grows accordingly.
+            scale = abs(p.v0) + abs(p.f) / p.omega
+            a = abs(p.f * math.sin(p.omega * want))
+            tolerance = 1e-14 * periods * p.period + 1e3 * EPS * scale / max(a, 1e-300)
             assert abs(got - want) <= tolerance, (p, periods, got, want)
         event(f"{sum(math.isnan(t) for t in expected)} kinds without a switch")
 
@@ -252,6 +258,9 @@ def test_batch_last_switches_are_those_of_the_whole_solution(models, periods):
         ModelParams(h2=0.0, v0=-0.5),  # one switch into the forward phase, in the first period
         ModelParams(f=0.0, v0=0.3),  # decays without a switch
         ModelParams(omega=20.0, h1=0.01, h2=0.01),  # weakly damped: solved whole
+        # forced velocity 1e-210 of v0: the whole solution's first phase sees
+        # no switch within the noise of v0, a later period would (solved whole)
+        ModelParams(omega=0.0625, f=1.3e-211, v0=1.0, h2=2.0),
     ],
 )
 def test_batch_last_switches_where_the_last_period_has_none_of_a_kind(p):

@@ -48,6 +48,10 @@ EPS = np.finfo(np.float64).eps
 #: batch and the single-point code differ by more than 1e-12 up to 6e-4,
 #: by at most 2e-13 above 1e-3).
 WEAK_DAMPING = 1e-2
+#: last_switches_batch solves a run whole where its forced velocity
+#: |f| / sqrt(c^2 + w^2) is within this many rounding units of |v0|, a
+#: thousand times NOISE_ULPS: there a switch may lie within the noise of v0.
+SWAMPED = 1e3 * NOISE_ULPS
 #: The batch code keeps this many switch times of a period as first guesses
 #: for the next (a settled motion switches twice a period).
 GUESSED_SWITCHES = 4
@@ -347,8 +351,12 @@ def last_switches_batch(
     from the velocity the period map reaches after the others (the
     iteration of :func:`exact_drifts_batch`); its switches are those the
     map finds, moved to absolute time. Where the last period holds no
-    switch of a kind the last one lies further back: such runs, and weakly
-    damped ones, are solved whole by :func:`solve_exact`.
+    switch of a kind the last one lies further back: such runs are solved
+    whole by :func:`solve_exact`, and so are weakly damped ones and those
+    whose forced velocity is within :data:`SWAMPED` rounding units of v0.
+    (The whole solution tells a switch from a touch by the rounding of the
+    velocities of its first phase, which start at v0; a period started
+    later sees the rounding of its own, smaller ones.)
 
     Parameters
     ----------
@@ -364,10 +372,12 @@ def last_switches_batch(
         with 2h = 2 h1) and into the forward one; NaN where there is none.
     """
     points = _Points.of(models)
-    weak = points.weakly_damped()
-    rows = np.flatnonzero(~weak)
-    points = points.take(rows)
-    v = np.array([models[i].v0 for i in rows.tolist()], dtype=np.float64)
+    v0 = np.array([p.v0 for p in models], dtype=np.float64)
+    c_most = np.maximum(points.c_forward, points.c_backward)
+    forced = np.abs(points.f) / np.sqrt(c_most**2 + points.omega**2)
+    whole = points.weakly_damped() | (forced <= SWAMPED * EPS * np.abs(v0))
+    rows = np.flatnonzero(~whole)
+    points, v = points.take(rows), v0[rows]
     if periods > 1:
         v = _iterate_batch(points, v, periods - 1)[0]
     switches = _period_maps(points, v)[1]
@@ -388,7 +398,7 @@ def last_switches_batch(
         last.append(np.where(local > -math.inf, start + local, math.nan))
     backward, forward = (np.full(len(models), math.nan) for _ in range(2))
     backward[rows], forward[rows] = last
-    missing = np.flatnonzero(np.isnan(backward) | np.isnan(forward) | weak)
+    missing = np.flatnonzero(np.isnan(backward) | np.isnan(forward) | whole)
     for i in missing.tolist():
         p = models[i]
         backward[i], forward[i] = solve_exact(p, periods * p.period).last_switches()
