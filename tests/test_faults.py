@@ -616,10 +616,35 @@ def test_a_long_integer_in_a_config_is_one_line(tmp_path):
     assert_one_line_refusal(run_cli("check-config", str(path), cwd=tmp_path), "digits")
 
 
+def _frames_before_the_handler(err: bytes) -> bool:
+    """Whether the only frame of ours in ``err`` is the package's, raised before its handler.
+
+    CPython raises a signal that came while the package was loading at the
+    package's first instructions, before a line of it could install a
+    handler: a frame there is Python's start-up, not ours. It must be the
+    last frame, though: a module imported before the handler (a window of
+    its whole import) would show its own frames after it.
+    """
+    source = (REPO / "src" / "piperobot" / "__init__.py").read_text().splitlines()
+    handler = next(i for i, line in enumerate(source, 1) if "_signal.signal(" in line)
+    frames = re.findall(rb'File "([^"]+)", line (\d+)', err)
+    package = re.compile(rb"piperobot/[\w/]+\.py$")
+    ours = [(path, int(line)) for path, line in frames if package.search(path)]
+    if not ours:
+        return True
+    (path, line), last = ours[0], frames[-1][0]
+    return (
+        len(ours) == 1
+        and path.endswith(b"piperobot/__init__.py")
+        and line <= handler
+        and last == path
+    )
+
+
 def test_ctrl_c_while_the_command_starts_is_quiet(tmp_path):
-    # from the first line of the package on, at any moment of the start-up; a
-    # signal that comes while Python itself starts (before any line of the
-    # package) may still show Python's own frames, never one of ours
+    # from the package's handler on, at any moment of the start-up; a signal
+    # that comes while Python itself starts may still show Python's own
+    # frames, and the package's lines before its handler (see above)
     script = REPO / ".venv" / "bin" / "piperobot"
     command = [str(script)] if script.exists() else [sys.executable, "-m", "piperobot.cli"]
     for delay in (0.005, 0.01, 0.02, 0.04, 0.08, 0.15, 0.3, 0.6):
@@ -634,7 +659,7 @@ def test_ctrl_c_while_the_command_starts_is_quiet(tmp_path):
         # before the package's first line Python itself may still fail ("Fatal
         # Python error: init_import_site") or swallow the signal in importlib's
         # lock callback ("Exception ignored") and run on; never our frames
-        assert not re.search(rb"piperobot/[\w/]+\.py", err), (delay, err)
+        assert _frames_before_the_handler(err), (delay, err)
     # once numpy is loaded (inside main, past every start-up), our own quiet exit
     child = subprocess.Popen(
         [*command, "design", "--omega-num", "500", "--out", str(tmp_path / "d.parquet")],

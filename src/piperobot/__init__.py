@@ -8,16 +8,18 @@ The names below load their module on first use, so that ``import piperobot``
 costs nothing until numpy and pandas are needed.
 """
 
-from __future__ import annotations
-
+# The first lines install the Ctrl-C handler of the command, and import only
+# modules the interpreter has loaded already: `from __future__` would import
+# a module first, and `signal` runs enum's Python code for 15 ms, windows in
+# which Ctrl-C would show this file in a traceback. _signal is signal's C half.
+import _signal  # type: ignore[import-not-found]  # no stub; CPython has it
 import os
-import signal
 import sys
 
 if os.path.basename(getattr(sys.modules.get("__main__"), "__file__", "") or "") == "piperobot":
     # started as the `piperobot` command: Ctrl-C before main() takes over
     # (while the modules load) ends it quietly with the status main() gives
-    signal.signal(signal.SIGINT, lambda signum, frame: os._exit(130))
+    _signal.signal(_signal.SIGINT, lambda signum, frame: os._exit(130))
 
 import importlib  # noqa: E402
 

@@ -445,6 +445,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 1
     except KeyboardInterrupt:
         return 130
+    except RuntimeError as error:
+        # Python 3.11 wraps a KeyboardInterrupt raised while a class is being
+        # built (in __set_name__, as a module loads) in a RuntimeError
+        if isinstance(error.__cause__, KeyboardInterrupt):
+            return 130
+        raise
     except BrokenPipeError:  # e.g. `piperobot schema | head`
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
