@@ -389,11 +389,9 @@ def last_switches_batch(
     coefficient = np.where(into_forward, points.c_forward[:, None], points.c_backward[:, None])
     start = (periods - 1) * points.period
     found = ~np.isnan(switches)
+    into_backward = coefficient == points.c_backward[:, None]
     last = []
-    for kind in (
-        coefficient == points.c_backward[:, None],
-        coefficient != points.c_backward[:, None],
-    ):
+    for kind in (into_backward, ~into_backward):
         local = np.where(found & kind, switches, -math.inf).max(axis=1)
         last.append(np.where(local > -math.inf, start + local, math.nan))
     backward, forward = (np.full(len(models), math.nan) for _ in range(2))

@@ -339,7 +339,6 @@ def refine_largest_errors(
         ``drift_rel_error_grid`` (the grid's largest), and
         ``evaluations`` (runs the search took for this row).
     """
-    # from rest the unbalance errors are the constant ones (scales_from_constant)
     return refine_largest_errors_of([table], study, model)[0]
 
 
@@ -393,7 +392,11 @@ def refine_largest_errors_of(
 
 
 def _copies_constant(table: pd.DataFrame, model: ModelParams) -> bool:
-    """Whether the unbalance rows of ``table`` repeat the constant ones' relative errors."""
+    """Whether the unbalance rows of ``table`` repeat the constant ones' relative errors.
+
+    From rest they do (:func:`scales_from_constant`), and only the constant
+    rows are searched.
+    """
     return scales_from_constant(model) and {"constant", "unbalance"} <= set(table["forcing"])
 
 
@@ -485,15 +488,13 @@ def switch_offsets(
         .unstack("method")
         .reindex(columns=["conventional", "improved"])
     )
-    omegas = np.unique(part["omega"].to_numpy())
+    omegas, run_of_row = np.unique(errors.index.get_level_values("omega"), return_inverse=True)
     models = [point_model(model, float(omega), h_ratio) for omega in omegas]
     backward, forward = last_switches_batch(models, study.periods)
-    at = {float(omega): i for i, omega in enumerate(omegas)}
     rows = []
-    for (omega, n), (conventional, improved) in zip(
-        errors.index, errors.itertuples(index=False), strict=True
+    for (omega, n), i, (conventional, improved) in zip(
+        errors.index, run_of_row, errors.itertuples(index=False), strict=True
     ):
-        i = at[float(omega)]
         T = models[i].period / n
         rows.append(
             {
