@@ -118,3 +118,71 @@ def test_a_bad_chunk_size_is_refused_with_its_path(bad):
     with pytest.raises(ValidationError) as error:
         PipelineConfig(cases={"chunk_size": bad})
     assert error.value.errors()[0]["loc"][:2] == ("cases", "chunk_size")
+
+
+#: The issue's reproduction: the grid holds 80 only and extra items take the ids at 40.
+AT_40 = {"name": "n40-conventional", "steps_per_period": 40, "method": "conventional"}
+
+
+@pytest.mark.parametrize(
+    "extra, expected",
+    [
+        (
+            {
+                "name": "n40-improved",
+                "steps_per_period": 40,
+                "method": "improved",
+                "model": {"h1": 5.0, "f": 3.0},
+            },
+            "case n40-improved is one of the paper's four, but its model.f is 3.0, not the "
+            "config's 1.0; give it another name (name: ...) or set paper: {pdf: never}",
+        ),
+        (
+            {"name": "n40-improved", "steps_per_period": 40, "method": "conventional"},
+            "case n40-improved is one of the paper's four, but its method is conventional, "
+            "not improved",
+        ),
+        (
+            {"name": "n40-improved", "T": 0.15, "method": "improved"},
+            "its step is T 0.15, not steps_per_period 40",
+        ),
+        (
+            {"name": "n40-improved", "steps_per_period": 80, "method": "improved"},
+            "its step is 80, not steps_per_period 40",
+        ),
+        (
+            {"steps_per_period": 40, "method": "improved", "simulation": {"periods": 5.0}},
+            "case n40-improved is one of the paper's four, but its periods is 5.0, not "
+            "simulation.periods 10.0",
+        ),
+        (
+            {"steps_per_period": 40, "method": "improved", "model": {"v0": 1e-300}},
+            "its model.v0 is 1e-300, not the config's 0.0",
+        ),
+    ],
+)
+def test_a_paper_case_is_checked_by_what_it_is_not_by_its_name(extra, expected):
+    values = {"cases": {"grid": {"steps_per_period": [80]}, "extra": [AT_40, extra]}}
+    problem = PipelineConfig.model_validate(values).paper_problem()
+    assert problem is not None and expected in problem and "\n" not in problem
+    never = values | {"paper": {"pdf": "never"}}
+    assert PipelineConfig.model_validate(never).paper_problem() is None
+
+
+def test_paper_cases_from_extra_items_that_match_the_text_are_accepted():
+    extra = {"steps_per_period": 40, "method": "improved", "model": {"h1": 1.0}}
+    values = {"cases": {"grid": {"steps_per_period": [80]}, "extra": [AT_40, extra]}}
+    assert PipelineConfig.model_validate(values).paper_problem() is None
+
+
+def test_another_model_for_the_whole_paper_stays_a_feature():
+    values = {"model": {"h1": 0.2, "h2": 0.05, "f": 2.0}}
+    assert PipelineConfig.model_validate(values).paper_problem() is None
+
+
+def test_the_design_map_must_make_the_steps_the_text_quotes():
+    config = PipelineConfig.model_validate({"studies": {"design": {"steps_per_period": [40]}}})
+    assert config.paper_problem() == (
+        "paper.pdf: the paper's text quotes the design map at steps_per_period 40 and 80; "
+        "add 80 to studies.design.steps_per_period or set paper: {pdf: never}"
+    )

@@ -471,6 +471,21 @@ def test_check_config_merges_over_config_yaml_as_snakemake_does(tmp_path, capsys
             "periodic wildcard",
             None,
         ),
+        # a case named like a paper case is held to what the text says of it
+        (
+            "cases: {grid: {steps_per_period: [80]}, extra: [{name: n40-conventional, "
+            "steps_per_period: 40, method: conventional}, {name: n40-improved, "
+            "steps_per_period: 40, method: improved, model: {h1: 5.0, f: 3.0}}]}\n",
+            "case n40-improved is one of the paper's four, but its model.f is 3.0",
+            None,
+        ),
+        (
+            "cases: {grid: {steps_per_period: [80]}, extra: [{name: n40-conventional, "
+            "steps_per_period: 40, method: conventional}, {name: n40-improved, "
+            "steps_per_period: 40, method: conventional}]}\n",
+            "case n40-improved is one of the paper's four, but its method is conventional",
+            None,
+        ),
     ],
 )
 def test_check_config_and_snakemake_refuse_alike(tmp_path, capsys, text, expected, by_snakemake):
@@ -489,6 +504,34 @@ def test_check_config_and_snakemake_refuse_alike(tmp_path, capsys, text, expecte
         os.chdir(cwd)
     err = capsys.readouterr().err
     assert expected in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    "target, expected",
+    [
+        (
+            "results/studies/design/chunks/99.parquet",
+            "no design chunk 99: this config makes design chunks 0-1",
+        ),
+        ("results/figures/studies/errors-n999.pdf", "no step 999 in cases.grid"),
+        ("./results/simulations/zzz.parquet", "no case zzz in this config"),
+        ("results/metrics/zzz.json", "no case zzz in this config"),
+        ("results/figures/quiet/phase.png", "case quiet draws no figures (figures: false)"),
+        ("simulate_chunk_1", "no simulate chunk 1: this config makes simulate chunk 0 only"),
+    ],
+)
+def test_a_target_outside_the_plan_is_refused_before_any_job(tmp_path, target, expected):
+    root = checkout(tmp_path / "piperobot")
+    (root / "mine.yaml").write_text(
+        NO_PDF + "cases: {extra: [{name: quiet, steps_per_period: 30, method: improved, "
+        "figures: false}]}\nstudies: {design: {chunk_size: 800}}\n"
+    )
+    # the target before --configfile, which takes every word after it
+    result = snakemake(root, target, "--configfile", "mine.yaml", check=False)
+    assert result.returncode == 1
+    last = result.stderr.strip().splitlines()[-1]
+    assert last.startswith(f"piperobot: {expected}"), result.stderr
+    assert not (root / "results").exists()
 
 
 def test_lint_leaves_only_the_documented_warnings(two_builds):

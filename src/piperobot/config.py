@@ -81,7 +81,9 @@ NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False, le=MAX_MAGN
 Frequency = Annotated[float, Field(ge=1 / MAX_MAGNITUDE, le=MAX_MAGNITUDE, allow_inf_nan=False)]
 StepsPerPeriod = Annotated[int, Field(gt=0, le=MAX_STEPS)]
 Periods = Annotated[float, Field(gt=0, le=MAX_PERIODS, allow_inf_nan=False)]
-CaseName = Annotated[str, Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", max_length=64)]
+#: What a case id may be (the pipeline's ``case`` wildcard takes it too).
+CASE_PATTERN = r"[A-Za-z0-9][A-Za-z0-9_.-]*"
+CaseName = Annotated[str, Field(pattern=f"^{CASE_PATTERN}$", max_length=64)]
 #: Snakemake refuses a wildcard value that ends in 20 repeats of a substring.
 _PERIODIC_SUFFIX = re.compile(r"(.+?)\1{19,}$")
 
@@ -635,43 +637,79 @@ class PipelineConfig(StrictModel):
         """Why the paper's PDF cannot be built from this config, or None.
 
         The text discusses the paper's four cases by name and shows their
-        figures, so it needs them unless ``paper.pdf`` is ``never``.
+        figures, so it needs them unless ``paper.pdf`` is ``never``; each must
+        also be the case the text describes (:meth:`paper_case_difference`),
+        whether it comes from the grid or from an extra item that takes its id.
+        The studies must make the numbers the text quotes.
         """
         if self.paper.pdf == "never":
             return None
-        ids, drawn = self.cases.ids(), self.cases.with_figures()
+        never = "or set paper: {pdf: never}"
+        cases, drawn = self.case_list(), self.cases.with_figures()
         for steps in PAPER_STEPS:
             for method in METHODS:
                 name = case_id(steps, method)
-                if name not in ids:
+                if name not in cases:
                     return (
                         f"paper.pdf: the paper's text needs case {name} (steps_per_period "
-                        f"{steps}, method {method}, in cases.grid or cases.extra); add it or "
-                        "set paper: {pdf: never}"
+                        f"{steps}, method {method}, in cases.grid or cases.extra); add it {never}"
                     )
                 if name not in drawn:
                     return (
                         f"paper.pdf: the paper's text shows the figures of case {name}; "
-                        "set figures: true for it or paper: {pdf: never}"
+                        f"set figures: true for it {never}"
+                    )
+                if difference := self.paper_case_difference(cases[name], steps, method):
+                    return (
+                        f"paper.pdf: case {name} is one of the paper's four, but its "
+                        f"{difference}; give it another name (name: ...) {never}"
                     )
         for name in ("convergence", "design"):
             methods = getattr(self.studies, name).method
             if set(methods) != {"conventional", "improved"}:
                 return (
                     f"paper.pdf: the paper's text compares both methods in studies.{name}; "
-                    f"set studies.{name}.method: [conventional, improved] or paper: {{pdf: never}}"
+                    f"set studies.{name}.method: [conventional, improved] {never}"
                 )
-        if set(self.studies.design.forcing) != {"constant", "unbalance"}:
+        design = self.studies.design
+        if set(design.forcing) != {"constant", "unbalance"}:
             return (
                 "paper.pdf: the paper's text compares both forcings of studies.design; set "
-                "studies.design.forcing: [constant, unbalance] or paper: {pdf: never}"
+                f"studies.design.forcing: [constant, unbalance] {never}"
+            )
+        if missing := [n for n in PAPER_STEPS if n not in design.steps_per_period]:
+            return (
+                "paper.pdf: the paper's text quotes the design map at steps_per_period "
+                f"{' and '.join(map(str, PAPER_STEPS))}; add {', '.join(map(str, missing))} to "
+                f"studies.design.steps_per_period {never}"
             )
         span = self.studies.sensitivity.steps_per_period
         if not span.start <= min(PAPER_STEPS) <= max(PAPER_STEPS) <= span.stop:
             return (
                 "paper.pdf: the paper's text places the steps 2 pi/40 and 2 pi/80 in "
-                "studies.sensitivity; let its steps_per_period span 40 to 80 or set "
-                "paper: {pdf: never}"
+                f"studies.sensitivity; let its steps_per_period span 40 to 80 {never}"
+            )
+        return None
+
+    def paper_case_difference(self, case: Case, steps: int, method: str) -> str | None:
+        """Say how ``case`` differs from the paper case the text describes, or None.
+
+        The text gives its four cases the config's ``model`` (one model for
+        all), the step ``2 pi / steps`` by steps per period, the method and
+        the duration of ``simulation.periods``; the result names the first
+        field that differs, with both values.
+        """
+        for field, value in case.model:
+            if value != (wanted := getattr(self.model, field)):
+                return f"model.{field} is {value!r}, not the config's {wanted!r}"
+        if case.steps_per_period != steps:
+            given = f"T {case.T:g}" if case.steps_per_period is None else case.steps_per_period
+            return f"step is {given}, not steps_per_period {steps}"
+        if case.method != method:
+            return f"method is {case.method}, not {method}"
+        if case.periods != self.simulation.periods:
+            return (
+                f"periods is {case.periods!r}, not simulation.periods {self.simulation.periods!r}"
             )
         return None
 

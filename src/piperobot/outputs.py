@@ -131,3 +131,68 @@ def figure_numbers(drawn: list[str], studies: list[str]) -> dict[str, int]:
 def in_results(path: str) -> str:
     """``path`` relative to :data:`RESULTS`, as the LaTeX build finds it."""
     return path.removeprefix(f"{RESULTS}/")
+
+
+def _listed(values: list, limit: int = 8) -> str:
+    shown = ", ".join(str(v) for v in values[:limit])
+    return shown + (f", ... ({len(values) - limit} more)" if len(values) > limit else "")
+
+
+def _range(count: int, what: str) -> str:
+    """Say which of ``what`` the config makes: ``design chunks 0-3``, one, or none."""
+    if count == 0:
+        return f"this config makes no {what}"
+    if count == 1:
+        return f"this config makes {what[:-1]} 0 only"
+    return f"this config makes {what} 0-{count - 1}"
+
+
+def unplanned(
+    kind: str,
+    value: str,
+    cases: list[str],
+    drawn: list[str],
+    grid_steps: list[int],
+    case_chunks: int,
+    design_chunks: int,
+) -> str | None:
+    """Say why a wildcard value of a requested file is outside the config's plan, or None.
+
+    A file named by a case, a grid step or a chunk number the config does not
+    make would otherwise be planned as a job of its own (a design chunk past
+    the map) or fail inside one (an error figure of a step outside the grid);
+    the rules call this while Snakemake plans, before any job runs.
+
+    Parameters
+    ----------
+    kind : str
+        ``"case"`` (a case's samples or metrics), ``"drawn"`` (its figures),
+        ``"step"`` (an error figure), ``"chunk"`` (a chunk job of the cases
+        without figures) or ``"design"`` (a chunk of the design map).
+    value : str
+        The wildcard's value.
+    cases, drawn : list of str
+        Ids of every case and of the cases with figures.
+    grid_steps : list of int
+        The grid's step sizes (steps per period).
+    case_chunks, design_chunks : int
+        Number of chunk jobs of the cases without figures and of the design map.
+    """
+    if kind == "case" and value not in cases:
+        return f"no case {value} in this config (its cases: {_listed(cases)})"
+    if kind == "drawn" and value not in drawn:
+        if value in cases:
+            return f"case {value} draws no figures (figures: false)"
+        return f"no case {value} with figures in this config (those with: {_listed(drawn)})"
+    # a number with leading zeros would name another file than the plan's
+    number = int(value) if value.isdigit() and str(int(value)) == value else -1
+    if kind == "step" and number not in grid_steps:
+        steps = _listed(grid_steps) if grid_steps else "none"
+        return f"no step {value} in cases.grid (its steps_per_period: {steps})"
+    for name, count, what in (
+        ("chunk", case_chunks, "simulate chunks"),
+        ("design", design_chunks, "design chunks"),
+    ):
+        if kind == name and not 0 <= number < count:
+            return f"no {what[:-1]} {value}: {_range(count, what)}"
+    return None

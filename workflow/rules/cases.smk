@@ -5,13 +5,14 @@
 
 rule simulate_case:
     input:
+        planned("case", "case"),
         code=script_code("simulate_case"),
     output:
         samples=outputs.SAMPLES,
     log:
         "results/logs/simulate_case/{case}.log",
     wildcard_constraints:
-        case=DRAWN_CASE,
+        case=NOT_CHUNKED,
     group:
         "cases"
     params:
@@ -23,6 +24,7 @@ rule simulate_case:
 
 rule compute_metrics:
     input:
+        planned("case", "case"),
         samples=rules.simulate_case.output.samples,
         code=script_code("compute_metrics"),
     output:
@@ -30,7 +32,7 @@ rule compute_metrics:
     log:
         "results/logs/compute_metrics/{case}.log",
     wildcard_constraints:
-        case=DRAWN_CASE,
+        case=NOT_CHUNKED,
     group:
         "cases"
     params:
@@ -42,6 +44,7 @@ rule compute_metrics:
 
 rule plot_case:
     input:
+        planned("drawn", "case"),
         samples=rules.simulate_case.output.samples,
         code=script_code("plot_case"),
     output:
@@ -49,8 +52,6 @@ rule plot_case:
         **case_figures("png"),
     log:
         "results/logs/plot_case/{case}.log",
-    wildcard_constraints:
-        case=DRAWN_CASE,
     group:
         "cases"
     params:
@@ -81,3 +82,15 @@ for chunk, ids in enumerate(CASE_CHUNKS):
             cases=[CASES[case_id].model_dump_json() for case_id in ids],
         script:
             "../scripts/simulate_chunk.py"
+
+
+# A chunk job by a number the config does not make (snakemake simulate_chunk_9)
+rule simulate_chunk_unplanned:
+    input:
+        planned("chunk", "chunk"),
+    output:
+        "simulate_chunk_{chunk}",
+    log:
+        "results/logs/simulate_chunk/{chunk}.log",
+    shell:
+        "false"

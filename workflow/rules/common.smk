@@ -14,7 +14,7 @@ sys.path.insert(0, str(SRC))
 os.environ["PYTHONPATH"] = str(SRC)
 
 from piperobot import outputs  # noqa: E402
-from piperobot.config import ConfigError, load_pipeline_config  # noqa: E402
+from piperobot.config import CASE_PATTERN, ConfigError, load_pipeline_config  # noqa: E402
 from piperobot.configfile import merge_config, read_config_files  # noqa: E402
 from piperobot.environment import environment_id  # noqa: E402
 from piperobot.imports import code_files  # noqa: E402
@@ -68,9 +68,15 @@ CASE_IDS = list(CASES)
 DRAWN = SETTINGS.cases.with_figures()
 # The cases without figures, a chunk job each (cases.chunk_size of them)
 CASE_CHUNKS = SETTINGS.cases.chunks()
-# simulate_case, compute_metrics and plot_case make the files of the cases
-# with figures only; a chunk job makes those of the others
-DRAWN_CASE = "|".join(re.escape(case_id) for case_id in DRAWN) or "(?!)"
+# simulate_case and compute_metrics make the files of every case but those of
+# the chunks, whose jobs make them (a case outside the config is refused by
+# their input function, not left to match no rule)
+CHUNKED = [case_id for ids in CASE_CHUNKS for case_id in ids]
+NOT_CHUNKED = (
+    f"(?!(?:{'|'.join(map(re.escape, CHUNKED))})(?:\\.parquet|\\.json|\\.log)$){CASE_PATTERN}"
+    if CHUNKED
+    else CASE_PATTERN
+)
 GRID_STEPS = SETTINGS.cases.grid_steps()
 GRID_CASES = SETTINGS.cases.grid_ids()
 TIMED = SETTINGS.studies.workprecision.timing
@@ -84,9 +90,33 @@ FIGURE_NUMBERS = outputs.figure_numbers(DRAWN, STUDY_FIGURE_NAMES)
 
 
 wildcard_constraints:
-    case=r"[A-Za-z0-9][A-Za-z0-9_.-]*",
+    case=CASE_PATTERN,
     steps=r"\d+",
     chunk=r"\d+",
+
+
+def planned(kind, wildcard):
+    """An input function that stops the run in one line where a wildcard is outside the plan.
+
+    Snakemake calls it while it plans, before any job runs;
+    :func:`piperobot.outputs.unplanned` says what ``kind`` means.
+    """
+
+    def check(wildcards):
+        problem = outputs.unplanned(
+            kind,
+            wildcards[wildcard],
+            CASE_IDS,
+            DRAWN,
+            GRID_STEPS,
+            len(CASE_CHUNKS),
+            SETTINGS.studies.design.n_chunks,
+        )
+        if problem:
+            sys.exit(f"piperobot: {problem}")
+        return []
+
+    return check
 
 
 def script_code(script):

@@ -5,6 +5,7 @@
 
 rule plot_errors:
     input:
+        planned("step", "steps"),
         samples=lambda wildcards: expand(
             rules.simulate_case.output.samples,
             case=SETTINGS.cases.grid_ids(int(wildcards.steps)),
@@ -138,6 +139,7 @@ rule plot_convergence:
 
 rule compute_design_chunk:
     input:
+        planned("design", "chunk"),
         code=script_code("compute_design_chunk"),
     output:
         chunk="results/studies/design/chunks/{chunk}.parquet",
