@@ -6,7 +6,7 @@ import re
 
 import pytest
 
-from piperobot.config import Case, PipelineConfig
+from piperobot.config import Case, ModelParams, PipelineConfig
 from piperobot.latex.cases import (
     appendix_tex,
     case_macros,
@@ -172,3 +172,15 @@ def test_the_appendix_sets_its_figures_in_order_without_a_page_each():
     assert r"\renewcommand{\casefigurebegin}{\begin{figure}[H]}" in text
     assert text.index(r"\casefigurebegin}{") < text.index(r"\casefigures{a}")
     assert text.count(r"\clearpage") == 1  # before the appendix only
+
+
+def test_the_step_ratios_pair_the_cases_their_ids_name(paper_metrics):
+    cases, metrics = paper_metrics
+    # a case of another name and model at step 40, ahead of the paper's own
+    mine = Case(steps_per_period=40, method="improved", model=ModelParams(h1=5.0, f=3.0))
+    both = {"mine": mine, **cases}
+    frame = metrics_frame({i: compute_metrics(simulate(c), c) for i, c in both.items()})
+    values = case_macros(frame, both, PipelineConfig().model, [4.892471586, 6.72210754])
+    alone = case_macros(metrics, cases, PipelineConfig().model, [4.892471586, 6.72210754])
+    for name in ("force_ratio", "force_ratio_later", "x_ratio"):
+        assert values["n40", name] == alone["n40", name]

@@ -12,6 +12,7 @@ from collections.abc import Callable, Mapping
 import pandas as pd
 
 from piperobot.config import METHODS, PAPER_CASES, Case, ModelParams
+from piperobot.config import case_id as id_of
 from piperobot.latex.text import (
     case_tex,
     format_number,
@@ -431,8 +432,15 @@ def _is_error(name: str) -> bool:
 
 
 def _method_pairs(cases: Mapping[str, Case]) -> dict[int, dict[str, str]]:
+    """Pair the cases ``n<N>-conventional`` and ``n<N>-improved`` of each step with both.
+
+    Paired by id, not by step: a case of another name at the same step may
+    have another model, and the text's ``n40`` ratios are of the cases it
+    names.
+    """
     pairs: dict[int, dict[str, str]] = {}
-    for case_id, case in cases.items():
-        if case.steps_per_period is not None:
-            pairs.setdefault(case.steps_per_period, {}).setdefault(case.method, case_id)
+    for name, case in cases.items():
+        steps = case.steps_per_period
+        if steps is not None and name == id_of(steps, case.method):
+            pairs.setdefault(steps, {})[case.method] = name
     return {n: p for n, p in pairs.items() if len(p) == 2}
