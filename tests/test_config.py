@@ -186,3 +186,14 @@ def test_the_design_map_must_make_the_steps_the_text_quotes():
         "paper.pdf: the paper's text quotes the design map at steps_per_period 40 and 80; "
         "add 80 to studies.design.steps_per_period or set paper: {pdf: never}"
     )
+
+
+@pytest.mark.parametrize(
+    "grid", [{"steps_per_period": [40], "method": []}, {"steps_per_period": []}]
+)
+def test_a_grid_without_steps_or_methods_makes_no_step_of_its_own(grid):
+    extra = [{"name": "mine", "steps_per_period": 30, "method": "improved"}]
+    values = {"cases": {"grid": grid, "extra": extra}, "paper": {"pdf": "never"}}
+    cases = PipelineConfig.model_validate(values).cases
+    assert cases.grid_ids() == [] and cases.grid_steps() == []
+    assert cases.ids() == ["mine"]

@@ -318,8 +318,11 @@ class CaseList(StrictModel):
         return self.grid_ids() + extra
 
     def grid_steps(self) -> list[int]:
-        """List the grid's step sizes (steps per period), each once, in order."""
-        return list(dict.fromkeys(self.grid.steps_per_period))
+        """List the grid's step sizes (steps per period) that have cases, each once, in order.
+
+        None without a method: steps and no method make no case, so no figure of a step.
+        """
+        return list(dict.fromkeys(self.grid.steps_per_period)) if self.grid.method else []
 
     def grid_ids(self, steps_per_period: int | None = None) -> list[str]:
         """Ids of the grid's cases, in order; only those of one step size if given."""
