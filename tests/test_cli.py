@@ -1,5 +1,6 @@
 """The piperobot command line (cli)."""
 
+import argparse
 import json
 import subprocess
 import sys
@@ -7,7 +8,7 @@ import sys
 import pandas as pd
 import pytest
 
-from piperobot.cli import main
+from piperobot.cli import REPEAT_ADDS, REPEAT_REFUSED, build_parser, main
 from piperobot.config import Case, DesignStudy, ModelParams
 from piperobot.io import read_samples, read_table
 from piperobot.numerics.exact import solve_exact
@@ -167,3 +168,75 @@ def test_design_command_takes_the_spacing_and_the_forcing(tmp_path):
     expected = design_table(study, ModelParams(), design_points(study))
     pd.testing.assert_frame_equal(read_table(out)[0], expected, check_exact=True)
     assert sorted(set(expected["omega"])) == pytest.approx([0.1, 2.55, 5.0])
+
+
+# --- a repeated option adds its values or is refused, never silently dropped -------------
+
+
+def _subcommands():
+    parser = build_parser()
+    (commands,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    return commands.choices
+
+
+def _value(action, k=0):
+    """A value the option takes (its ``k``-th choice, or one of its type)."""
+    if action.choices:
+        return list(action.choices)[k % len(action.choices)]
+    return str(k + 1) if action.type in (int, float) else f"v{k}"
+
+
+def _required(sub, but):
+    """The arguments ``sub`` requires besides the option ``but``."""
+    args = []
+    for group in sub._mutually_exclusive_groups:
+        if group.required and but not in group._group_actions:
+            args += [group._group_actions[0].option_strings[0], _value(group._group_actions[0])]
+    for action in sub._actions:
+        if action.required and action is not but:
+            args += [*action.option_strings[:1], _value(action)]
+    return args
+
+
+OPTIONS = [
+    pytest.param(name, action.dest, id=f"{name} {action.option_strings[0]}")
+    for name, sub in _subcommands().items()
+    for action in sub._actions
+    if action.option_strings and action.dest != "help"
+]
+
+
+@pytest.mark.parametrize("command, dest", OPTIONS)
+def test_a_repeated_option_adds_its_values_or_is_refused_in_one_line(
+    tmp_path, monkeypatch, capsys, command, dest
+):
+    monkeypatch.chdir(tmp_path)  # where --out v0 would go if a repeat were not refused
+    sub = _subcommands()[command]
+    (action,) = [a for a in sub._actions if a.dest == dest]
+    option, first, second = action.option_strings[0], _value(action, 0), _value(action, 1)
+    args = [command, *_required(sub, action)]
+    if action.nargs in ("+", "*") or isinstance(action, argparse._AppendAction):
+        assert REPEAT_ADDS in action.help
+        repeated = build_parser().parse_args([*args, option, first, option, second])
+        convert = action.type or str
+        assert getattr(repeated, dest) == [convert(first), convert(second)]
+        if action.nargs in ("+", "*"):
+            once = build_parser().parse_args([*args, option, first, second])
+            assert getattr(once, dest) == getattr(repeated, dest)
+    else:
+        assert action.nargs is None, f"{option}: a kind of option this test does not know"
+        assert REPEAT_REFUSED in action.help
+        assert main([*args, option, first, option, second]) == 2
+        captured = capsys.readouterr()
+        assert captured.err == f"piperobot {command}: error: {option} given twice; give it once\n"
+        assert captured.out == ""
+
+
+def test_design_keeps_every_value_of_a_repeated_option(tmp_path):
+    out = tmp_path / "design.parquet"
+    args = "design --omega-num 2 --periods 5 --steps-per-period 20 --forcing constant"
+    repeats = "--h-ratio 0 --h-ratio 0.999999999 --method conventional --method improved"
+    assert main([*args.split(), *repeats.split(), "--out", str(out)]) == 0
+    table = read_table(out)[0]
+    assert sorted(set(table["h_ratio"])) == [0.0, 0.999999999]
+    assert sorted(set(table["method"])) == ["conventional", "improved"]

@@ -48,9 +48,51 @@ class UsageError(Exception):
     """A bad command-line input; its message is the one line shown to the user."""
 
 
+#: What each option's --help says of a repeat (added by :class:`_Store`).
+REPEAT_ADDS = "repeats add their values"
+REPEAT_REFUSED = "not repeatable"
+
+
+class _Store(argparse.Action):
+    """Store an option's value; a repeated option adds its values, or is refused.
+
+    argparse keeps the last of a repeated option, so ``--h-ratio 0 --h-ratio
+    0.5`` would silently drop 0: an option of several values adds those of
+    every repeat (the first replaces the default), one of a single value is
+    refused with one line. The --help of each option says which.
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.adds = self.nargs in ("+", "*")
+        if self.option_strings and self.help != argparse.SUPPRESS:
+            rule = REPEAT_ADDS if self.adds else REPEAT_REFUSED
+            self.help = f"{self.help}; {rule}" if self.help else rule
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: Any,
+        option_string: str | None = None,
+    ) -> None:
+        # the options seen so far, kept on the namespace: it is new for each parse
+        given = namespace.__dict__.setdefault("_given", set())
+        if self.dest not in given:
+            given.add(self.dest)
+        elif self.adds:
+            values = [*getattr(namespace, self.dest), *values]
+        else:
+            parser.error(f"{self.option_strings[0]} given twice; give it once")
+        setattr(namespace, self.dest, values)
+
+
 class _Parser(argparse.ArgumentParser):
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
+        # every option stored without an explicit action, in groups too, is a _Store
+        self.register("action", None, _Store)
+        self.register("action", "store", _Store)
         # what Python 3.13 takes for a negative number: -1e0, -5., -1E3 are
         # values, not options, on every Python this package supports
         self._negative_number_matcher = re.compile(r"-\.?\d")
