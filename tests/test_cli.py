@@ -2,8 +2,10 @@
 
 import argparse
 import json
+import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -240,3 +242,25 @@ def test_design_keeps_every_value_of_a_repeated_option(tmp_path):
     table = read_table(out)[0]
     assert sorted(set(table["h_ratio"])) == [0.0, 0.999999999]
     assert sorted(set(table["method"])) == ["conventional", "improved"]
+
+
+def test_schema_names_a_read_only_folder_as_the_other_commands_do(tmp_path, monkeypatch, capsys):
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    folder.chmod(0o555)
+    if os.geteuid() == 0:  # root writes through permissions: access() answers as for a user
+        access = os.access
+        monkeypatch.setattr(
+            os, "access", lambda p, m, **k: Path(p) != folder and access(p, m, **k)
+        )
+    try:
+        assert main(["schema", "--out", str(folder / "s.json")]) == 2
+        schema = capsys.readouterr()
+        assert main([*SIMULATE, "--out", str(folder / "s.json")]) == 2
+        simulate = capsys.readouterr()
+    finally:
+        folder.chmod(0o755)
+    line = f"--out: {folder}/s.json: the folder {folder} is not writable\n"
+    assert schema.err == f"piperobot schema: error: {line}"
+    assert simulate.err == f"piperobot simulate: error: {line}"
+    assert schema.out == "" and list(folder.iterdir()) == []

@@ -430,6 +430,8 @@ def _run_schema(args: argparse.Namespace) -> None:
     from piperobot.atomic import write_text
     from piperobot.config import config_schema
 
+    if args.out is not None:
+        _checked_out(args.out)  # a read-only folder is named as the other commands name it
     text = json.dumps(config_schema(), indent=2, sort_keys=True) + "\n"
     if args.out is None:
         print(text, end="")
