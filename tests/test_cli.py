@@ -264,3 +264,18 @@ def test_schema_names_a_read_only_folder_as_the_other_commands_do(tmp_path, monk
     assert schema.err == f"piperobot schema: error: {line}"
     assert simulate.err == f"piperobot simulate: error: {line}"
     assert schema.out == "" and list(folder.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    "step, shown",
+    [("1e-300", "6.3e+301"), ("1e-20", "6.3e+21"), ("1e-12", "62,831,853,071,796")],
+)
+def test_a_large_step_count_is_shown_short(tmp_path, capsys, step, shown):
+    # up to 10^15 steps in full with separators, above that not in its 300 digits
+    out = tmp_path / "x.parquet"
+    assert main(["simulate", "--time-step", step, "--method", "improved", "--out", str(out)]) == 2
+    assert capsys.readouterr().err == (
+        "piperobot simulate: error: --steps-per-period/--time-step/--periods: "
+        f"{shown} time steps exceed the limit of 2,000,000 per case; "
+        "use a larger time step or fewer periods\n"
+    )

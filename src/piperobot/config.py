@@ -158,6 +158,11 @@ def full_steps(t_end: float, T: float) -> float:
     return max(1, math.ceil(ratio - MERGE_FRACTION)) if math.isfinite(ratio) else math.inf
 
 
+def _count(n: float) -> str:
+    """Show a count in a message: 1,234,567 up to 10^15, then 6.3e+300 (not its 300 digits)."""
+    return f"{n:,}" if n <= 1e15 else f"{n:.2g}"
+
+
 class Case(StrictModel):
     """One simulation: model, time step, friction method and duration.
 
@@ -182,7 +187,7 @@ class Case(StrictModel):
             )
         steps = full_steps(self.t_end, self.time_step)
         if steps > MAX_STEPS:
-            shown = f"{steps:,}" if math.isfinite(steps) else "more than 1e308"
+            shown = _count(steps) if math.isfinite(steps) else "more than 1e308"
             raise ValueError(
                 f"{shown} time steps exceed the limit of {MAX_STEPS:,} per case; "
                 "use a larger time step or fewer periods"
