@@ -1,11 +1,15 @@
 """The cases without figures, simulated and scored a chunk at a time (studies.chunks)."""
 
+import runpy
+from pathlib import Path
+from types import SimpleNamespace
+
 import pytest
 
 from piperobot.config import Case
 from piperobot.io import samples_bytes
 from piperobot.metrics import compute_metrics, metrics_json
-from piperobot.numerics.methods import simulate
+from piperobot.numerics.methods import SimulationError, simulate
 from piperobot.studies.chunks import simulate_and_score
 
 CHUNK = [
@@ -34,3 +38,44 @@ def test_a_chunk_writes_the_bytes_of_a_job_per_case(steps_at_once):
 
 def test_an_empty_chunk_yields_nothing():
     assert list(simulate_and_score([])) == []
+
+
+#: A valid case whose state still overflows: f = 1e100 over steps of 1.6e100.
+BIG_F = Case(
+    steps_per_period=4,
+    method="improved",
+    model={"omega": 1e-100, "f": 1e100, "h1": 1e-100, "h2": 0.0},
+)
+SCRIPT = Path(__file__).parents[1] / "workflow" / "scripts" / "simulate_chunk.py"
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # numpy's, as the state overflows
+@pytest.mark.parametrize("steps_at_once", [2_000_000, 1])
+def test_an_overflow_in_a_chunk_names_its_case(steps_at_once):
+    # in one batch with the others, and in a batch of its own
+    ids = ["n40-improved", "big-f", "n30-conventional"]
+    with pytest.raises(SimulationError) as info:
+        list(simulate_and_score([CHUNK[0], BIG_F, CHUNK[1]], steps_at_once, ids=ids))
+    assert str(info.value).startswith("case big-f: the state overflowed at t = ")
+
+
+def test_a_failing_chunk_job_names_its_case_in_one_line(tmp_path, capsys):
+    # the job's script, in-process, given what Snakemake gives it
+    ids = ["n40-improved", "big-f"]
+    log = tmp_path / "logs" / "1.log"
+    job = SimpleNamespace(
+        log=[str(log)],
+        params=SimpleNamespace(
+            chunk=1, ids=ids, cases=[CHUNK[0].model_dump_json(), BIG_F.model_dump_json()]
+        ),
+        output=SimpleNamespace(
+            samples=[str(tmp_path / f"{i}.parquet") for i in ids],
+            metrics=[str(tmp_path / f"{i}.json") for i in ids],
+        ),
+    )
+    with pytest.raises(SystemExit) as stop:
+        runpy.run_path(str(SCRIPT), init_globals={"snakemake": job})
+    assert stop.value.code == 1
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line.startswith("simulate_chunk 1 failed: case big-f: the state overflowed at t = ")
+    assert line.endswith(f"(traceback in {log})")

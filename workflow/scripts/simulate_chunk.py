@@ -10,7 +10,8 @@ from piperobot.studies.chunks import simulate_and_score
 with job_log(snakemake.log[0], f"simulate_chunk {snakemake.params.chunk}") as log:
     cases = [Case.model_validate_json(text) for text in snakemake.params.cases]
     out = snakemake.output
-    results = zip(snakemake.params.ids, cases, simulate_and_score(cases), strict=True)
+    ids = snakemake.params.ids
+    results = zip(ids, cases, simulate_and_score(cases, ids=ids), strict=True)
     for k, (case_id, case, (samples, metrics)) in enumerate(results):
         write_samples(samples, case, out.samples[k])
         write_text(metrics_json(metrics), out.metrics[k])

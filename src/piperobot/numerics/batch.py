@@ -25,23 +25,39 @@ import pandas as pd
 from piperobot.config import Case
 from piperobot.numerics.integrators import newmark_factors, newmark_stepper, reduced_step
 from piperobot.numerics.interpolation import hermite_interpolate
-from piperobot.numerics.methods import last_full_start, loop_samples, start_acceleration
+from piperobot.numerics.methods import (
+    SimulationError,
+    last_full_start,
+    loop_samples,
+    start_acceleration,
+)
 from piperobot.numerics.model import forward_phase
 
 
-def simulate_batch(cases: Sequence[Case]) -> list[pd.DataFrame]:
+def simulate_batch(
+    cases: Sequence[Case], names: Sequence[str] | None = None
+) -> list[pd.DataFrame]:
     """Integrate many cases at once and return the samples of each.
 
     Parameters
     ----------
     cases : sequence of Case
         Any mix of models, time steps, durations and methods.
+    names : sequence of str, optional
+        What to call each case (e.g. its id) in the error of a run that
+        overflows, ``case <name>: the state overflowed ...``; without them
+        the error is that of :func:`piperobot.numerics.methods.simulate`.
 
     Returns
     -------
     list of pandas.DataFrame
         For each case, in order, the frame :func:`piperobot.numerics.methods.simulate`
         returns for it.
+
+    Raises
+    ------
+    SimulationError
+        When the state of a case overflows to an infinity or NaN.
     """
     if not cases:
         return []
@@ -57,10 +73,18 @@ def simulate_batch(cases: Sequence[Case]) -> list[pd.DataFrame]:
     t, x, v, a, coef, crossing = (np.empty_like(values) for values in columns)
     for out, values in zip((t, x, v, a, coef, crossing), columns, strict=True):
         out[rows] = values
-    return [
-        loop_samples(item.model, t[i:j], x[i:j], v[i:j], a[i:j], coef[i:j], crossing[i:j])
-        for item, i, j in zip(cases, starts.tolist(), ends.tolist(), strict=True)
-    ]
+    frames = []
+    for k, (item, i, j) in enumerate(zip(cases, starts.tolist(), ends.tolist(), strict=True)):
+        try:
+            frames.append(
+                loop_samples(item.model, t[i:j], x[i:j], v[i:j], a[i:j], coef[i:j], crossing[i:j])
+            )
+        except SimulationError as error:
+            if names is None:
+                raise
+            # many cases share the run: the error alone would not say whose it is
+            raise SimulationError(f"case {names[k]}: {error}") from None
+    return frames
 
 
 def drift_last_period_batch(cases: Sequence[Case]) -> np.ndarray:

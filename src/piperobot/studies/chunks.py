@@ -18,7 +18,7 @@ from piperobot.numerics.batch import simulate_batch
 
 
 def simulate_and_score(
-    cases: Sequence[Case], steps_at_once: int = MAX_STEPS
+    cases: Sequence[Case], steps_at_once: int = MAX_STEPS, ids: Sequence[str] | None = None
 ) -> Iterator[tuple[pd.DataFrame, dict[str, float | int]]]:
     """Simulate ``cases`` on the batch solver and score each; yield its samples and metrics.
 
@@ -36,20 +36,25 @@ def simulate_and_score(
         counts whole, so a longer case runs alone): the samples held at once
         take the memory of one case at the step limit, as in a job of its
         own.
+    ids : sequence of str, optional
+        The case ids, which name the case in the error of a run that
+        overflows (``case <id>: the state overflowed ...``).
 
     Yields
     ------
     (pandas.DataFrame, dict)
         For each case, in order: its samples and its metrics.
     """
-    batch: list[Case] = []
+    batch: list[int] = []  # positions in cases
     steps = 0.0
-    for case in [*cases, None]:
+    for k, case in enumerate([*cases, None]):
         size = 0 if case is None else full_steps(case.t_end, case.time_step)
         if batch and (case is None or steps + size > steps_at_once):
-            for done, samples in zip(batch, simulate_batch(batch), strict=True):
-                yield samples, compute_metrics(samples, done)
+            runs = [cases[i] for i in batch]
+            names = None if ids is None else [ids[i] for i in batch]
+            for run, samples in zip(runs, simulate_batch(runs, names), strict=True):
+                yield samples, compute_metrics(samples, run)
             batch, steps = [], 0.0
         if case is not None:
-            batch.append(case)
+            batch.append(k)
             steps += size
