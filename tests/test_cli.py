@@ -244,9 +244,15 @@ def test_design_keeps_every_value_of_a_repeated_option(tmp_path):
     assert sorted(set(table["method"])) == ["conventional", "improved"]
 
 
-def test_schema_names_a_read_only_folder_as_the_other_commands_do(tmp_path, monkeypatch, capsys):
+@pytest.mark.parametrize("existing", [False, True])
+def test_schema_names_a_read_only_folder_as_the_other_commands_do(
+    tmp_path, monkeypatch, capsys, existing
+):
+    # a file that exists is replaced by a new one beside it: the folder decides too
     folder = tmp_path / "ro"
     folder.mkdir()
+    if existing:
+        (folder / "s.json").write_text("{}")
     folder.chmod(0o555)
     if os.geteuid() == 0:  # root writes through permissions: access() answers as for a user
         access = os.access
@@ -263,7 +269,9 @@ def test_schema_names_a_read_only_folder_as_the_other_commands_do(tmp_path, monk
     line = f"--out: {folder}/s.json: the folder {folder} is not writable\n"
     assert schema.err == f"piperobot schema: error: {line}"
     assert simulate.err == f"piperobot simulate: error: {line}"
-    assert schema.out == "" and list(folder.iterdir()) == []
+    assert schema.out == ""
+    assert [p.name for p in folder.iterdir()] == (["s.json"] if existing else [])
+    assert not existing or (folder / "s.json").read_text() == "{}"
 
 
 @pytest.mark.parametrize(

@@ -10,8 +10,9 @@ Where the bytes go (:func:`write_output`):
 - a symbolic link is followed: its target is written as above, the link
   stays;
 - a character device (``/dev/null``) or a FIFO is written through;
-- a folder, a path ending in ``/``, a read-only file and anything else are
-  refused with one line.
+- a folder, a path ending in ``/``, a read-only file, a path in a folder
+  that cannot be written (a file there too: its replacement is made beside
+  it) and anything else are refused with one line.
 
 :func:`check_output` applies the same rules before any work is done, so a
 command can refuse a bad path at once instead of after its computation.
@@ -88,6 +89,11 @@ def check_output(path: str | Path) -> None:
         folder = next((p for p in target.absolute().parents if p.exists()), Path("/"))
         if not folder.is_dir():
             raise OutputError(f"{text}: {folder} is not a folder")
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise OutputError(f"{text}: the folder {folder} is not writable")
+    elif stat.S_ISREG(info.st_mode):
+        # a file is replaced by a new one written beside it, so its folder must be writable
+        folder = target.absolute().parent
         if not os.access(folder, os.W_OK | os.X_OK):
             raise OutputError(f"{text}: the folder {folder} is not writable")
 
