@@ -1,13 +1,16 @@
 """The piperobot command line (cli)."""
 
+import argparse
 import json
+import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pandas as pd
 import pytest
 
-from piperobot.cli import main
+from piperobot.cli import REPEAT_ADDS, REPEAT_REFUSED, build_parser, main
 from piperobot.config import Case, DesignStudy, ModelParams
 from piperobot.io import read_samples, read_table
 from piperobot.numerics.exact import solve_exact
@@ -167,3 +170,120 @@ def test_design_command_takes_the_spacing_and_the_forcing(tmp_path):
     expected = design_table(study, ModelParams(), design_points(study))
     pd.testing.assert_frame_equal(read_table(out)[0], expected, check_exact=True)
     assert sorted(set(expected["omega"])) == pytest.approx([0.1, 2.55, 5.0])
+
+
+# --- a repeated option adds its values or is refused, never silently dropped -------------
+
+
+def _subcommands():
+    parser = build_parser()
+    (commands,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    return commands.choices
+
+
+def _value(action, k=0):
+    """A value the option takes (its ``k``-th choice, or one of its type)."""
+    if action.choices:
+        return list(action.choices)[k % len(action.choices)]
+    return str(k + 1) if action.type in (int, float) else f"v{k}"
+
+
+def _required(sub, but):
+    """The arguments ``sub`` requires besides the option ``but``."""
+    args = []
+    for group in sub._mutually_exclusive_groups:
+        if group.required and but not in group._group_actions:
+            args += [group._group_actions[0].option_strings[0], _value(group._group_actions[0])]
+    for action in sub._actions:
+        if action.required and action is not but:
+            args += [*action.option_strings[:1], _value(action)]
+    return args
+
+
+OPTIONS = [
+    pytest.param(name, action.dest, id=f"{name} {action.option_strings[0]}")
+    for name, sub in _subcommands().items()
+    for action in sub._actions
+    if action.option_strings and action.dest != "help"
+]
+
+
+@pytest.mark.parametrize("command, dest", OPTIONS)
+def test_a_repeated_option_adds_its_values_or_is_refused_in_one_line(
+    tmp_path, monkeypatch, capsys, command, dest
+):
+    monkeypatch.chdir(tmp_path)  # where --out v0 would go if a repeat were not refused
+    sub = _subcommands()[command]
+    (action,) = [a for a in sub._actions if a.dest == dest]
+    option, first, second = action.option_strings[0], _value(action, 0), _value(action, 1)
+    args = [command, *_required(sub, action)]
+    if action.nargs in ("+", "*") or isinstance(action, argparse._AppendAction):
+        assert REPEAT_ADDS in action.help
+        repeated = build_parser().parse_args([*args, option, first, option, second])
+        convert = action.type or str
+        assert getattr(repeated, dest) == [convert(first), convert(second)]
+        if action.nargs in ("+", "*"):
+            once = build_parser().parse_args([*args, option, first, second])
+            assert getattr(once, dest) == getattr(repeated, dest)
+    else:
+        assert action.nargs is None, f"{option}: a kind of option this test does not know"
+        assert REPEAT_REFUSED in action.help
+        assert main([*args, option, first, option, second]) == 2
+        captured = capsys.readouterr()
+        assert captured.err == f"piperobot {command}: error: {option} given twice; give it once\n"
+        assert captured.out == ""
+
+
+def test_design_keeps_every_value_of_a_repeated_option(tmp_path):
+    out = tmp_path / "design.parquet"
+    args = "design --omega-num 2 --periods 5 --steps-per-period 20 --forcing constant"
+    repeats = "--h-ratio 0 --h-ratio 0.999999999 --method conventional --method improved"
+    assert main([*args.split(), *repeats.split(), "--out", str(out)]) == 0
+    table = read_table(out)[0]
+    assert sorted(set(table["h_ratio"])) == [0.0, 0.999999999]
+    assert sorted(set(table["method"])) == ["conventional", "improved"]
+
+
+@pytest.mark.parametrize("existing", [False, True])
+def test_schema_names_a_read_only_folder_as_the_other_commands_do(
+    tmp_path, monkeypatch, capsys, existing
+):
+    # a file that exists is replaced by a new one beside it: the folder decides too
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    if existing:
+        (folder / "s.json").write_text("{}")
+    folder.chmod(0o555)
+    if os.geteuid() == 0:  # root writes through permissions: access() answers as for a user
+        access = os.access
+        monkeypatch.setattr(
+            os, "access", lambda p, m, **k: Path(p) != folder and access(p, m, **k)
+        )
+    try:
+        assert main(["schema", "--out", str(folder / "s.json")]) == 2
+        schema = capsys.readouterr()
+        assert main([*SIMULATE, "--out", str(folder / "s.json")]) == 2
+        simulate = capsys.readouterr()
+    finally:
+        folder.chmod(0o755)
+    line = f"--out: {folder}/s.json: the folder {folder} is not writable\n"
+    assert schema.err == f"piperobot schema: error: {line}"
+    assert simulate.err == f"piperobot simulate: error: {line}"
+    assert schema.out == ""
+    assert [p.name for p in folder.iterdir()] == (["s.json"] if existing else [])
+    assert not existing or (folder / "s.json").read_text() == "{}"
+
+
+@pytest.mark.parametrize(
+    "step, shown",
+    [("1e-300", "6.3e+301"), ("1e-20", "6.3e+21"), ("1e-12", "62,831,853,071,796")],
+)
+def test_a_large_step_count_is_shown_short(tmp_path, capsys, step, shown):
+    # up to 10^15 steps in full with separators, above that not in its 300 digits
+    out = tmp_path / "x.parquet"
+    assert main(["simulate", "--time-step", step, "--method", "improved", "--out", str(out)]) == 2
+    assert capsys.readouterr().err == (
+        "piperobot simulate: error: --steps-per-period/--time-step/--periods: "
+        f"{shown} time steps exceed the limit of 2,000,000 per case; "
+        "use a larger time step or fewer periods\n"
+    )
