@@ -81,8 +81,8 @@ def test_unbounded_work_is_refused_before_it_starts(tmp_path, args, expected):
 
 
 def test_a_run_that_overflows_stops_with_one_line():
-    # the validated ranges keep every admissible run finite; past them (here
-    # by skipping validation) the loop's own check stops the run
+    # the validated ranges do not keep every run finite (omega 1e-100 with
+    # f 1e100 overflows within them); the loop's own check stops such a run
     from piperobot import Case, ModelParams, simulate
     from piperobot.numerics.methods import SimulationError
 
