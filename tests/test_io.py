@@ -9,7 +9,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from piperobot.config import Case, ExactRun
-from piperobot.environment import environment_id
+from piperobot.environment import environment_id, lock_differences
 from piperobot.io import (
     SamplesError,
     library_versions,
@@ -95,8 +95,11 @@ def test_metadata_holds_nothing_that_varies(tmp_path, samples):
         "piperobot.digest",
         "piperobot.environment",
         "piperobot.versions",
+        "piperobot.lock_differences",
     }
     assert metadata["piperobot.environment"] == environment_id()
+    differ = json.loads(metadata["piperobot.lock_differences"])
+    assert differ == lock_differences() and (differ == {}) == (environment_id() != "unlocked")
     assert "T" in json.loads(metadata["piperobot.run"])
 
 

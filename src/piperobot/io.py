@@ -2,8 +2,9 @@
 
 Files are written with an explicit schema and page checksums, and carry the
 validated run description (a :class:`~piperobot.config.Case` or
-:class:`~piperobot.config.ExactRun`) and the package and library versions in
-their key-value metadata, never anything that changes between runs. The
+:class:`~piperobot.config.ExactRun`), the environment's name, the package and
+library versions and the environment's differences from the lock in their
+key-value metadata, never anything that changes between runs. The
 bytes reach the disk through :func:`piperobot.atomic.write_output`.
 
 :func:`read_samples` refuses, in one line, a file that is not a piperobot
@@ -29,7 +30,7 @@ import pyarrow.parquet as pq
 
 from piperobot.atomic import write_output
 from piperobot.config import Case, ExactRun
-from piperobot.environment import environment_id
+from piperobot.environment import environment_id, lock_differences
 
 SCHEMA = pa.schema(
     [(name, pa.float64()) for name in ("t", "x", "v", "a", "va", "P", "coef")]
@@ -95,6 +96,8 @@ def _parquet_writer(
         "piperobot.digest": digest,
         "piperobot.environment": environment_id(),
         "piperobot.versions": json.dumps(library_versions(), sort_keys=True),
+        # what makes an environment "unlocked": each pin installed otherwise, or missing
+        "piperobot.lock_differences": json.dumps(lock_differences(), sort_keys=True),
     }
     table = table.replace_schema_metadata(metadata)
     # Computed numbers hardly repeat: a dictionary page for them is built, then
