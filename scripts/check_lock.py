@@ -24,10 +24,18 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
-from packaging.markers import Marker
-from packaging.requirements import InvalidRequirement, Requirement
-from packaging.utils import canonicalize_name
-from packaging.version import Version
+try:
+    from packaging.markers import Marker
+    from packaging.requirements import InvalidRequirement, Requirement
+    from packaging.utils import canonicalize_name
+    from packaging.version import Version
+except ModuleNotFoundError:  # the OS python3, say: exit 2 (cannot check), not 1 (unmet)
+    print(
+        f"{Path(sys.argv[0]).stem}: {sys.executable} has no packaging; "
+        "run it with .venv/bin/python (bash scripts/setup.sh makes it)",
+        file=sys.stderr,
+    )
+    sys.exit(2)
 
 ROOT = Path(__file__).resolve().parents[1]
 REFRESH = "bash scripts/lock.sh"
@@ -75,6 +83,21 @@ def environments() -> Iterator[dict[str, str]]:
             }
 
 
+def _logical_lines(text: str) -> Iterator[tuple[int, str]]:
+    """Yield the lines of ``text`` with their backslash continuations joined, and their numbers."""
+    number, pending = 0, ""
+    for index, line in enumerate(text.splitlines(), start=1):
+        if not pending:
+            number = index
+        if line.endswith("\\"):
+            pending += line[:-1] + " "
+            continue
+        yield number, pending + line
+        pending = ""
+    if pending:
+        yield number, pending
+
+
 def read_lock(path: Path) -> list[Pin]:
     """Read the pins of a hash-pinned requirements file.
 
@@ -100,20 +123,25 @@ def read_lock(path: Path) -> list[Pin]:
     except (OSError, UnicodeDecodeError) as error:
         raise LockError(f"cannot read {path}: {error}") from None
     pins = []
-    for line in re.sub(r"\\\n", " ", text).splitlines():
+    for number, line in _logical_lines(text):
         line = line.split(" #", 1)[0].strip()
         if not line or line.startswith("#"):
             continue
         spec = HASH.sub("", f" {line}").strip()
+        # quote the entry's name and version only: its hashes and the padding
+        # of its continued lines would make a message of hundreds of characters
+        where = f"{path}:{number}: {spec.split(';')[0].split()[0][:80]!r}"
         try:
             requirement = Requirement(spec)
-        except InvalidRequirement as error:
-            raise LockError(f"{path}: cannot read {spec!r}: {error}") from None
+        except InvalidRequirement:
+            raise LockError(
+                f"{where} is not of the form name==version [; marker] --hash=sha256:<64 hex>"
+            ) from None
         exact = list(requirement.specifier)
         if len(exact) != 1 or exact[0].operator != "==" or "*" in exact[0].version:
-            raise LockError(f"{path}: {spec!r} is not an exact pin")
+            raise LockError(f"{where} is not an exact pin")
         if not HASH.search(f" {line}"):
-            raise LockError(f"{path}: {spec!r} has no hash")
+            raise LockError(f"{where} has no hash")
         pins.append(
             Pin(canonicalize_name(requirement.name), Version(exact[0].version), requirement.marker)
         )

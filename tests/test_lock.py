@@ -165,3 +165,35 @@ def test_a_missing_file_is_exit_2(tmp_path):
         text=True,
     )
     assert done.returncode == 2 and "cannot read" in done.stderr
+
+
+@pytest.mark.parametrize("script", ["check_lock.py", "check_venv.py"])
+def test_a_python_without_packaging_is_told_in_one_line_to_use_the_venv(script):
+    # -S: no site-packages, so no packaging, as the operating system's python3
+    bare, env = [sys.executable, "-S"], {"PATH": "/usr/bin:/bin"}
+    probe = subprocess.run([*bare, "-c", "import packaging"], env=env, capture_output=True)
+    assert probe.returncode != 0
+    done = subprocess.run(
+        [*bare, str(REPO / "scripts" / script)], env=env, capture_output=True, text=True
+    )
+    assert done.returncode == 2  # cannot check; 1 would say the lock or venv is wrong
+    assert done.stdout == ""
+    assert len(done.stderr.splitlines()) == 1
+    assert done.stderr.startswith(f"{script[:-3]}: ") and ".venv/bin/python" in done.stderr
+
+
+@pytest.mark.parametrize("script", ["check_lock.py", "check_venv.py"])
+def test_a_lock_cut_inside_a_hash_is_named_by_its_entry_only(tmp_path, script):
+    text = (REPO / "requirements" / "lock.txt").read_text()
+    cut = text.index("--hash=sha256:", text.index("ast-serialize==")) + 30
+    lock = tmp_path / "lock.txt"
+    lock.write_text(text[:cut])
+    done = subprocess.run(
+        [sys.executable, str(REPO / "scripts" / script), "--lock", str(lock)],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 2
+    assert len(done.stderr.splitlines()) == 1
+    assert "'ast-serialize==0.13.1'" in done.stderr and text[cut - 16 : cut] not in done.stderr
+    assert "  " not in done.stderr and len(done.stderr) < 200
