@@ -12,6 +12,7 @@ REPO = Path(__file__).resolve().parents[1]
 GENERATED = shutil.ignore_patterns(
     ".git",
     ".venv",
+    ".setup.lock",
     "results",
     ".snakemake",
     "__pycache__",

@@ -6,17 +6,23 @@ virtual environment. About a minute: it installs the package and its
 dependencies into a new environment.
 """
 
+import json
 import os
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
-from checkout import checkout
+from checkout import REPO, checkout
 
 pytestmark = pytest.mark.pipeline
 
 OS_PYTHON = Path("/usr/bin/python3")
 STOCK_PATH = "/usr/sbin:/usr/bin:/sbin:/bin"
+PROBE = (
+    "import json; from piperobot.environment import environment_id, lock_differences; "
+    "print(json.dumps([environment_id(), lock_differences()]))"
+)
 
 
 def _marker(python: Path) -> Path:
@@ -81,3 +87,110 @@ def test_setup_makes_a_venv_where_the_os_python_refuses_pip(tmp_path):
         timeout=900,
     )
     assert again.returncode == 0 and "creating the virtual environment" not in again.stderr
+
+
+def _setup(root, **env):
+    return subprocess.run(
+        ["bash", "scripts/setup.sh"],
+        cwd=root,
+        env={**os.environ, **env},
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+
+
+def _script_only(folder: Path) -> Path:
+    (folder / "scripts").mkdir(parents=True)
+    (folder / "scripts" / "setup.sh").write_bytes((REPO / "scripts" / "setup.sh").read_bytes())
+    return folder
+
+
+@pytest.mark.parametrize("char", ["$", "{", "}", '"', "`", ":", "\t", "\n"])
+def test_a_path_the_venv_cannot_carry_is_refused_before_anything_is_installed(tmp_path, char):
+    # with $, setup.sh installed every dependency, then failed building piperobot
+    root = _script_only(tmp_path / f"a{char}b")
+    done = _setup(root)
+    assert done.returncode == 2
+    assert len(done.stderr.splitlines()) == 1 and "cannot carry" in done.stderr
+    named = {"\t": "a tab", "\n": "a newline"}.get(char, char)
+    assert f"holds {named}," in done.stderr
+    assert not (root / ".venv").exists()
+
+
+def test_a_path_with_spaces_quotes_and_unicode_is_not_refused(tmp_path):
+    root = _script_only(tmp_path / "a b'c#%é\\d")
+    done = _setup(root, PYTHON="/nonexistent/python3")  # stops at the next check
+    assert "cannot carry" not in done.stderr and "runs no Python" in done.stderr
+
+
+def test_python_naming_no_interpreter_is_an_error_that_says_how_to_start_over(tmp_path):
+    root = _script_only(tmp_path / "piperobot")
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", root / ".venv"], check=True)
+    done = _setup(root, PYTHON="/nonexistent/python3")
+    assert done.returncode == 2 and "setup: done" not in done.stderr
+    assert "rm -rf .venv && PYTHON=/path/to/python3 bash scripts/setup.sh" in done.stderr
+
+
+def test_python_naming_another_interpreter_than_the_venvs_is_an_error(tmp_path):
+    which = "import sys; print(sys.version, sys.base_prefix)"
+    base = getattr(sys, "_base_executable", sys.executable)
+    other = subprocess.run([str(OS_PYTHON), "-c", which], capture_output=True, text=True)
+    mine = subprocess.run([base, "-c", which], capture_output=True, text=True)
+    if other.stdout == mine.stdout:
+        pytest.skip(f"{OS_PYTHON} is the interpreter of the tests; no other to name")
+    root = _script_only(tmp_path / "piperobot")
+    subprocess.run([str(OS_PYTHON), "-m", "venv", "--without-pip", root / ".venv"], check=True)
+    done = _setup(root, PYTHON=base)
+    assert done.returncode == 2 and "setup: done" not in done.stderr
+    assert f"rm -rf .venv && PYTHON={base} bash scripts/setup.sh" in done.stderr
+
+
+def _probe(root):
+    done = subprocess.run(
+        [str(root / ".venv" / "bin" / "python"), "-c", PROBE],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return json.loads(done.stdout)
+
+
+def test_two_runs_take_turns_and_the_environment_is_named_by_what_is_installed(tmp_path):
+    root = checkout(tmp_path / "piperobot")
+    # the test holds setup.sh's lock; both runs must say they wait, then both succeed
+    holder = subprocess.Popen(
+        ["flock", str(root / ".setup.lock"), "-c", "echo held; read line"],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    assert holder.stdout.readline() == "held\n"
+    runs = [
+        subprocess.Popen(["bash", "scripts/setup.sh"], cwd=root, stderr=subprocess.PIPE, text=True)
+        for _ in range(2)
+    ]
+    for run in runs:
+        assert "waiting for the other run" in run.stderr.readline()
+    holder.communicate("\n")
+    outputs = [run.communicate(timeout=900)[1] for run in runs]
+    assert [run.returncode for run in runs] == [0, 0], outputs
+    assert sum("installing the locked versions" in text for text in outputs) == 1
+    lock_id, differ = _probe(root)
+    assert lock_id.startswith("lock sha256:") and differ == {}
+
+    # another numpy: the environment is unlocked, and setup.sh puts the lock's back
+    pip = [str(root / ".venv" / "bin" / "python"), "-m", "pip", "install", "--quiet"]
+    subprocess.run([*pip, "--no-deps", "numpy==2.3.5"], check=True)
+    assert _probe(root) == ["unlocked", {"numpy": "2.3.5 (lock 2.4.6)"}]
+    again = _setup(root)
+    assert again.returncode == 0 and "numpy 2.3.5 (lock 2.4.6)" in again.stderr
+    assert "installing the locked versions" in again.stderr
+    assert _probe(root) == [lock_id, {}]
+
+    # a comment in pyproject.toml changes neither the packages nor the name
+    with (root / "pyproject.toml").open("a") as file:
+        file.write("# a comment\n")
+    again = _setup(root)
+    assert again.returncode == 0 and "installing the locked versions" not in again.stderr
+    assert _probe(root) == [lock_id, {}]
