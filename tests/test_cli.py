@@ -244,6 +244,17 @@ def test_design_keeps_every_value_of_a_repeated_option(tmp_path):
     assert sorted(set(table["method"])) == ["conventional", "improved"]
 
 
+@pytest.mark.parametrize(
+    "option, value", [("--forcing", "constant"), ("--h-ratio", "0.1"), ("--method", "improved")]
+)
+def test_a_value_given_twice_is_refused_naming_its_option(tmp_path, capsys, option, value):
+    out = tmp_path / "design.parquet"
+    assert main(["design", option, value, option, value, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"piperobot design: error: {option}: {value} given more than once")
+    assert len(err.splitlines()) == 1 and not out.exists()
+
+
 @pytest.mark.parametrize("existing", [False, True])
 def test_schema_names_a_read_only_folder_as_the_other_commands_do(
     tmp_path, monkeypatch, capsys, existing

@@ -53,7 +53,12 @@ def test_time_step_given_directly():
         ({"h_ratio": []}, ""),
         ({"steps_per_period": [True]}, "steps_per_period.0"),
         ({"omega": {"spacing": "geometric"}}, "omega.spacing"),
-        ({"forcing": ["constant", "constant"]}, ""),
+        ({"forcing": ["constant", "constant"]}, "forcing"),
+        # a value twice would repeat the map's rows, which its summary cannot reshape
+        ({"h_ratio": [0.1, 0.1]}, "h_ratio"),
+        ({"steps_per_period": [40, 80, 40]}, "steps_per_period"),
+        ({"method": ["conventional", "improved", "improved"]}, "method"),
+        ({"omega": {"start": 1.0, "stop": 1.0, "num": 5}}, "omega"),
         ({"forcing": []}, ""),
         ({"forcing": ["rotor"]}, "forcing.0"),
     ],
@@ -197,3 +202,24 @@ def test_a_grid_without_steps_or_methods_makes_no_step_of_its_own(grid):
     cases = PipelineConfig.model_validate(values).cases
     assert cases.grid_ids() == [] and cases.grid_steps() == []
     assert cases.ids() == ["mine"]
+
+
+@pytest.mark.parametrize(
+    "study, values",
+    [
+        ("workprecision", {"steps_per_period": [20, 20]}),
+        ("workprecision", {"rtol": [1e-3, 1e-3]}),
+        ("workprecision", {"solvers": ["RK45", "RK45"]}),
+        ("convergence", {"steps_per_period": [160, 320, 320]}),
+        ("convergence", {"method": ["improved", "improved"]}),
+    ],
+)
+def test_a_study_list_that_names_a_value_twice_is_refused(study, values):
+    message = validation_message(PipelineConfig, {"studies": {study: values}})
+    (field,) = values
+    assert message.startswith(f"studies.{study}.{field}: ")
+    assert "given more than once; give each value once" in message
+
+
+def test_one_frequency_is_a_map_of_one_point():
+    assert DesignStudy(omega={"start": 1.0, "stop": 1.0, "num": 1}).n_points == 4

@@ -75,6 +75,32 @@ def test_an_unreadable_lock_is_unlocked(tmp_path):
     assert environment_id(tmp_path / "absent.txt") == "unlocked"
 
 
+def test_a_lock_with_a_marker_that_does_not_parse_is_unlocked_in_one_entry(tmp_path):
+    lock = _lock(tmp_path, f"numpy=={version('numpy')}", "foo==1.0 ; python_version >>> '3'")
+    assert environment_id(lock) == "unlocked"
+    (entry,) = lock_differences(lock).items()
+    assert entry[0] == "lock.txt" and entry[1].startswith("cannot be read (a marker")
+
+
+def test_every_pin_of_a_name_that_applies_is_compared(tmp_path):
+    # two pins whose markers both hold here, the installed version second
+    lock = _lock(
+        tmp_path,
+        "numpy==0.1 ; python_version >= '3.11'",
+        f"numpy=={version('numpy')} ; python_version >= '3'",
+    )
+    assert lock_differences(lock) == {
+        "numpy": f"pinned 2 times for this Python (0.1, {version('numpy')})"
+    }
+    # one of them for another Python: only the other applies
+    lock = _lock(
+        tmp_path,
+        "numpy==0.1 ; python_version >= '3.11'",
+        f"numpy=={version('numpy')} ; python_version < '3'",
+    )
+    assert lock_differences(lock) == {"numpy": f"{version('numpy')} (lock 0.1)"}
+
+
 def test_the_name_agrees_with_pip_freeze_as_check_venv_reads_it():
     done = subprocess.run(
         [sys.executable, str(REPO / "scripts" / "check_venv.py")], capture_output=True, text=True

@@ -518,6 +518,8 @@ def test_check_config_and_snakemake_refuse_alike(tmp_path, capsys, text, expecte
         ("results/metrics/zzz.json", "no case zzz in this config"),
         ("results/figures/quiet/phase.png", "case quiet draws no figures (figures: false)"),
         ("simulate_chunk_1", "no simulate chunk 1: this config makes simulate chunk 0 only"),
+        # without the PDF the paper cases are not checked, so no PDF by name either
+        ("results/paper/main.pdf", "this run builds no PDF: paper.pdf is never"),
     ],
 )
 def test_a_target_outside_the_plan_is_refused_before_any_job(tmp_path, target, expected):

@@ -133,17 +133,20 @@ def test_python_naming_no_interpreter_is_an_error_that_says_how_to_start_over(tm
 
 
 def test_python_naming_another_interpreter_than_the_venvs_is_an_error(tmp_path):
-    which = "import sys; print(sys.version, sys.base_prefix)"
+    # .venv is made for real; the other interpreter is one that answers as a
+    # Python of another version and installation would (a newcomer's machine
+    # has only one Python, so the test cannot count on a second)
     base = getattr(sys, "_base_executable", sys.executable)
-    other = subprocess.run([str(OS_PYTHON), "-c", which], capture_output=True, text=True)
-    mine = subprocess.run([base, "-c", which], capture_output=True, text=True)
-    if other.stdout == mine.stdout:
-        pytest.skip(f"{OS_PYTHON} is the interpreter of the tests; no other to name")
+    other = tmp_path / "bin" / "python3"
+    other.parent.mkdir()
+    other.write_text(f"#!/bin/sh\nexec {base} -c 'print(\"3.99.0 in /opt/another-python\")'\n")
+    other.chmod(0o755)
     root = _script_only(tmp_path / "piperobot")
-    subprocess.run([str(OS_PYTHON), "-m", "venv", "--without-pip", root / ".venv"], check=True)
-    done = _setup(root, PYTHON=base)
+    subprocess.run([base, "-m", "venv", "--without-pip", root / ".venv"], check=True)
+    done = _setup(root, PYTHON=str(other))
     assert done.returncode == 2 and "setup: done" not in done.stderr
-    assert f"rm -rf .venv && PYTHON={base} bash scripts/setup.sh" in done.stderr
+    assert "(Python 3.99.0 in /opt/another-python)" in done.stderr
+    assert f"rm -rf .venv && PYTHON={other} bash scripts/setup.sh" in done.stderr
 
 
 def _probe(root):

@@ -32,6 +32,7 @@ OPTION_NAMES = {
     "stop": "--omega-stop",
     "num": "--omega-num",
     "h_ratio": "--h-ratio",
+    "forcing": "--forcing",
     "model": "--h1/--h2/--omega",
     **{name: f"--{name}" for name in MODEL_OPTIONS},
 }

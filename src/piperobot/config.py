@@ -31,7 +31,14 @@ import math
 import re
 from typing import Annotated, Literal, get_args
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from piperobot.config_errors import format_validation_error
 
@@ -86,6 +93,15 @@ CASE_PATTERN = r"[A-Za-z0-9][A-Za-z0-9_.-]*"
 CaseName = Annotated[str, Field(pattern=f"^{CASE_PATTERN}$", max_length=64)]
 #: Snakemake refuses a wildcard value that ends in 20 repeats of a substring.
 _PERIODIC_SUFFIX = re.compile(r"(.+?)\1{19,}$")
+
+
+def _distinct(values: list) -> list:
+    """Refuse a list that names a value twice (a study's rows would repeat)."""
+    repeated = list(dict.fromkeys(v for v in values if values.count(v) > 1))
+    if repeated:
+        shown = ", ".join(str(v) for v in repeated)
+        raise ValueError(f"{shown} given more than once; give each value once")
+    return values
 
 
 class StrictModel(BaseModel):
@@ -370,6 +386,8 @@ class ConvergenceStudy(StrictModel):
     periods: Periods = 10.0
     fit_from: Annotated[int, Field(gt=0)] = 160
 
+    _distinct_values = field_validator("steps_per_period", "method")(_distinct)
+
     @model_validator(mode="after")
     def _fit_has_points(self) -> ConvergenceStudy:
         fitted = {n for n in self.steps_per_period if n >= self.fit_from}
@@ -400,6 +418,10 @@ class OmegaRange(StrictModel):
     def _ordered(self) -> OmegaRange:
         if self.stop < self.start:
             raise ValueError(f"stop ({self.stop}) must not be below start ({self.start})")
+        if self.stop == self.start and self.num > 1:
+            raise ValueError(
+                f"start and stop are both {self.start}: num must be 1 (got {self.num})"
+            )
         return self
 
 
@@ -423,14 +445,16 @@ class DesignStudy(StrictModel):
     periods: Annotated[int, Field(ge=1, le=MAX_PERIODS)] = 100
     chunk_size: Annotated[int, Field(ge=1)] = 2000
 
+    _distinct_values = field_validator("h_ratio", "steps_per_period", "method", "forcing")(
+        _distinct
+    )
+
     @model_validator(mode="after")
     def _bounded(self) -> DesignStudy:
         if not (self.h_ratio and self.steps_per_period and self.method and self.forcing):
             raise ValueError(
                 "h_ratio, steps_per_period, method and forcing need one value each at least"
             )
-        if len(set(self.forcing)) < len(self.forcing):
-            raise ValueError("forcing: give each of constant and unbalance at most once")
         points = self.omega.num * len(self.h_ratio)
         if points > MAX_DESIGN_POINTS:
             raise ValueError(f"{points} points exceed the limit of {MAX_DESIGN_POINTS}")
@@ -558,6 +582,8 @@ class WorkPrecisionStudy(StrictModel):
     batch_max_steps_per_period: StepsPerPeriod = 1280
     timing: bool = False
     repeats: Annotated[int, Field(ge=1, le=99)] = 3
+
+    _distinct_values = field_validator("steps_per_period", "rtol", "solvers")(_distinct)
 
     @model_validator(mode="after")
     def _bounded(self) -> WorkPrecisionStudy:

@@ -63,10 +63,10 @@ def installed() -> dict[str, str]:
     return found
 
 
-def _pins(lock: Path) -> dict[str, tuple[str, str | None]]:
-    """Read the lock's pins: normalized name to (version, marker or None)."""
+def _pins(lock: Path) -> list[tuple[str, str, str | None]]:
+    """Read the lock's pins: (normalized name, version, marker or None), in order."""
     text = re.sub(r"\\\n", " ", lock.read_text(encoding="utf-8"))
-    pins = {}
+    pins = []
     for line in text.splitlines():
         # a hash cut short stays in the entry, which is then not a pin
         spec = re.sub(r"\s--hash=sha256:[0-9a-f]{64}(?!\S)", "", f" {line.split('#', 1)[0]}")
@@ -77,8 +77,7 @@ def _pins(lock: Path) -> dict[str, tuple[str, str | None]]:
         if match is None:
             raise ValueError(f"not a pin: {spec.split()[0][:60]}")
         name, version, marker = match.groups()
-        # one pin a name: scripts/lock.sh refuses a lock with two
-        pins[normalize(name)] = (version, marker.strip() if marker else None)
+        pins.append((normalize(name), version, marker.strip() if marker else None))
     return pins
 
 
@@ -97,8 +96,9 @@ def lock_differences(lock: Path = LOCK) -> dict[str, str]:
         Package to what is installed and what the lock says, such as
         ``{"numpy": "2.3.5 (lock 2.4.6)"}`` or ``"not installed (lock 2.4.6)"``;
         empty when the environment holds every applicable pin. A lock that
-        cannot be read is one entry under its file name. Computed once per
-        process and lock: do not modify it.
+        cannot be read, or whose markers cannot be parsed, is one entry under
+        its file name; a package with two pins that apply here is an entry
+        too. Computed once per process and lock: do not modify it.
     """
     try:
         pins = _pins(lock)
@@ -106,18 +106,31 @@ def lock_differences(lock: Path = LOCK) -> dict[str, str]:
         return {lock.name: f"cannot be read ({error})"}
     have = installed()
     try:
-        from packaging.markers import Marker
-        from packaging.version import Version
+        from packaging.markers import InvalidMarker, Marker
+        from packaging.version import InvalidVersion, Version
     except ModuleNotFoundError:  # the lock pins packaging: this is not its environment
-        return {"packaging": f"not installed (lock {pins.get('packaging', ('?',))[0]})"}
+        pinned = [version for name, version, _ in pins if name == "packaging"]
+        return {"packaging": f"not installed (lock {pinned[0] if pinned else '?'})"}
+    applying: dict[str, list[str]] = {}
+    try:
+        for name, version, marker in pins:
+            if name != PROJECT and (marker is None or Marker(marker).evaluate()):
+                applying.setdefault(name, []).append(version)
+    except InvalidMarker as error:
+        return {lock.name: f"cannot be read (a marker: {str(error).splitlines()[0][:80]})"}
     differ = {}
-    for name, (version, marker) in pins.items():
-        if name == PROJECT or (marker is not None and not Marker(marker).evaluate()):
-            continue
-        if name not in have:
-            differ[name] = f"not installed (lock {version})"
-        elif Version(have[name]) != Version(version):
-            differ[name] = f"{have[name]} (lock {version})"
+    for name, versions in applying.items():
+        if len(versions) > 1:
+            differ[name] = f"pinned {len(versions)} times for this Python ({', '.join(versions)})"
+        elif name not in have:
+            differ[name] = f"not installed (lock {versions[0]})"
+        else:
+            try:
+                same = Version(have[name]) == Version(versions[0])
+            except InvalidVersion:
+                same = have[name] == versions[0]
+            if not same:
+                differ[name] = f"{have[name]} (lock {versions[0]})"
     return dict(sorted(differ.items()))
 
 
