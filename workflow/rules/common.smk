@@ -210,3 +210,19 @@ def builds_pdf():
 
 
 BUILDS_PDF = builds_pdf()
+
+
+def pdf_planned(wildcards):
+    """Stop in one line where the PDF is asked for by name but this run builds none.
+
+    Without the PDF, the config's paper cases are not checked against the
+    text (``paper: {pdf: never}``), so a PDF made anyway could misname them.
+    """
+    if not BUILDS_PDF:
+        why = (
+            "paper.pdf is never"
+            if SETTINGS.paper.pdf == "never"
+            else f"latexmk is not installed; {TEX_HINT}"
+        )
+        sys.exit(f"piperobot: this run builds no PDF: {why}")
+    return []
