@@ -95,12 +95,16 @@ def test_macros_give_the_switch_ratio_not_the_start_up(paper_metrics):
         table.at["n40-improved", "max_abs_x_error"]
         > table.at["n80-conventional", "max_abs_x_error"]
     )
-    assert values["cost", "n40_improved_vs_n80_conventional"] == (
-        "larger" if larger else "smaller"
-    )
+    # the text's \ifcase: 0 smaller, 1 larger
+    assert values["cost", "n40_improved_vs_n80_conventional"] == ("1" if larger else "0")
     assert values["exact", "switch1"] == "4.89247"
     assert values["study", "cases"] == "4" and values["study", "extra"] == "0"
-    assert values["model", "drift"] == "forward"
+    # the choices of the text's \ifcase: forward (0), and the original study's values (1)
+    assert values["model", "drift"] == "0" and values["model", "origin"] == "1"
+    assert values["study", "undefined"] == "0"
+    backward = case_macros(metrics, cases, ModelParams(h1=0.1, h2=1.0), [])
+    assert backward["model", "drift"] == "1" and backward["model", "origin"] == "0"
+    assert case_macros(metrics, cases, ModelParams(h2=1.0), [])["model", "drift"] == "2"
     text = macros_tex(values, "test")
     assert r"\@namedef{pr@model@h2}{0.1}" in text and r"\PackageError" in text
 
@@ -139,7 +143,8 @@ def test_undefined_values_print_as_a_dash_and_the_text_says_so(overrides):
     undefined = metrics.drop(columns="case").isna().to_numpy().any()
     assert undefined, "each of these configs leaves some metric undefined"
     assert "---" in texts["tables"] + texts["macros"]
-    assert "undefined for its case" in texts["macros"]
+    # the text's sentence on undefined values is chosen
+    assert r"\@namedef{pr@study@undefined}{1}" in texts["macros"]
 
 
 def test_a_step_per_period_is_written_with_the_cases_omega():

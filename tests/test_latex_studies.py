@@ -24,7 +24,9 @@ from piperobot.latex.studies import (
 )
 from piperobot.outputs import figure_numbers, study_figure_names
 from piperobot.studies.convergence import convergence_errors, observed_orders
+from piperobot.studies.design import design_findings
 from piperobot.studies.sensitivity import RATIO_METRICS, sensitivity_summary
+from piperobot.studies.workprecision import newmark_targets, target_winners
 
 
 @pytest.fixture(scope="module")
@@ -147,23 +149,53 @@ def test_workprecision_macros_say_who_wins_as_the_rows_show():
     # at 1e-3: RK45 with events (300 calls) against the improved Newmark's 400
     assert values["wp", "best_t3_calls"] == "300 calls"
     assert values["wp", "improved_t3_calls"] == "400 calls"
-    assert "fewer right-hand-side calls than either Newmark method" in values["wp", "verdict"]
+    # the verdict of the text: 0, an event-located solver is cheapest at every target
+    assert values["wp", "verdict"] == "0" and values["wp", "newmark_targets"] == ""
+    # per target reached: the best is RK45 and the improved Newmark costs twice as much (2)
+    assert values["wp", "who_wins_count"] == "2"
+    assert values["wp", "who_wins"].startswith(
+        r"\wpwin{$\le \ensuremath{10^{-2}}$}{\texttt{RK45} without events}{100 calls}"
+        "{2}{200 calls}{}{2.00}; "
+    )
     assert values["wp", "x_ratios"] == "2.00, 2.00"
     assert values["wp", "rtol_tightest"] == r"\ensuremath{10^{-5}}"
     # loosest rtol: 4e-3 with events against 8e-3 without; tightest 1e-5 against 1e-4
     assert values["wp", "events_better_loosest"] == r"\texttt{RK45}"
     assert values["wp", "event_share_min"] == "25"
     # a target no series reaches still has its macros
-    assert values["wp", "best_t8"] == "no series"
+    assert values["wp", "best_t8"] == r"\wpnoseries"
+    assert values["wp", "improved_t8_calls"] == r"\wpnotreached"
     assert "time_who_wins" not in {name for _, name in values}
+
+
+def test_the_study_picks_the_cheapest_series_and_the_improved_newmarks_cost_per_target():
+    winners = target_winners(_reach(_cost(), targets=(1e-2, 1e-3, 1e-6))).set_index("target")
+    assert winners.loc[1e-2, ["best_label", "best_cost", "improved_cost"]].tolist() == [
+        "RK45, no events",
+        100.0,
+        200.0,
+    ]
+    assert winners.loc[1e-3, ["best_label", "ivp_label", "ivp_cost"]].tolist() == [
+        "RK45, events",
+        "RK45, events",
+        300.0,
+    ]
+    # nothing reaches 1e-6: no label, no cost
+    assert winners.loc[1e-6, ["best_label", "ivp_label"]].isna().all()
+    assert math.isnan(winners.loc[1e-6, "improved_cost"])
+    assert newmark_targets(_reach(_cost())) == []
 
 
 def test_the_verdict_names_the_newmark_targets_when_newmark_is_cheapest():
     cost = _cost()
     cost.loc[cost["label"] == "improved Newmark", "rhs_calls"] = [10, 20]
     values = workprecision_macros(cost, _reach(cost), STUDY)
-    assert values["wp", "verdict"].startswith("a Newmark method needs the fewest")
-    assert r"10^{-2}" in values["wp", "verdict"] and r"10^{-3}" in values["wp", "verdict"]
+    assert values["wp", "verdict"] == "1"
+    assert values["wp", "newmark_targets"] == (
+        r"$\ensuremath{10^{-3}}$ and $\ensuremath{10^{-2}}$"  # ascending
+    )
+    # the improved Newmark is the best: set beside the cheapest solve_ivp solver (0)
+    assert r"{20 calls}{0}{300 calls}{\texttt{RK45} with events}{15.0}" in values["wp", "who_wins"]
 
 
 def test_timed_macros_name_the_cpu_and_switch_the_text():
@@ -238,24 +270,46 @@ def test_design_macros_quote_the_refined_maxima_and_the_signs():
     assert values["design", "conventional_n40"] == r"\ensuremath{-2.00}"
     assert values["design", "conventional_n40_grid"] == r"\ensuremath{-1.90}"
     assert values["design", "half_shift"] == "0.100"
-    assert values["design", "unbalance_same"] == "the same"
-    sign = values["design", "sign_text"]
-    assert "the conventional error is negative everywhere" in sign
-    assert r"the improved error changes sign at $\omega = 3.50$" in sign
-    assert values["design", "best_frequency"] == "neither forcing has a best frequency on the map"
-    assert "falls monotonically" in values["design", "constant_trend"]
+    assert values["design", "unbalance_same"] == "1"
+    # each method's sign for the text's \designsign: 0 negative everywhere, 2 changes sign
+    assert values["design", "sign_text"] == (
+        r"\designsign{conventional}{0}{}; "
+        r"\designsign{improved}{2}{$\omega = 3.50$ ($N = 40$, $h_2/h_1 = 0.100$)}"
+    )
+    assert values["design", "best_frequency"] == "0"
+    # falls (0) under constant forcing, rises (1) under the unbalance
+    assert values["design", "constant_trend"] == "0"
+    assert values["design", "unbalance_trend"] == "1"
     # one wrap of the backward offset (0.8 to 0.1), none of the forward one
     assert values["design", "wraps_backward_n40"] == "1"
     assert values["design", "wraps_forward_n40"] == "0"
-    assert values["design", "spacing"] == "logarithmically"
+    assert values["design", "spacing"] == "0"  # logarithmically
+
+
+def test_the_design_study_decides_signs_trends_and_wraps():
+    signs = pd.DataFrame([["constant", "improved", 40, 0.1, 3.5]], columns=SIGN_COLUMNS)
+    found = design_findings(_summary(signs, ["falls", "peaks"]), DesignStudy())
+    assert found.everywhere == {"conventional": -1, "improved": 0}
+    assert found.sign_changes["improved"]["omega"].tolist() == [3.5]
+    assert found.monotonic == {"constant": "falls", "unbalance": None}
+    assert found.interior["forcing"].tolist() == ["unbalance"]
+    assert found.wraps == {(40, "backward"): 1, (40, "forward"): 0}
+    assert found.unbalance_same is True
+    assert found.half_shift == pytest.approx(1e-3)
+    assert set(found.shown["forcing"]) == {"constant"}
 
 
 def test_design_macros_report_an_interior_maximum_as_a_best_frequency():
     signs = pd.DataFrame(columns=SIGN_COLUMNS)
     study = DesignStudy(steps_per_period=[40])
     values = design_macros(_summary(signs, ["peaks", "rises"]), np.array([1.0]), study)
-    assert values["design", "best_frequency"].startswith("the mean velocity peaks inside the map")
-    assert "the improved error is positive everywhere" in values["design", "sign_text"]
+    assert values["design", "best_frequency"] == "1"
+    assert values["design", "best_frequency_places"] == (
+        r"$\omega = 1.50$ (constant, $h_2/h_1 = 0.100$)"
+    )
+    assert values["design", "constant_trend"] == "2"  # no one trend: the list says
+    assert values["design", "constant_trend_list"] == r"\designtrendat{2}{0.100}{1.50}"
+    assert r"\designsign{improved}{1}{}" in values["design", "sign_text"]
 
 
 def test_the_timed_figure_is_placed_only_when_the_study_is_timed():

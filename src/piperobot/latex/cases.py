@@ -189,19 +189,22 @@ def tables_tex(metrics: pd.DataFrame, cases: Mapping[str, Case]) -> str:
 def case_macros(
     metrics: pd.DataFrame, cases: Mapping[str, Case], model: ModelParams, switch_times: list
 ) -> dict[tuple[str, str], str]:
-    """Collect the numbers of the cases that the text quotes.
+    r"""Collect the numbers of the cases that the text quotes.
 
     Keys: each case id with every metric; ``exact`` with ``switch1`` and
     ``switch2`` (the first switch times of the config's model); ``n<steps>``
     with ``x_ratio`` and ``force_ratio`` (conventional over improved error)
     for each step size that has both methods; ``<method>`` with ``x_ratio``,
     the error ratio between its first two step sizes; ``study`` with
-    ``cases``, ``extra`` (cases beyond the paper's) and ``periods``;
-    ``model`` with the config's parameters and ``drift`` (the direction of
-    drift its asymmetry gives); ``cost`` with
-    ``n40_improved_vs_n80_conventional``, whether the improved calculation
-    at 40 steps per period has a larger or smaller displacement error than
-    the conventional one at 80.
+    ``cases``, ``extra`` (cases beyond the paper's), ``periods`` and
+    ``undefined`` (1 where a paper case has an undefined value, else 0);
+    ``model`` with the config's parameters, ``origin`` (1 where they are
+    the original study's, else 0) and ``drift`` (the direction of drift
+    its asymmetry gives: 0 forward, 1 backward, 2 none); ``cost`` with
+    ``n40_improved_vs_n80_conventional``, 1 where the improved calculation
+    at 40 steps per period has a larger displacement error than the
+    conventional one at 80, else 0. The text's ``\ifcase`` turns each
+    choice into its sentence.
     """
     values: dict[tuple[str, str], str] = {}
     table = metrics.set_index("case")
@@ -231,35 +234,18 @@ def case_macros(
     if {"n40-improved", "n80-conventional"} <= set(cases):
         finer = table.at["n80-conventional", "max_abs_x_error"]
         values["cost", "n40_improved_vs_n80_conventional"] = (
-            "larger" if table.at["n40-improved", "max_abs_x_error"] > finer else "smaller"
+            "1" if table.at["n40-improved", "max_abs_x_error"] > finer else "0"
         )
     shown = table.loc[[i for i in PAPER_CASES if i in table.index]]
-    values["study", "undefined"] = (
-        "A dash (---) marks a value that is undefined for its case: a drift over the last "
-        "period of a run shorter than a period, a switch-time error where a solution never "
-        "switches, or a residual after the first step or period of a run that has none."
-        if shown.isna().to_numpy().any()
-        else ""
-    )
+    values["study", "undefined"] = "1" if shown.isna().to_numpy().any() else "0"
     first = next(iter(cases.values()))
     values["study", "cases"] = str(len(cases))
     values["study", "extra"] = str(len([c for c in cases if c not in PAPER_CASES]))
     values["study", "periods"] = f"{first.periods:g}"
     for name, value in model.model_dump().items():
         values["model", name] = format_number(value)
-    values["model", "origin"] = (
-        ", the values of the original study"
-        if model == ModelParams()
-        else r" (the original study takes $\omega = 1$, $f = 1$, $h_1 = 1$, $h_2 = 0.1$ and "
-        "starts from rest)"
-    )
-    values["model", "drift"] = (
-        "forward"
-        if model.h2 < model.h1
-        else "backward"
-        if model.h2 > model.h1
-        else "nowhere on average"
-    )
+    values["model", "origin"] = "1" if model == ModelParams() else "0"
+    values["model", "drift"] = "0" if model.h2 < model.h1 else "1" if model.h2 > model.h1 else "2"
     return values
 
 

@@ -9,7 +9,7 @@ environment of ``paper/main.tex``, placed there by name with
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import numpy as np
 import pandas as pd
@@ -24,8 +24,15 @@ from piperobot.config import (
 from piperobot.latex.text import format_number, latex_escape, macros_tex
 from piperobot.outputs import STUDY_FIGURES, in_results, study_figure, study_figure_names
 from piperobot.studies.convergence import ORDER_METRICS
-from piperobot.studies.design import REFINE_CANDIDATES, REFINE_POINTS, REFINE_ROUNDS
+from piperobot.studies.design import (
+    REFINE_CANDIDATES,
+    REFINE_POINTS,
+    REFINE_ROUNDS,
+    DesignFindings,
+    design_findings,
+)
 from piperobot.studies.sensitivity import RATIO_METRICS
+from piperobot.studies.workprecision import IMPROVED_LABEL, workprecision_summary
 
 #: Width and caption of each study figure, by the name in :data:`piperobot.outputs.STUDY_FIGURES`
 #: (``{steps}`` stands for the step size of a grid figure).
@@ -211,14 +218,6 @@ SENSITIVITY_NAMES = {
     "drift_per_period_error": "drift",
     "crossing_time_error": "switch",
 }
-#: What each sensitivity ratio compares, in words.
-SENSITIVITY_WORDS = {
-    "force_error_origin": "residual at the switches",
-    "force_error_later": "settled residual",
-    "max_abs_x_error": "largest displacement error",
-    "drift_per_period_error": "drift error",
-    "crossing_time_error": "switch-time error",
-}
 #: Short names of the two sets of steps of the sensitivity study.
 SENSITIVITY_SETS = {"commensurate": "comm", "incommensurate": "incomm"}
 
@@ -226,7 +225,7 @@ SENSITIVITY_SETS = {"commensurate": "comm", "incommensurate": "incomm"}
 def sensitivity_macros(
     ratios: pd.DataFrame, summary: pd.DataFrame, study: SensitivityStudy
 ) -> dict[tuple[str, str], str]:
-    """Numbers of the step sensitivity study for the text: key ``sens``.
+    r"""Numbers of the step sensitivity study for the text: key ``sens``.
 
     Names: ``start``, ``stop``, ``periods``, ``count_commensurate`` and
     ``count_incommensurate`` (steps in each set); for each ratio (short
@@ -234,8 +233,10 @@ def sensitivity_macros(
     :data:`SENSITIVITY_NAMES`) and set (``comm``, ``incomm``):
     ``<ratio>_<set>_<stat>`` with stat ``min``, ``p10``, ``median``,
     ``p90``, ``max``, ``at_min`` and ``at_max`` (the steps per period
-    there); ``smallest`` (the smallest ratio of all, what it compares and
-    where) and ``exceeds_one`` (whether every ratio is above one); for each
+    there); ``smallest`` (the smallest ratio of all), ``smallest_what``
+    (its metric, by its place in :data:`SENSITIVITY_NAMES`: the text's
+    ``\ifcase`` names it) and ``smallest_at`` (the steps per period there),
+    and ``exceeds_one`` (1 where every ratio is above one, else 0); for each
     of the original study's steps N: ``<ratio>_n<N>`` (its
     ratio) and ``<ratio>_n<N>_rank`` (the per cent of the commensurate
     steps with a smaller ratio), and ``held_backward_n<N>`` and
@@ -268,13 +269,10 @@ def sensitivity_macros(
             values["sens", f"{name}_{stat}"] = _steps(getattr(row, f"steps_per_period_{stat}"))
     if summary["count"].sum():
         lowest = summary.loc[summary["min"].idxmin()]
-        values["sens", "smallest"] = (
-            f"{_ratio_text(lowest['min'])}, for the {SENSITIVITY_WORDS[lowest['metric']]} at "
-            f"$N = {_steps(lowest['steps_per_period_at_min'])}$"
-        )
-        values["sens", "exceeds_one"] = (
-            "exceeds one at every step" if lowest["min"] > 1.0 else "falls below one at some steps"
-        )
+        values["sens", "smallest"] = _ratio_text(lowest["min"])
+        values["sens", "smallest_what"] = str(list(SENSITIVITY_NAMES).index(lowest["metric"]))
+        values["sens", "smallest_at"] = _steps(lowest["steps_per_period_at_min"])
+        values["sens", "exceeds_one"] = "1" if lowest["min"] > 1.0 else "0"
     by_steps = ratios.set_index("steps_per_period")
     for n in PAPER_STEPS:
         if float(n) not in by_steps.index:
@@ -304,30 +302,42 @@ def workprecision_macros(
     timings: pd.DataFrame | None = None,
     reach_time: pd.DataFrame | None = None,
 ) -> dict[tuple[str, str], str]:
-    """Numbers and statements of the work-precision study for the text: key ``wp``.
+    r"""Numbers of the work-precision study for the text, and its choices: key ``wp``.
 
-    Names: ``periods``, ``solvers`` (a list in words), ``rtol_loosest``,
+    What the text says is decided by
+    :func:`piperobot.studies.workprecision.workprecision_summary`; the
+    sentences are ``paper/main.tex``'s, which reads the choices below.
+
+    Names: ``periods``, ``solvers`` (a list), ``rtol_loosest``,
     ``rtol_tightest``, ``atol_factor``, ``coarsest``, ``finest``,
     ``batch_cases``, ``batch_finest``, ``fewest_settings`` (the fewest
-    settings of any series); ``who_wins``, a sentence saying which series
-    reaches each error target of ``reach`` with the fewest right-hand-side
-    calls and by how much; for each target name of :data:`TARGET_NAMES`,
-    ``best_<t>``, ``best_<t>_calls``, ``improved_<t>_calls`` and
-    ``factor_<t>`` (the improved Newmark's calls over the best); ``x_ratios``,
+    settings of any series); ``who_wins``, per error target of ``reach``
+    that some series reaches, ``\wpwin{<bound>}{<best>}{<its calls>}{<case>}
+    {<other calls>}{<other>}{<factor>}`` (case 0: the best is the improved
+    Newmark, set beside the cheapest solver of ``solve_ivp``; 1: the same
+    with no such solver; 2: the improved Newmark's calls beside the best's;
+    3: the improved Newmark does not reach it), ``; ``-separated, and
+    ``who_wins_count``, their number; for each target name of
+    :data:`TARGET_NAMES`, ``best_<t>``, ``best_<t>_calls``,
+    ``improved_<t>_calls`` and ``factor_<t>`` (the improved Newmark's calls
+    over the best), ``ivp_best_<t>`` and ``ivp_best_<t>_calls``, where
+    nothing reaches the target the phrases ``\wpnoseries``, ``\wpnothing``,
+    ``\wpnotreached`` and ``\wpnosolver`` of the text; ``x_ratios``,
     ``x_ratio_min`` and ``x_ratio_max`` (conventional over improved Newmark
     displacement error at each step of the ladder); ``event_share_min``
     and ``event_share_max`` (event-function calls per right-hand-side call,
     in per cent); ``events_smallest`` (each event-located solver's smallest
     displacement error, a list) and ``events_smallest_worst`` (the largest
-    of them); ``events_loosest`` and ``events_tightest``, phrases comparing
-    each solver's error with and without events at the loosest and the
-    tightest rtol, and ``events_better_loosest`` and
-    ``events_better_tightest``, the solvers whose error is the smaller with
-    events there; ``improved_smallest``, the improved Newmark's smallest
-    error on its ladder; ``verdict``, which kind of method wins in calls.
-    With ``timings``: ``cpu``, ``repeats``, ``time_who_wins`` (the same
-    sentence in CPU time) and ``time_best_<t>``, ``time_best_<t>_ms``,
-    ``time_improved_<t>_ms`` and ``time_factor_<t>``.
+    of them); ``events_loosest`` and ``events_tightest``, each solver's
+    error with and without events at the loosest and the tightest rtol,
+    ``events_better_loosest`` and ``events_better_tightest``, the solvers
+    whose error is the smaller with events there, and
+    ``events_better_<rtol>_count``, how many; ``improved_smallest``, the
+    improved Newmark's smallest error on its ladder; ``verdict``, 1 where a
+    Newmark method is the cheapest in calls at some target, then listed in
+    ``newmark_targets``, else 0. With ``timings``: ``cpu``, ``repeats``,
+    ``time_who_wins`` and ``time_who_wins_count`` (the same in CPU time)
+    and the ``time_`` counterparts of the names per target in ``ms``.
 
     Parameters
     ----------
@@ -339,10 +349,11 @@ def workprecision_macros(
     timings, reach_time : pandas.DataFrame, optional
         Its frames ``timings`` and ``reach_time``, when it was timed.
     """
-    solvers = [str(solver) for solver in study.solvers]
+    timed = timings is not None and reach_time is not None
+    summary = workprecision_summary(cost, reach, study, reach_time if timed else None)
     values = {
         ("wp", "periods"): f"{study.periods:g}",
-        ("wp", "solvers"): _words(solvers),
+        ("wp", "solvers"): _words([str(solver) for solver in study.solvers]),
         ("wp", "rtol_loosest"): _power(max(study.rtol)),
         ("wp", "rtol_tightest"): _power(min(study.rtol)),
         ("wp", "atol_factor"): _power(study.atol_factor),
@@ -355,101 +366,87 @@ def workprecision_macros(
                 default=0,
             )
         ),
-        ("wp", "fewest_settings"): str(int(cost.groupby("label", sort=False).size().min())),
-        ("wp", "who_wins"): _who_wins(reach, _calls),
+        ("wp", "fewest_settings"): str(summary.fewest_settings),
     }
-    values |= _best_per_target(reach, "", "calls", _calls)
-    newmark = cost[cost["integrator"] == "newmark"]
-    by_step = newmark.pivot(index="steps_per_period", columns="method", values="max_abs_x_error")
-    if {"conventional", "improved"} <= set(by_step.columns):
-        ratio = (by_step["conventional"] / by_step["improved"]).to_numpy()
+    values |= _who_wins(summary.winners, "", _calls)
+    values |= _best_per_target(summary.winners, "", "calls", _calls)
+    if summary.x_ratios is not None:
+        ratio = summary.x_ratios
         values["wp", "x_ratios"] = ", ".join(format_number(r, "num3") for r in ratio)
         values["wp", "x_ratio_min"] = format_number(float(np.min(ratio)), "num3")
         values["wp", "x_ratio_max"] = format_number(float(np.max(ratio)), "num3")
-    ivp = cost[cost["integrator"] == "solve_ivp"]
-    located = ivp[ivp["events"]]
-    if len(located):
-        share = 100.0 * located["n_event_calls"] / located["rhs_calls"]
-        values["wp", "event_share_min"] = f"{share.min():.0f}"
-        values["wp", "event_share_max"] = f"{share.max():.0f}"
-        smallest = located.groupby("method", sort=False)["max_abs_x_error"].min()
+    if len(summary.event_shares):
+        values["wp", "event_share_min"] = f"{summary.event_shares.min():.0f}"
+        values["wp", "event_share_max"] = f"{summary.event_shares.max():.0f}"
+        smallest = summary.events_smallest
         values["wp", "events_smallest"] = _words(
             [f"{format_number(e, 'sci')} ({m})" for m, e in smallest.items()]
         )
         values["wp", "events_smallest_worst"] = format_number(float(smallest.max()), "sci")
-    for name, rtol in (("loosest", max(study.rtol)), ("tightest", min(study.rtol))):
-        at = ivp[ivp["rtol"] == rtol].set_index(["method", "events"])["max_abs_x_error"]
-        both = [m for m in solvers if (m, True) in at.index and (m, False) in at.index]
-        pairs = [
-            f"{format_number(at[(m, True)], 'sci')} against {format_number(at[(m, False)], 'sci')}"
-            f" ({m})"
-            for m in both
+    for name, pairs in summary.events.items():
+        values["wp", f"events_{name}"] = _words(
+            [
+                f"{format_number(r.with_events, 'sci')} against "
+                f"{format_number(r.without_events, 'sci')} ({r.method})"
+                for r in pairs.itertuples()
+            ]
+        )
+        better = [
+            rf"\texttt{{{r.method}}}"
+            for r in pairs.itertuples()
+            if r.with_events < r.without_events
         ]
-        values["wp", f"events_{name}"] = _words(pairs)
-        better = [rf"\texttt{{{m}}}" for m in both if at[(m, True)] < at[(m, False)]]
-        values["wp", f"events_better_{name}"] = _words(better) if better else "none of the solvers"
-    improved = newmark[newmark["method"] == "improved"]
-    if len(improved):
-        smallest = float(improved["max_abs_x_error"].min())
-        values["wp", "improved_smallest"] = format_number(smallest, "sci")
-    winners = reach[reach["reached"]].loc[
-        lambda r: r.groupby("target")["cost"].transform("min") == r["cost"]
-    ]
-    newmark_wins = sorted(set(winners[winners["integrator"] != "solve_ivp"]["target"]))
-    if not newmark_wins:
-        values["wp", "verdict"] = (
-            "an adaptive solver with an event at each switch reaches every error target "
-            "we set with fewer right-hand-side calls than either Newmark method"
-        )
-    else:
-        places = _words([f"${_power(t)}$" for t in newmark_wins])
-        values["wp", "verdict"] = (
-            f"a Newmark method needs the fewest right-hand-side calls to reach {places}, "
-            "an event-located adaptive solver at the other targets we set"
-        )
-    if timings is not None and reach_time is not None:
+        values["wp", f"events_better_{name}"] = _words(better)
+        values["wp", f"events_better_{name}_count"] = str(len(better))
+    if summary.improved_smallest is not None:
+        values["wp", "improved_smallest"] = format_number(summary.improved_smallest, "sci")
+    values["wp", "verdict"] = "1" if summary.newmark_targets else "0"
+    values["wp", "newmark_targets"] = _words([f"${_power(t)}$" for t in summary.newmark_targets])
+    if timed and summary.time_winners is not None:
+        assert timings is not None
         values["wp", "cpu"] = latex_escape(" ".join(str(timings["cpu"].iloc[0]).split()))
         values["wp", "repeats"] = str(int(timings["repeats"].iloc[0]))
-        values["wp", "time_who_wins"] = _who_wins(reach_time, _milliseconds)
-        values |= _best_per_target(reach_time, "time_", "ms", _milliseconds)
+        values |= _who_wins(summary.time_winners, "time_", _milliseconds)
+        values |= _best_per_target(summary.time_winners, "time_", "ms", _milliseconds)
     return values
 
 
 def _best_per_target(
-    reach: pd.DataFrame, prefix: str, unit: str, show
+    winners: pd.DataFrame, prefix: str, unit: str, show: Callable[[float], str]
 ) -> dict[tuple[str, str], str]:
-    """Name the cheapest series at each target, its cost and the improved Newmark's.
+    r"""Name the cheapest series at each target, its cost and the improved Newmark's.
 
     Macros ``<prefix>best_<t>``, ``<prefix>best_<t>_<unit>``,
     ``<prefix>improved_<t>_<unit>``, ``<prefix>factor_<t>``, and
     ``<prefix>ivp_best_<t>`` and ``<prefix>ivp_best_<t>_<unit>`` for the
-    cheapest solver of ``solve_ivp``.
+    cheapest solver of ``solve_ivp``, from
+    :func:`piperobot.studies.workprecision.target_winners`; what nothing
+    reaches is one of the text's phrases ``\wpnoseries``, ``\wpnosolver``,
+    ``\wpnothing`` and ``\wpnotreached``.
     """
     values: dict[tuple[str, str], str] = {}
-
-    def cheapest(rows: pd.DataFrame, key: str, nobody: str) -> pd.Series | None:
-        """Write the cheapest of ``rows`` and its cost under ``key``; return its row."""
-        if rows.empty:
-            values["wp", key], values["wp", f"{key}_{unit}"] = nobody, "nothing"
-            return None
-        row = rows.loc[rows["cost"].idxmin()]
-        values["wp", key] = _series_tex(str(row["label"]))
-        values["wp", f"{key}_{unit}"] = show(float(row["cost"]))
-        return row
-
+    by_target = winners.set_index("target")
     for target, name in TARGET_NAMES.items():
-        at = reach[(reach["target"] == target) & reach["reached"]]
-        mine = at[at["label"] == "improved Newmark"]
-        best = cheapest(at, f"{prefix}best_{name}", "no series")
+        row = by_target.loc[target] if target in by_target.index else None
+        best = math.nan if row is None else float(row["best_cost"])
+        mine = math.nan if row is None else float(row["improved_cost"])
+        for key, label, cost, nobody in (
+            ("best", "best_label", "best_cost", r"\wpnoseries"),
+            ("ivp_best", "ivp_label", "ivp_cost", r"\wpnosolver"),
+        ):
+            found = row is not None and pd.notna(row[label])
+            values["wp", f"{prefix}{key}_{name}"] = (
+                _series_tex(str(row[label])) if found else nobody  # type: ignore[index]
+            )
+            values["wp", f"{prefix}{key}_{name}_{unit}"] = (
+                show(float(row[cost])) if found else r"\wpnothing"  # type: ignore[index]
+            )
         values["wp", f"{prefix}improved_{name}_{unit}"] = (
-            show(float(mine["cost"].iloc[0])) if len(mine) else "not reached"
+            r"\wpnotreached" if math.isnan(mine) else show(mine)
         )
         values["wp", f"{prefix}factor_{name}"] = (
-            format_number(float(mine["cost"].iloc[0]) / float(best["cost"]), "num3")
-            if len(mine) and best is not None
-            else "---"
+            "---" if math.isnan(mine) else format_number(mine / best, "num3")
         )
-        cheapest(at[at["integrator"] == "solve_ivp"], f"{prefix}ivp_best_{name}", "no solver")
     return values
 
 
@@ -495,37 +492,36 @@ def reach_table_tex(reach: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
-def _who_wins(reach: pd.DataFrame, show) -> str:
-    """One sentence: per target, the cheapest series and the improved Newmark's cost."""
+def _who_wins(
+    winners: pd.DataFrame, prefix: str, show: Callable[[float], str]
+) -> dict[tuple[str, str], str]:
+    r"""Per target some series reaches: ``\wpwin`` with the cheapest and the improved Newmark.
+
+    Macros ``<prefix>who_wins`` (the items, ``; ``-separated) and
+    ``<prefix>who_wins_count``; the sentence of an item is the text's
+    ``\wpwin``, whose fourth argument chooses it (see
+    :func:`workprecision_macros`).
+    """
     parts = []
-    for target in dict.fromkeys(reach["target"]):
-        at = reach[(reach["target"] == target) & reach["reached"]]
-        if at.empty:
-            continue
-        best = at.loc[at["cost"].idxmin()]
-        mine = at[at["label"] == "improved Newmark"]
-        bound = rf"$\le {_power(target)}$"
-        text = rf"{bound}: {_series_tex(str(best['label']))}, {show(float(best['cost']))}"
-        if best["label"] == "improved Newmark":
-            others = at[at["integrator"] == "solve_ivp"]
-            if len(others):
-                runner = others.loc[others["cost"].idxmin()]
-                factor = float(runner["cost"]) / float(best["cost"])
-                text += (
-                    rf" (against {show(float(runner['cost']))} for "
-                    rf"{_series_tex(str(runner['label']))}, {format_number(factor, 'num3')} "
-                    "times as much)"
-                )
-        elif len(mine):
-            factor = float(mine["cost"].iloc[0]) / float(best["cost"])
-            text += (
-                rf" (the improved Newmark {show(float(mine['cost'].iloc[0]))}, "
-                rf"{format_number(factor, 'num3')} times as much)"
-            )
+    for row in winners[winners["best_label"].notna()].itertuples():
+        best = float(row.best_cost)
+        bound, label = _power(row.target), _series_tex(str(row.best_label))
+        head = rf"{{$\le {bound}$}}{{{label}}}{{{show(best)}}}"
+        if row.best_label == IMPROVED_LABEL and pd.notna(row.ivp_label):
+            tail = f"{{0}}{{{show(row.ivp_cost)}}}{{{_series_tex(str(row.ivp_label))}}}"
+            tail += f"{{{format_number(row.ivp_cost / best, 'num3')}}}"
+        elif row.best_label == IMPROVED_LABEL:
+            tail = "{1}{}{}{}"
+        elif not math.isnan(row.improved_cost):
+            tail = f"{{2}}{{{show(row.improved_cost)}}}{{}}"
+            tail += f"{{{format_number(row.improved_cost / best, 'num3')}}}"
         else:
-            text += " (the improved Newmark does not reach it on its ladder)"
-        parts.append(text)
-    return "; ".join(parts) if parts else "no series reaches any target"
+            tail = "{3}{}{}{}"
+        parts.append(rf"\wpwin{head}{tail}")
+    return {
+        ("wp", f"{prefix}who_wins"): "; ".join(parts),
+        ("wp", f"{prefix}who_wins_count"): str(len(parts)),
+    }
 
 
 def _series_tex(label: str) -> str:
@@ -577,22 +573,30 @@ def _words(items: list[str]) -> str:
 def design_macros(
     summary: dict[str, pd.DataFrame], quasi_static: np.ndarray, study: DesignStudy
 ) -> dict[tuple[str, str], str]:
-    """Numbers and statements of the design map for the text: key ``design``.
+    r"""Numbers of the design map for the text, and its choices: key ``design``.
 
-    Names: ``points``, ``num``, ``spacing`` (``logarithmically`` or
-    ``evenly``), ``omega_start``, ``omega_stop``, ``periods``, ``h_ratios``,
-    ``steps`` (the numbers of steps per period, in words); for each method
+    What the text says is decided by
+    :func:`piperobot.studies.design.design_findings`; the sentences are
+    ``paper/main.tex``'s, which reads the choices below.
+
+    Names: ``points``, ``num``, ``spacing`` (0 logarithmically, 1 evenly),
+    ``omega_start``, ``omega_stop``, ``periods``, ``h_ratios``,
+    ``steps`` (the numbers of steps per period, a list); for each method
     and step size at constant forcing, ``<method>_n<N>`` (the largest
     relative drift error after refinement, in per cent),
     ``<method>_n<N>_where``, ``<method>_n<N>_grid`` (the grid's largest,
     before refinement) and ``<method>_n<N>_grid_where``; ``largest`` and
-    ``largest_grid``, each set as one phrase; ``half_shift`` (the largest
+    ``largest_grid``, each a list by method; ``half_shift`` (the largest
     relative change, in per cent, of a refined value when it is refined
-    from every other frequency instead); ``unbalance_same`` (whether the
-    unbalance maxima equal the constant ones); ``refine_rounds``,
+    from every other frequency instead); ``unbalance_same`` (1 where the
+    unbalance maxima equal the constant ones, else 0); ``refine_rounds``,
     ``refine_points``, ``refine_candidates``; ``sign_caption`` and
-    ``sign_text`` (where each method's error changes sign);
-    ``constant_trend``, ``unbalance_trend`` and ``best_frequency``; for the
+    ``sign_text``, per method ``\designsign{<method>}{<sign>}{<places>}``
+    (see :func:`_signs`); ``<forcing>_trend`` (0: the mean velocity falls
+    with omega for every friction ratio, 1: rises, 2: neither, then
+    ``<forcing>_trend_list`` says per ratio with ``\designtrendat``);
+    ``best_frequency`` (1 where a velocity peaks inside the map, at
+    ``best_frequency_places``, else 0); for the
     sawtooth, ``sawtooth_h_ratio`` and, per step size,
     ``wraps_backward_n<N>`` and ``wraps_forward_n<N>`` (how often each
     switch passes a step end across the map); ``qs_lowest`` and
@@ -612,7 +616,7 @@ def design_macros(
     values = {
         ("design", "points"): str(study.n_points),
         ("design", "num"): str(study.omega.num),
-        ("design", "spacing"): "logarithmically" if study.omega.spacing == "log" else "evenly",
+        ("design", "spacing"): "0" if study.omega.spacing == "log" else "1",
         ("design", "omega_start"): format_number(study.omega.start),
         ("design", "omega_stop"): format_number(study.omega.stop),
         ("design", "periods"): str(study.periods),
@@ -622,12 +626,9 @@ def design_macros(
         ("design", "refine_points"): str(REFINE_POINTS),
         ("design", "refine_candidates"): str(REFINE_CANDIDATES),
     }
-    largest = summary["largest"]
-    shown = largest[largest["forcing"] == "constant"]
-    if shown.empty:
-        shown = largest[largest["forcing"] == largest["forcing"].iloc[0]]
+    found = design_findings(summary, study)
     phrases: dict[str, dict[str, list[str]]] = {"refined": {}, "grid": {}}
-    for row in shown.itertuples():
+    for row in found.shown.itertuples():
         name = f"{row.method}_n{row.steps_per_period}"
         for kind, error, omega in (
             ("refined", row.drift_rel_error, row.omega),
@@ -648,97 +649,61 @@ def design_macros(
         values["design", f"largest{suffix}"] = "; ".join(
             f"{method}: " + ", ".join(items) for method, items in phrases[kind].items()
         )
-    half = summary["largest_half"].set_index(["forcing", "method", "steps_per_period"])
-    full = largest.set_index(["forcing", "method", "steps_per_period"])
-    shift = (half["drift_rel_error"] / full["drift_rel_error"] - 1.0).abs().max()
-    values["design", "half_shift"] = format_number(100.0 * float(shift), "num3")
-    by_forcing = {
-        f: g.set_index(["method", "steps_per_period"]) for f, g in largest.groupby("forcing")
-    }
-    if {"constant", "unbalance"} <= set(by_forcing):
-        same = np.array_equal(
-            by_forcing["constant"]["drift_rel_error"].to_numpy(),
-            by_forcing["unbalance"]["drift_rel_error"].to_numpy(),
-        )
-        values["design", "unbalance_same"] = "the same" if same else "not the same"
-    signs = summary["signs"]
-    sizes = dict(zip(shown["method"], shown["drift_rel_error"], strict=True))
-    values["design", "sign_caption"] = _sign_phrase(signs, sizes, study, short=True)
-    values["design", "sign_text"] = _sign_phrase(signs, sizes, study, short=False)
-    trends = summary["trends"]
-    for forcing in ("constant", "unbalance"):
-        part = trends[trends["forcing"] == forcing]
-        if len(part):
-            values["design", f"{forcing}_trend"] = _trend_phrase(part)
-    interior = trends[trends["trend"] == "peaks"]
-    values["design", "best_frequency"] = (
-        "neither forcing has a best frequency on the map"
-        if interior.empty
-        else "the mean velocity peaks inside the map at "
-        + _words(
+    values["design", "half_shift"] = format_number(100.0 * found.half_shift, "num3")
+    if found.unbalance_same is not None:
+        values["design", "unbalance_same"] = "1" if found.unbalance_same else "0"
+    values["design", "sign_caption"] = _signs(found, short=True)
+    values["design", "sign_text"] = _signs(found, short=False)
+    for forcing, part in found.trends.items():
+        values["design", f"{forcing}_trend"] = str(TREND_CODES[found.monotonic[forcing]])
+        values["design", f"{forcing}_trend_list"] = _words(
             [
-                rf"$\omega = {format_number(r.omega_best, 'num3')}$ ({r.forcing}, "
-                rf"$h_2/h_1 = {format_number(r.h_ratio, 'num3')}$)"
-                for r in interior.itertuples()
+                rf"\designtrendat{{{TREND_CODES[r.trend]}}}{{{format_number(r.h_ratio, 'num3')}}}"
+                rf"{{{format_number(r.omega_best, 'num3')}}}"
+                for r in part.itertuples()
             ]
         )
+    values["design", "best_frequency"] = "0" if found.interior.empty else "1"
+    values["design", "best_frequency_places"] = _words(
+        [
+            rf"$\omega = {format_number(r.omega_best, 'num3')}$ ({r.forcing}, "
+            rf"$h_2/h_1 = {format_number(r.h_ratio, 'num3')}$)"
+            for r in found.interior.itertuples()
+        ]
     )
     offsets = summary["offsets"]
     if len(offsets):
         values["design", "sawtooth_h_ratio"] = format_number(float(offsets["h_ratio"].iloc[0]))
-        for n, group in offsets.groupby("steps_per_period"):
-            for phase in ("backward", "forward"):
-                jumps = np.abs(np.diff(group[f"offset_{phase}"].to_numpy())) > 0.5
-                values["design", f"wraps_{phase}_n{n}"] = str(int(jumps.sum()))
+        for (n, phase), count in found.wraps.items():
+            values["design", f"wraps_{phase}_n{n}"] = str(count)
     values["design", "qs_lowest"] = format_number(float(np.min(quasi_static)), "num3")
     values["design", "qs_highest"] = format_number(float(np.max(quasi_static)), "num3")
     return values
 
 
-def _sign_phrase(
-    signs: pd.DataFrame, largest: dict[str, float], study: DesignStudy, short: bool
-) -> str:
-    """Where the errors of the map change sign, per method (constant forcing).
+#: The choice of ``\designtrend`` and ``\designtrendat`` in the text, by trend
+#: (None: no one trend for every friction ratio).
+TREND_CODES = {"falls": 0, "rises": 1, "peaks": 2, None: 2}
 
-    ``largest`` holds each method's largest error, whose sign a method that
-    never changes sign has everywhere.
+
+def _signs(found: DesignFindings, short: bool) -> str:
+    r"""Per method, ``\designsign{<method>}{<sign>}{<places>}``, ``; ``-separated.
+
+    Sign 0 and 1: the error is negative or positive everywhere; 2: it
+    changes sign at the places, of which the ``short`` form lists three.
     """
-    signs = signs[signs["forcing"] == "constant"] if len(signs) else signs
     parts = []
-    for method in study.method:
-        part = signs[signs["method"] == method] if len(signs) else signs
-        if part.empty:
-            sign = "negative" if largest.get(method, 0.0) < 0 else "positive"
-            parts.append(f"the {method} error is {sign} everywhere")
-            continue
+    for method, sign in found.everywhere.items():
         places = [
             rf"$\omega = {format_number(r.omega, 'num3')}$ ($N = {r.steps_per_period}$, "
             rf"$h_2/h_1 = {format_number(r.h_ratio, 'num3')}$)"
-            for r in part.itertuples()
+            for r in found.sign_changes[method].itertuples()
         ]
         if short and len(places) > 3:
             places = [*places[:3], f"{len(places) - 3} more"]
-        parts.append(f"the {method} error changes sign at " + _words(places))
+        code = {-1: 0, 1: 1, 0: 2}[sign]
+        parts.append(rf"\designsign{{{method}}}{{{code}}}{{{_words(places)}}}")
     return "; ".join(parts)
-
-
-def _trend_phrase(part: pd.DataFrame) -> str:
-    """How the mean velocity of one forcing changes with omega over the friction ratios."""
-    trends = set(part["trend"])
-    if trends == {"falls"}:
-        return "falls monotonically with $\\omega$ for every friction ratio"
-    if trends == {"rises"}:
-        return "rises monotonically with $\\omega$ for every friction ratio"
-    pieces = [
-        rf"{r.trend} for $h_2/h_1 = {format_number(r.h_ratio, 'num3')}$"
-        + (
-            rf" (largest at $\omega = {format_number(r.omega_best, 'num3')}$)"
-            if r.trend == "peaks"
-            else ""
-        )
-        for r in part.itertuples()
-    ]
-    return _words(pieces)
 
 
 def _order(value: float) -> str:

@@ -24,6 +24,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -610,3 +611,115 @@ def quasi_static_ratios(table: pd.DataFrame) -> np.ndarray:
     lowest = table[table["omega"] == table["omega"].min()].drop_duplicates("h_ratio")
     limits = [quasi_static_velocity(r.f, r.h1, r.h2) for r in lowest.itertuples()]
     return _relative(lowest["mean_velocity_exact"].to_numpy(), np.array(limits))
+
+
+@dataclass(frozen=True)
+class DesignFindings:
+    """What the text says of the design map, decided from :func:`design_summary`.
+
+    Attributes
+    ----------
+    shown : pandas.DataFrame
+        The rows of ``largest`` the text quotes: constant forcing, or the
+        first forcing of a map without it.
+    half_shift : float
+        The largest relative change of a refined largest error when refined
+        from every other frequency instead.
+    unbalance_same : bool or None
+        Whether the largest errors under the unbalance forcing equal the
+        constant ones (None unless the map has both).
+    everywhere : dict of str to int
+        Per method of the study, the sign (-1 or +1) its error has
+        everywhere at constant forcing, or 0 where it changes sign.
+    sign_changes : dict of str to pandas.DataFrame
+        Per method, the rows of ``signs`` at constant forcing where it does.
+    monotonic : dict of str to str or None
+        Per forcing of ``trends``: ``falls`` or ``rises`` where the mean
+        velocity does so for every friction ratio, else None.
+    trends : dict of str to pandas.DataFrame
+        Per forcing, its rows of ``trends``.
+    interior : pandas.DataFrame
+        The rows of ``trends`` whose velocity peaks inside the map.
+    wraps : dict of (int, str) to int
+        Per (steps per period, phase) of ``offsets``: how often that switch
+        passes a step end across the map (a jump of its offset by more than
+        half a step).
+    """
+
+    shown: pd.DataFrame
+    half_shift: float
+    unbalance_same: bool | None
+    everywhere: dict[str, int]
+    sign_changes: dict[str, pd.DataFrame]
+    monotonic: dict[str, str | None]
+    trends: dict[str, pd.DataFrame]
+    interior: pd.DataFrame
+    wraps: dict[tuple[int, str], int]
+
+
+def design_findings(summary: dict[str, pd.DataFrame], study: DesignStudy) -> DesignFindings:
+    """Decide what the text says of the map: the maxima it quotes, signs, trends, wraps.
+
+    Parameters
+    ----------
+    summary : dict of str to pandas.DataFrame
+        :func:`design_summary`.
+    study : DesignStudy
+        The study's settings (its methods).
+
+    Returns
+    -------
+    DesignFindings
+    """
+    largest = summary["largest"]
+    shown = largest[largest["forcing"] == "constant"]
+    if shown.empty:
+        shown = largest[largest["forcing"] == largest["forcing"].iloc[0]]
+    keys = ["forcing", "method", "steps_per_period"]
+    half = summary["largest_half"].set_index(keys)
+    full = largest.set_index(keys)
+    shift = (half["drift_rel_error"] / full["drift_rel_error"] - 1.0).abs().max()
+    by_forcing = {f: g.set_index(keys[1:]) for f, g in largest.groupby("forcing")}
+    same = None
+    if {"constant", "unbalance"} <= set(by_forcing):
+        same = bool(
+            np.array_equal(
+                by_forcing["constant"]["drift_rel_error"].to_numpy(),
+                by_forcing["unbalance"]["drift_rel_error"].to_numpy(),
+            )
+        )
+    signs = summary["signs"]
+    signs = signs[signs["forcing"] == "constant"] if len(signs) else signs
+    sizes = dict(zip(shown["method"], shown["drift_rel_error"], strict=True))
+    changes, everywhere = {}, {}
+    for method in study.method:
+        part = signs[signs["method"] == method] if len(signs) else signs
+        changes[str(method)] = part
+        # a method that never changes sign has that of its largest error everywhere
+        everywhere[str(method)] = 0 if len(part) else -1 if sizes.get(method, 0.0) < 0 else 1
+    trends = summary["trends"]
+    by_trend = {
+        forcing: trends[trends["forcing"] == forcing]
+        for forcing in ("constant", "unbalance")
+        if (trends["forcing"] == forcing).any()
+    }
+    monotonic = {}
+    for forcing, part in by_trend.items():
+        kinds = set(part["trend"])
+        monotonic[forcing] = kinds.pop() if kinds in ({"falls"}, {"rises"}) else None
+    wraps = {}
+    for n, group in summary["offsets"].groupby("steps_per_period"):
+        for phase in ("backward", "forward"):
+            jumps = np.abs(np.diff(group[f"offset_{phase}"].to_numpy())) > 0.5
+            wraps[int(n), phase] = int(jumps.sum())
+    return DesignFindings(
+        shown=shown,
+        half_shift=float(shift),
+        unbalance_same=same,
+        everywhere=everywhere,
+        sign_changes=changes,
+        monotonic=monotonic,
+        trends=by_trend,
+        interior=trends[trends["trend"] == "peaks"],
+        wraps=wraps,
+    )

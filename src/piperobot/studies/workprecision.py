@@ -605,3 +605,154 @@ def workprecision_study(study: WorkPrecisionStudy, model: ModelParams) -> dict[s
         frames["timings"] = timings
         frames["reach_time"] = cheapest_to_reach(timings, "cpu_seconds_per_case")
     return frames
+
+
+#: The series whose cost the text sets beside the cheapest one's.
+IMPROVED_LABEL = "improved Newmark"
+#: Columns of :func:`target_winners`.
+WINNER_COLUMNS = ("target", "best_label", "best_cost", "improved_cost", "ivp_label", "ivp_cost")
+
+
+def target_winners(reach: pd.DataFrame) -> pd.DataFrame:
+    """Pick, per error target, the cheapest series, the improved Newmark's and solve_ivp's best.
+
+    Parameters
+    ----------
+    reach : pandas.DataFrame
+        :func:`cheapest_to_reach` (in calls or in CPU time).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per target of ``reach``, in its order, columns
+        :data:`WINNER_COLUMNS`: ``best_label`` and ``best_cost`` of the
+        cheapest series that reaches the target (the first of a tie),
+        ``improved_cost`` of the improved Newmark, and ``ivp_label`` and
+        ``ivp_cost`` of the cheapest solver of ``solve_ivp``; missing (NaN)
+        where no such series reaches it.
+    """
+    rows = []
+    for target in dict.fromkeys(reach["target"]):
+        at = reach[(reach["target"] == target) & reach["reached"]]
+        mine = at[at["label"] == IMPROVED_LABEL]
+        best, ivp = (_cheapest(rows) for rows in (at, at[at["integrator"] == "solve_ivp"]))
+        rows.append(
+            {
+                "target": target,
+                "best_label": None if best is None else str(best["label"]),
+                "best_cost": math.nan if best is None else float(best["cost"]),
+                "improved_cost": float(mine["cost"].iloc[0]) if len(mine) else math.nan,
+                "ivp_label": None if ivp is None else str(ivp["label"]),
+                "ivp_cost": math.nan if ivp is None else float(ivp["cost"]),
+            }
+        )
+    return pd.DataFrame(rows, columns=list(WINNER_COLUMNS))
+
+
+def _cheapest(rows: pd.DataFrame) -> pd.Series | None:
+    """Return the row of least ``cost`` (the first of a tie), or None of no rows."""
+    return None if rows.empty else rows.loc[rows["cost"].idxmin()]
+
+
+def newmark_targets(reach: pd.DataFrame) -> list[float]:
+    """List the targets at which a Newmark series (not ``solve_ivp``) ties for the cheapest."""
+    winners = reach[reach["reached"]].loc[
+        lambda r: r.groupby("target")["cost"].transform("min") == r["cost"]
+    ]
+    return sorted(set(winners[winners["integrator"] != "solve_ivp"]["target"]))
+
+
+@dataclass(frozen=True)
+class WorkPrecisionSummary:
+    """What the text says of the work-precision study, decided from its frames.
+
+    Attributes
+    ----------
+    fewest_settings : int
+        The fewest settings of any series.
+    winners : pandas.DataFrame
+        :func:`target_winners` in right-hand-side calls.
+    newmark_targets : list of float
+        :func:`newmark_targets` in calls: empty where an event-located
+        adaptive solver is cheapest at every target.
+    x_ratios : ndarray or None
+        Conventional over improved Newmark displacement error at each step
+        of the ladder (None without both methods).
+    event_shares : ndarray
+        Event-function calls per right-hand-side call of each event-located
+        run, in per cent.
+    events_smallest : pandas.Series
+        Each event-located solver's smallest displacement error.
+    events : dict of str to pandas.DataFrame
+        At the ``loosest`` and the ``tightest`` rtol: one row per solver
+        run both with and without events, in the study's order, columns
+        ``method``, ``with_events`` and ``without_events`` (the largest
+        displacement errors).
+    improved_smallest : float or None
+        The improved Newmark's smallest displacement error on its ladder.
+    time_winners : pandas.DataFrame or None
+        :func:`target_winners` in CPU time, when the study was timed.
+    """
+
+    fewest_settings: int
+    winners: pd.DataFrame
+    newmark_targets: list[float]
+    x_ratios: np.ndarray | None
+    event_shares: np.ndarray
+    events_smallest: pd.Series
+    events: dict[str, pd.DataFrame]
+    improved_smallest: float | None
+    time_winners: pd.DataFrame | None
+
+
+def workprecision_summary(
+    cost: pd.DataFrame,
+    reach: pd.DataFrame,
+    study: WorkPrecisionStudy,
+    reach_time: pd.DataFrame | None = None,
+) -> WorkPrecisionSummary:
+    """Decide what the text says of the study: winners, ratios, the effect of events.
+
+    Parameters
+    ----------
+    cost, reach : pandas.DataFrame
+        The frames ``cost`` and ``reach`` of :func:`workprecision_study`.
+    study : WorkPrecisionStudy
+        The study's settings.
+    reach_time : pandas.DataFrame, optional
+        Its frame ``reach_time``, when it was timed.
+
+    Returns
+    -------
+    WorkPrecisionSummary
+    """
+    newmark = cost[cost["integrator"] == "newmark"]
+    by_step = newmark.pivot(index="steps_per_period", columns="method", values="max_abs_x_error")
+    x_ratios = None
+    if {"conventional", "improved"} <= set(by_step.columns):
+        x_ratios = (by_step["conventional"] / by_step["improved"]).to_numpy()
+    ivp = cost[cost["integrator"] == "solve_ivp"]
+    located = ivp[ivp["events"]]
+    events = {}
+    for name, rtol in (("loosest", max(study.rtol)), ("tightest", min(study.rtol))):
+        at = ivp[ivp["rtol"] == rtol].set_index(["method", "events"])["max_abs_x_error"]
+        both = [str(m) for m in study.solvers if (m, True) in at.index and (m, False) in at.index]
+        events[name] = pd.DataFrame(
+            {
+                "method": both,
+                "with_events": [float(at[(m, True)]) for m in both],
+                "without_events": [float(at[(m, False)]) for m in both],
+            }
+        )
+    improved = newmark[newmark["method"] == "improved"]
+    return WorkPrecisionSummary(
+        fewest_settings=int(cost.groupby("label", sort=False).size().min()),
+        winners=target_winners(reach),
+        newmark_targets=newmark_targets(reach),
+        x_ratios=x_ratios,
+        event_shares=(100.0 * located["n_event_calls"] / located["rhs_calls"]).to_numpy(),
+        events_smallest=located.groupby("method", sort=False)["max_abs_x_error"].min(),
+        events=events,
+        improved_smallest=float(improved["max_abs_x_error"].min()) if len(improved) else None,
+        time_winners=None if reach_time is None else target_winners(reach_time),
+    )
