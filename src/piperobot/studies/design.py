@@ -366,30 +366,69 @@ def refine_largest_errors_of(
     list of pandas.DataFrame
         :func:`refine_largest_errors` of each table, in order.
     """
-    # per candidate: [key, h_ratio, lo, hi, best omega, best error], per table
     searches = [_refine_candidates(table, model) for table in tables]
-    evaluations = [dict.fromkeys([item[0] for item in found], 0) for found in searches]
-    every = [(k, item) for k, found in enumerate(searches) for item in found]
+    evaluations = [dict.fromkeys([search.key for search in found], 0) for found in searches]
+    every = [(k, search) for k, found in enumerate(searches) for search in found]
     for _ in range(REFINE_ROUNDS):
-        grids = [np.linspace(item[2], item[3], REFINE_POINTS) for _, item in every]
+        grids = [np.linspace(search.lo, search.hi, REFINE_POINTS) for _, search in every]
         runs = [
-            (point_model(model, float(w), item[1], item[0][0]), int(item[0][2]), item[0][1])
-            for (_, item), grid in zip(every, grids, strict=True)
+            (
+                point_model(model, float(w), search.h_ratio, search.forcing),
+                search.steps,
+                search.method,
+            )
+            for (_, search), grid in zip(every, grids, strict=True)
             for w in grid
         ]
         drift, last, _ = drift_runs(runs, study.periods)
         errors = _relative(drift - last, last).reshape(len(every), REFINE_POINTS)
-        for (k, item), grid, error in zip(every, grids, errors, strict=True):
-            evaluations[k][item[0]] += REFINE_POINTS
+        for (k, search), grid, error in zip(every, grids, errors, strict=True):
+            evaluations[k][search.key] += REFINE_POINTS
             j = int(np.argmax(np.nan_to_num(np.abs(error), nan=-np.inf)))
-            if abs(error[j]) > abs(item[5]):
-                item[4], item[5] = float(grid[j]), float(error[j])
+            if abs(error[j]) > abs(search.error):
+                search.omega, search.error = float(grid[j]), float(error[j])
             # the next bracket: the neighbours of the best point of the round
-            item[2], item[3] = grid[max(j - 1, 0)], grid[min(j + 1, REFINE_POINTS - 1)]
+            search.lo, search.hi = grid[max(j - 1, 0)], grid[min(j + 1, REFINE_POINTS - 1)]
     return [
         _refined_rows(table, model, found, counted)
         for table, found, counted in zip(tables, searches, evaluations, strict=True)
     ]
+
+
+@dataclass
+class _Search:
+    """One local maximum of |drift_rel_error| being refined in omega (mutable: it narrows).
+
+    Attributes
+    ----------
+    key : tuple
+        The series, ``(forcing, method, steps_per_period)``.
+    h_ratio : float
+        The friction ratio of the maximum.
+    lo, hi : float
+        The bracket in omega searched next.
+    omega, error : float
+        The largest error found so far, and where.
+    """
+
+    key: tuple[Forcing, Method, int]
+    h_ratio: float
+    lo: float
+    hi: float
+    omega: float
+    error: float
+
+    @property
+    def forcing(self) -> Forcing:
+        return self.key[0]
+
+    @property
+    def method(self) -> Method:
+        return self.key[1]
+
+    @property
+    def steps(self) -> int:
+        return int(self.key[2])
 
 
 def _copies_constant(table: pd.DataFrame, model: ModelParams) -> bool:
@@ -401,7 +440,7 @@ def _copies_constant(table: pd.DataFrame, model: ModelParams) -> bool:
     return scales_from_constant(model) and {"constant", "unbalance"} <= set(table["forcing"])
 
 
-def _refine_candidates(table: pd.DataFrame, model: ModelParams) -> list[list]:
+def _refine_candidates(table: pd.DataFrame, model: ModelParams) -> list[_Search]:
     """Return the local maxima of each series to refine, the largest first."""
     searched = table[table["forcing"] == "constant"] if _copies_constant(table, model) else table
     searches = []
@@ -416,31 +455,35 @@ def _refine_candidates(table: pd.DataFrame, model: ModelParams) -> list[list]:
             peaks = np.flatnonzero((size >= padded[:-2]) & (size >= padded[2:]) & (size > -np.inf))
             for i in peaks:
                 lo, hi = w[max(i - 1, 0)], w[min(i + 1, len(w) - 1)]
-                found.append([key, float(ratio), lo, hi, float(w[i]), float(e[i])])
-        found.sort(key=lambda item: -abs(item[5]))
+                found.append(_Search(key, float(ratio), lo, hi, float(w[i]), float(e[i])))
+        found.sort(key=lambda search: -abs(search.error))
         searches += found[:REFINE_CANDIDATES]
     return searches
 
 
 def _refined_rows(
-    table: pd.DataFrame, model: ModelParams, searches: list[list], evaluations: dict
+    table: pd.DataFrame, model: ModelParams, searches: list[_Search], evaluations: dict
 ) -> pd.DataFrame:
     """Return the rows of :func:`refine_largest_errors` from its finished searches."""
     copied = _copies_constant(table, model)
     rows = []
     for row in largest_errors(table).itertuples():
         key = ("constant" if copied else row.forcing, row.method, row.steps_per_period)
-        found = [item for item in searches if item[0] == key]
+        found = [search for search in searches if search.key == key]
         # a series whose errors are all undefined has nothing to refine
-        best = max(found, key=lambda item: abs(item[5])) if found else [key, *[math.nan] * 5]
+        best = (
+            max(found, key=lambda search: abs(search.error))
+            if found
+            else _Search(key, *[math.nan] * 5)  # type: ignore[arg-type]
+        )
         rows.append(
             {
                 "forcing": row.forcing,
                 "method": row.method,
                 "steps_per_period": row.steps_per_period,
-                "h_ratio": best[1],
-                "omega": best[4],
-                "drift_rel_error": best[5],
+                "h_ratio": best.h_ratio,
+                "omega": best.omega,
+                "drift_rel_error": best.error,
                 "omega_grid": row.omega,
                 "drift_rel_error_grid": row.drift_rel_error,
                 "evaluations": evaluations.get(key, 0),
