@@ -61,8 +61,7 @@ def simulate_batch(
     """
     if not cases:
         return []
-    history: list[tuple[np.ndarray, ...]] = []
-    _run(cases, history)
+    history = _run_history(cases)
     case, *columns = (np.concatenate(column) for column in zip(*history, strict=True))
     counts = np.bincount(case, minlength=len(cases))
     ends = np.cumsum(counts)
@@ -104,7 +103,7 @@ def drift_last_period_batch(cases: Sequence[Case]) -> np.ndarray:
         :mod:`piperobot.metrics` gives on the case's samples. NaN where the
         run is shorter than one period.
     """
-    x_end, x_back = _run(cases, None)
+    x_end, x_back = _run_drift(cases)
     return x_end - x_back
 
 
@@ -223,53 +222,41 @@ def _start(cases: Sequence[Case]) -> _Running:
 _NONE = np.zeros(0, dtype=np.intp)
 
 
-def _run(
-    cases: Sequence[Case], history: list[tuple[np.ndarray, ...]] | None
-) -> tuple[np.ndarray, np.ndarray]:
-    """Advance every case to its end.
-
-    Returns x(t_end) and x(t_end - period) of each case; every sample
-    (initial state included) is appended to ``history`` as the tuple
-    ``(case, t, x, v, a, coef, crossing)`` of arrays, unless it is None;
-    ``coef`` is the coefficient of the step that ended at the sample.
+class _Stepper:
+    """The step of every running case, shared by both modes of the batch solver.
 
     Most steps of most cases are full steps that keep the sign of v, and
-    the loop is written for them: whole-array arithmetic (the time, the
-    forcing, the Newmark update, and the product sign * v1 that tells which
-    cases left the sign their coefficient was chosen for), then work on
-    index arrays only for the few cases that left it. A case's last step
-    and the step past t_end - period are looked for only once
-    :meth:`_Running.quiet_steps` says that one of them can come.
+    :meth:`advance` is written for them: whole-array arithmetic (the time,
+    the forcing, the Newmark update, and the product sign * v1 that tells
+    which cases left the sign their coefficient was chosen for), then work
+    on index arrays only for the few cases that left it. A case's last step
+    (and the step past t_end - period, which the drift mode looks for) is
+    looked for only once :meth:`_Running.quiet_steps` says that one of them
+    can come.
     """
-    run = _start(cases)
-    x_end = np.full(len(cases), math.nan)
-    x_back = np.full(len(cases), math.nan)
-    if history is not None:
-        no_crossing = np.zeros(len(cases), dtype=bool)
-        history.append((run.case, run.t, run.x, run.v, run.a, run.c.copy(), no_crossing))
-    # Scratch arrays, sliced to the cases still running: allocating arrays
-    # of this size costs about as much as the arithmetic on them. The time
-    # and the forcing (which the step turns into a1) take turns in two
-    # buffers each, so that a step never writes over the state it starts
-    # from; the samples of a history are kept, so there they are new arrays.
-    size = len(cases)
-    scratch, scratch_flags = np.empty(size), np.empty(size, dtype=bool)
-    turns = [(np.empty(size), np.empty(size)) for _ in range(2)]
-    quiet = 0
-    iteration = 0
-    while run.case.size:
+
+    def __init__(self, cases: Sequence[Case]) -> None:
+        self.run = _start(cases)
+        # scratch arrays, sliced to the cases still running: allocating
+        # arrays of this size costs about as much as the arithmetic on them
+        size = len(cases)
+        self._product, self._left_flags = np.empty(size), np.empty(size, dtype=bool)
+        self._quiet = 0
+
+    def advance(self, t_buffer: np.ndarray, force_buffer: np.ndarray) -> _Step:
+        """Take one step of every running case, into ``t_buffer`` (t1) and ``force_buffer`` (a1).
+
+        The state of :attr:`run` is left as it was; :meth:`finish` moves
+        it on.
+        """
+        run = self.run
         n = run.case.size
-        product, left_flags = scratch[:n], scratch_flags[:n]
-        if history is None:
-            t_buffer, force_buffer = (buffer[:n] for buffer in turns[iteration % 2])
-        else:
-            t_buffer, force_buffer = np.empty(n), np.empty(n)
-        iteration += 1
+        product, left_flags = self._product[:n], self._left_flags[:n]
         t, x, v, a = run.t, run.x, run.v, run.a
-        if quiet == 0:
-            quiet = run.quiet_steps()
-        watch = quiet == 0  # a case may take its last step or pass t_query now
-        quiet = max(quiet - 1, 0)
+        if self._quiet == 0:
+            self._quiet = run.quiet_steps()
+        watch = self._quiet == 0  # a case may take its last step or pass t_query now
+        self._quiet = max(self._quiet - 1, 0)
         c = run.c
 
         np.add(run.steps, 1.0, out=run.steps)
@@ -316,32 +303,109 @@ def _run(
         if final.size:
             last = np.setdiff1d(final, crossed, assume_unique=True)
             t1[last] = run.t_end[last]  # t + (t_end - t) can miss t_end by one rounding
+        return _Step(t1, x1, v1, a1, c, left, crossed, final, watch)
 
-        if watch and (passed := np.flatnonzero(t1 > run.t_query)).size:
+    def finish(self, step: _Step) -> tuple[np.ndarray, np.ndarray]:
+        """Move :attr:`run` on to the end of ``step``; drop the cases it ended.
+
+        Returns
+        -------
+        tuple of ndarray
+            The rows (of the run before the step) of the cases that reached
+            their end, and those cases' positions in the input sequence.
+        """
+        run = self.run
+        # eq (4) for the next step: only the cases that left their sign can switch
+        left = step.left
+        run.choose_phase(left, forward_phase(step.v1[left], step.a1[left]))
+        run.t, run.x, run.v, run.a = step.t1, step.x1, step.v1, step.a1
+        # a full step ends short of t_end, so only a last step can finish a case
+        final = step.final
+        if final.size and (done := final[step.t1[final] >= run.t_end[final]]).size:
+            running = np.ones(run.case.size, dtype=bool)
+            running[done] = False
+            self.run = run.keep(np.flatnonzero(running))
+            return done, run.case[done]
+        return _NONE, _NONE
+
+
+@dataclass
+class _Step:
+    """One step of :meth:`_Stepper.advance`: the states at its end and the rows it picked.
+
+    ``c`` is the coefficient of the step; ``left``, ``crossed`` and
+    ``final`` are rows of the running cases: those whose v1 left the sign
+    their coefficient was chosen for, those the improved method reduced to
+    the zero of v, and those that took their last step; ``watch`` says
+    whether the last steps and t_query were looked for in this step.
+    """
+
+    t1: np.ndarray
+    x1: np.ndarray
+    v1: np.ndarray
+    a1: np.ndarray
+    c: np.ndarray
+    left: np.ndarray
+    crossed: np.ndarray
+    final: np.ndarray
+    watch: bool
+
+
+def _run_history(cases: Sequence[Case]) -> list[tuple[np.ndarray, ...]]:
+    """Advance every case to its end, keeping every sample.
+
+    Returns one tuple ``(case, t, x, v, a, coef, crossing)`` of arrays per
+    iteration, the initial states first; ``coef`` is the coefficient of the
+    step that ended at the sample.
+    """
+    stepper = _Stepper(cases)
+    run = stepper.run
+    # no x(t_end - period) to find: its mark need not stop the quiet steps
+    run.t_query[:] = math.inf
+    no_crossing = np.zeros(len(cases), dtype=bool)
+    history: list[tuple[np.ndarray, ...]] = [
+        (run.case, run.t, run.x, run.v, run.a, run.c.copy(), no_crossing)
+    ]
+    while stepper.run.case.size:
+        n = stepper.run.case.size
+        # the samples are kept: new arrays for each step
+        step = stepper.advance(np.empty(n), np.empty(n))
+        crossing = np.zeros(n, dtype=bool)
+        crossing[step.crossed] = True
+        history.append(
+            (stepper.run.case, step.t1, step.x1, step.v1, step.a1, step.c.copy(), crossing)
+        )
+        stepper.finish(step)
+    return history
+
+
+def _run_drift(cases: Sequence[Case]) -> tuple[np.ndarray, np.ndarray]:
+    """Advance every case to its end, keeping no samples: x(t_end) and x(t_end - period)."""
+    stepper = _Stepper(cases)
+    x_end = np.full(len(cases), math.nan)
+    x_back = np.full(len(cases), math.nan)
+    # The time and the forcing (which the step turns into a1) take turns in
+    # two buffers each, so that a step never writes over the state it starts from.
+    size = len(cases)
+    turns = [(np.empty(size), np.empty(size)) for _ in range(2)]
+    iteration = 0
+    while stepper.run.case.size:
+        n = stepper.run.case.size
+        step = stepper.advance(*(buffer[:n] for buffer in turns[iteration % 2]))
+        iteration += 1
+        run = stepper.run
+        if step.watch and (passed := np.flatnonzero(step.t1 > run.t_query)).size:
             # the step that contains t_end - period, picked as hermite_displacement does
             x_back[run.case[passed]] = hermite_interpolate(
-                t[passed],
-                x[passed],
-                v[passed],
-                t1[passed],
-                x1[passed],
-                v1[passed],
+                run.t[passed],
+                run.x[passed],
+                run.v[passed],
+                step.t1[passed],
+                step.x1[passed],
+                step.v1[passed],
                 run.t_query[passed],
             )
             run.t_query[passed] = math.inf
-        if history is not None:
-            crossing = np.zeros(n, dtype=bool)
-            crossing[crossed] = True
-            history.append((run.case, t1, x1, v1, a1, c.copy(), crossing))
-
-        # eq (4) for the next step: only the cases that left their sign can switch
-        run.choose_phase(left, forward_phase(v1[left], a1[left]))
-        run.t, run.x, run.v, run.a = t1, x1, v1, a1
-
-        # a full step ends short of t_end, so only a last step can finish a case
-        if final.size and (done := final[t1[final] >= run.t_end[final]]).size:
-            x_end[run.case[done]] = x1[done]
-            running = np.ones(n, dtype=bool)
-            running[done] = False
-            run = run.keep(np.flatnonzero(running))
+        done, ended = stepper.finish(step)
+        x_end[ended] = step.x1[done]
     return x_end, x_back
