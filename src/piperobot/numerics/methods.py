@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from array import array
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -159,28 +160,24 @@ def step_loop(case: Case) -> LoopRecord:
     full_steps = {True: newmark_stepper(T, c_forward), False: newmark_stepper(T, c_backward)}
     last_start = last_full_start(t_end, T)
 
-    t, x, v, a = 0.0, p.x0, p.v0, initial_acceleration(p)
-    run = LoopRecord(array("d", [t]), array("d", [x]), array("d", [v]), array("d", [a]))
-    # full steps end at anchor + k T, counted from the last sample that ended
-    # no full step (the start, a zero of v): a sum of k steps would drift by
-    # k roundings and leave a sliver of a last step on long runs. k is a
-    # float (whole numbers are exact far beyond MAX_STEPS), so that k T costs
-    # no conversion from int
-    anchor, k = 0.0, 0.0
-    while t < t_end:
-        forward = bool(forward_phase(v, a))
+    now = _LoopState(0.0, p.x0, p.v0, initial_acceleration(p))
+    grid = _StepGrid(T, last_start, f, omega)
+    run = LoopRecord(
+        array("d", [now.t]), array("d", [now.x]), array("d", [now.v]), array("d", [now.a])
+    )
+    while now.t < t_end:
+        forward = bool(forward_phase(now.v, now.a))
         c = c_forward if forward else c_backward
         # the stretch of this c starts at the next row; the first one at row 0,
         # whose sample records the first step's coefficient
         run.coef_rows.append(len(run.t) if run.coefs else 0)
         run.coefs.append(c)
-        t, x, v, a, k, left = _steps_keeping_sign(
-            full_steps[forward], forward, t, x, v, a, anchor, k, T, last_start, f, omega, run
-        )
+        left = _steps_keeping_sign(full_steps[forward], forward, now, grid, run)
+        t, x, v, a = now.t, now.x, now.v, now.a
         if left is not None:  # a full step that leaves the sign
             s, (x1, v1, a1) = T, left
-            k += 1.0
-            t1 = anchor + k * T
+            now.k += 1.0
+            t1 = now.anchor + now.k * T
         else:  # the last step, shortened to end at t_end (the fast path stops short of it)
             s = t_end - t
             x1, v1, a1 = newmark_stepper(s, c)(x, v, a, f * math.sin(omega * (t + s)))
@@ -188,45 +185,83 @@ def step_loop(case: Case) -> LoopRecord:
         if improved and ((v < 0.0 < v1) or (v > 0.0 > v1)):
             t1, x1, v1, a1 = reduced_step(t, x, v, a, s, x1, v1, a1)
             run.crossing_rows.append(len(run.t))
-            anchor, k = t1, 0.0
+            now.anchor, now.k = t1, 0.0
         run.t.append(t1)
         run.x.append(x1)
         run.v.append(v1)
         run.a.append(a1)
-        t, x, v, a = t1, x1, v1, a1
+        now.t, now.x, now.v, now.a = t1, x1, v1, a1
     return run
 
 
-def _steps_keeping_sign(step, forward, t, x, v, a, anchor, k, T, last_start, f, omega, run):
-    """Take full steps from ``(t, x, v, a)`` while each ends with the sign that chose c.
+@dataclass(slots=True)
+class _LoopState:
+    """The state of :func:`step_loop` between its stretches of one coefficient.
 
-    The k-th full step after ``anchor`` ends at ``anchor + k * T``. Stops
-    before a step that would leave that sign (forward: end with v <= 0;
-    backward: v >= 0), returning its end state as ``left`` without
-    recording it, or once the next step is the last one (``left`` None).
+    Full steps end at ``anchor + k * T``, counted from the last sample that
+    ended no full step (the start, a zero of v): a sum of k steps would
+    drift by k roundings and leave a sliver of a last step on long runs. k
+    is a float (whole numbers are exact far beyond MAX_STEPS), so that k T
+    costs no conversion from int.
+    """
 
-    Returns
-    -------
-    tuple
-        ``(t, x, v, a, k, left)``: the state reached, the full steps since
-        ``anchor``, and ``(x1, v1, a1)`` or None.
+    t: float
+    x: float
+    v: float
+    a: float
+    anchor: float = 0.0
+    k: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class _StepGrid:
+    """What the full steps of a run share: the step T, the latest start of one, the forcing."""
+
+    T: float
+    last_start: float
+    f: float
+    omega: float
+
+
+def _steps_keeping_sign(
+    step: Callable[[float, float, float, float], tuple[float, float, float]],
+    forward: bool,
+    now: _LoopState,
+    grid: _StepGrid,
+    run: LoopRecord,
+) -> tuple[float, float, float] | None:
+    """Take full steps from ``now`` while each ends with the sign that chose c.
+
+    Moves ``now`` on to the state reached, recording each step in ``run``.
+    Stops before a step that would leave that sign (forward: end with v <=
+    0; backward: v >= 0), returning its end state ``(x1, v1, a1)`` without
+    recording it, or once the next step is the last one (None).
+
+    The state lives in local names while the loop runs, and goes back to
+    ``now`` once, at the end: an attribute a step would cost a tenth of the
+    loop.
     """
     sign = 1.0 if forward else -1.0
     sin = math.sin
+    t, x, v, a, anchor, k = now.t, now.x, now.v, now.a, now.anchor, now.k
+    T, last_start, f, omega = grid.T, grid.last_start, grid.f, grid.omega
     # bound once: a method lookup per append would cost a tenth of the loop
     t_append, x_append, v_append, a_append = run.t.append, run.x.append, run.v.append, run.a.append
+    left = None
     while t <= last_start:
         t1 = anchor + (k + 1.0) * T
         x1, v1, a1 = step(x, v, a, f * sin(omega * t1))
         if sign * v1 <= 0.0:
-            return t, x, v, a, k, (x1, v1, a1)
+            left = (x1, v1, a1)
+            break
         t, k = t1, k + 1.0
         x, v, a = x1, v1, a1  # (three names swap without building a tuple)
         t_append(t)
         x_append(x)
         v_append(v)
         a_append(a)
-    return t, x, v, a, k, None
+    now.t, now.x, now.v, now.a, now.k = t, x, v, a, k
+    return left
 
 
 def initial_acceleration(p: ModelParams) -> float:
