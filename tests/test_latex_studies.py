@@ -1,6 +1,8 @@
 """The LaTeX of the studies (latex.studies): tables, numbers, figure floats."""
 
 import math
+import re
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -323,3 +325,19 @@ def test_the_timed_figure_is_placed_only_when_the_study_is_timed():
     assert "figures/studies/workprecision-time.pdf" in timed
     for name in ("sensitivity", "workprecision", "design-sawtooth"):
         assert f"figures/studies/{name}.pdf" in untimed
+
+
+def test_the_text_defines_every_sentence_the_macros_choose():
+    # the macros name sentences of main.tex (\wpwin, \designsign, ...): a name
+    # main.tex lacked would stop the LaTeX run
+    main = (Path(__file__).resolve().parents[1] / "paper" / "main.tex").read_text()
+    defined = set(re.findall(r"\\newcommand\{\\(\w+)\}", main))
+    cost = _cost()
+    signs = pd.DataFrame([["constant", "improved", 40, 0.1, 3.5]], columns=SIGN_COLUMNS)
+    values = workprecision_macros(cost, _reach(cost, targets=(1e-2, 1e-8)), STUDY)
+    values |= design_macros(
+        _summary(signs, ["peaks", "rises"]), np.array([1.0]), DesignStudy(steps_per_period=[40])
+    )
+    named = {n for text in values.values() for n in re.findall(r"\\((?:wp|design)\w*)", text)}
+    assert {"wpwin", "wpnoseries", "wpnothing", "designsign", "designtrendat"} <= named
+    assert named <= defined

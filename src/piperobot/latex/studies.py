@@ -1,9 +1,11 @@
 r"""LaTeX of the studies: their tables, the numbers the text quotes, their figure floats.
 
-Each function takes the frames a study computed (:mod:`piperobot.studies`)
-and only writes text. The study figures are floats of the ``studyfigure``
-environment of ``paper/main.tex``, placed there by name with
-``\studyfloat{<name>}``.
+Each function takes the frames a study computed (:mod:`piperobot.studies`),
+and what the study decided from them, and only writes text: numbers, lists
+of numbers and places, and choices (0, 1, 2) among the sentences that
+``paper/main.tex`` holds and picks with ``\ifcase``. The study figures are
+floats of the ``studyfigure`` environment of ``paper/main.tex``, placed
+there by name with ``\studyfloat{<name>}``.
 """
 
 from __future__ import annotations
@@ -402,8 +404,7 @@ def workprecision_macros(
         values["wp", "improved_smallest"] = format_number(summary.improved_smallest, "sci")
     values["wp", "verdict"] = "1" if summary.newmark_targets else "0"
     values["wp", "newmark_targets"] = _words([f"${_power(t)}$" for t in summary.newmark_targets])
-    if timed and summary.time_winners is not None:
-        assert timings is not None
+    if timings is not None and summary.time_winners is not None:
         values["wp", "cpu"] = latex_escape(" ".join(str(timings["cpu"].iloc[0]).split()))
         values["wp", "repeats"] = str(int(timings["repeats"].iloc[0]))
         values |= _who_wins(summary.time_winners, "time_", _milliseconds)
