@@ -41,18 +41,14 @@ from reference_ivp import solve_ivp_reference  # noqa: E402
 
 from piperobot.config import Case, ModelParams  # noqa: E402
 from piperobot.numerics.batch import drift_last_period_batch, simulate_batch  # noqa: E402
-from piperobot.numerics.methods import (  # noqa: E402
-    MERGE_FRACTION,
-    initial_acceleration,
-    simulate,
-    step_loop,
-)
+from piperobot.numerics.methods import initial_acceleration, simulate, step_loop  # noqa: E402
 from piperobot.numerics.model import forward_phase  # noqa: E402
 from piperobot.numerics.steady import (  # noqa: E402
     drift_steady_exact,
     exact_drifts,
     exact_drifts_batch,
 )
+from piperobot.numerics.stepping import MERGE_FRACTION  # noqa: E402
 
 N_CASES = 10_000
 STEPS = 1_000

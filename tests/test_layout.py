@@ -46,13 +46,23 @@ STRINGS = [text for path in SOURCES for text in _strings(path)]
     [
         ("law (4): v = 0 and a > 0", r"== 0\.0 \) & \( \w+ > 0\.0"),
         ("eq (9): the reduced step's length", r"- \w+ / \( \w+ - \w+ \) \* \w+"),
-        ("the merge rule of the last step", r"MERGE_FRACTION \*"),
         ("the three figure kinds", r"FIGURE_KINDS ="),
     ],
 )
 def test_each_rule_of_the_model_and_the_layout_is_written_once(idea, pattern):
     where = [p.relative_to(REPO) for p, code in CODE.items() for _ in re.findall(pattern, code)]
     assert len(where) == 1, (idea, where)
+
+
+def test_the_merge_rule_of_the_last_step_is_one_leaf_module():
+    # the loops' last full start and the step count of the limit are its two uses
+    stepping = REPO / "src" / "piperobot" / "numerics" / "stepping.py"
+    using = [p.relative_to(REPO) for p, code in CODE.items() if "MERGE_FRACTION" in code]
+    assert using == [stepping.relative_to(REPO)]
+    assert re.findall(r"MERGE_FRACTION \*", CODE[stepping]) == ["MERGE_FRACTION *"]
+    assert re.findall(r"- MERGE_FRACTION \)", CODE[stepping]) == ["- MERGE_FRACTION )"]
+    # a leaf: the config's step limit imports it, so it may import nothing of the package
+    assert "piperobot" not in CODE[stepping]
 
 
 def test_a_case_id_is_made_in_one_place():

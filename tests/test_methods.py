@@ -7,13 +7,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from piperobot.config import MERGE_FRACTION, Case, ModelParams, full_steps
+from piperobot.config import Case, ModelParams
 from piperobot.metrics import compute_metrics
 from piperobot.numerics.exact import solve_exact
 from piperobot.numerics.integrators import newmark_step
 from piperobot.numerics.methods import simulate
 from piperobot.numerics.model import friction_coefficient
 from piperobot.numerics.samples import samples_frame
+from piperobot.numerics.stepping import MERGE_FRACTION, full_steps
 
 PERIOD = 2 * math.pi
 

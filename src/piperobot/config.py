@@ -12,7 +12,8 @@ the lines a user reads.
 Work is bounded before it starts, by limits that are the same on every
 machine (so a config is valid everywhere or nowhere):
 
-- :data:`MAX_STEPS` full steps per case. A sample takes about 200 bytes
+- :data:`MAX_STEPS` full steps per case, counted as the loops take them
+  (:func:`piperobot.numerics.stepping.full_steps`). A sample takes about 200 bytes
   while a case is stepped (four Python lists of floats, then the columns),
   and the improved method can add one sample per step, so a case needs at
   most about 0.8 GB. The bound also keeps T far above the rounding unit of
@@ -41,6 +42,7 @@ from pydantic import (
 )
 
 from piperobot.config_errors import format_validation_error
+from piperobot.numerics.stepping import full_steps
 
 Method = Literal["conventional", "improved"]
 PdfMode = Literal["auto", "always", "never"]
@@ -154,26 +156,6 @@ def _check_one_time_step(steps_per_period: int | None, T: float | None) -> None:
         raise ValueError(
             "give exactly one of steps_per_period (a positive integer) or T (a positive time step)"
         )
-
-
-#: A full step that would stop closer than this fraction of T short of t_end
-#: is merged into the last step, so rounding in t never leaves a vanishing
-#: last step (the loops of :mod:`piperobot.numerics.methods` and the step
-#: count below follow this rule alike).
-MERGE_FRACTION = 1e-9
-
-
-def full_steps(t_end: float, T: float) -> float:
-    """Count the steps of length T that reach ``t_end``, as the stepping loop takes them.
-
-    The last step is shortened to end at t_end, and a full step ending within
-    :data:`MERGE_FRACTION` of T of t_end is merged into it, so t_end = N T
-    takes N steps even where rounding makes t_end / T a hair above N.
-    Infinite where t_end / T overflows. (The improved method adds a reduced
-    step at each switch on top of these.)
-    """
-    ratio = t_end / T
-    return max(1, math.ceil(ratio - MERGE_FRACTION)) if math.isfinite(ratio) else math.inf
 
 
 def _count(n: float) -> str:

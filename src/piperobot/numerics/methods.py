@@ -15,10 +15,11 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from piperobot.config import MERGE_FRACTION, Case, ModelParams
+from piperobot.config import Case, ModelParams
 from piperobot.numerics.integrators import newmark_stepper, reduced_step
 from piperobot.numerics.model import forward_phase
 from piperobot.numerics.samples import samples_frame
+from piperobot.numerics.stepping import last_full_start
 
 
 class SimulationError(ArithmeticError):
@@ -103,15 +104,6 @@ def check_finite(t: np.ndarray, *states: np.ndarray) -> None:
             f"the state overflowed at t = {t[row]:.6g} (sample {row}); "
             "the model's values are too large for floating point"
         )
-
-
-def last_full_start(t_end, T):
-    """Latest start of a full step: one starting later is the last step, merged up to t_end.
-
-    Floats or arrays. A full step that would end within ``MERGE_FRACTION * T``
-    of t_end would leave a vanishing last step, so it is merged into it.
-    """
-    return t_end - T - MERGE_FRACTION * T
 
 
 @dataclass
