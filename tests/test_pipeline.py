@@ -33,9 +33,10 @@ from checkout import REPO, checkout
 from piperobot.baseline import compare_metrics, read_metrics_table
 from piperobot.cli import main
 from piperobot.config import PAPER_CASES, PipelineConfig, config_schema
-from piperobot.configfile import load_config_files
+from piperobot.configfile import load_config_files, plan_config_files
 from piperobot.jobs import FINAL_LOG_MARK
 from piperobot.outputs import figure_numbers, study_figure_names
+from piperobot.plan import builds_pdf
 
 pytestmark = pytest.mark.pipeline
 #: The study figures of the default config, which follow the paper's twelve.
@@ -62,23 +63,49 @@ def test_bad_config_stops_the_dry_run_before_anything_is_written(tmp_path):
     assert not (root / "results").exists()
 
 
-def test_the_job_count_is_what_snakemake_plans(tmp_path):
-    root = checkout(tmp_path / "piperobot")
-    extra = "".join(
+#: Configs whose dry runs the plan's job table must match rule by rule: every
+#: rule of the Snakefile has jobs in one of them, and none where the plan has none.
+JOB_CONFIGS = {
+    "config.yaml": "",
+    "sweep.yaml": "cases:\n  chunk_size: 25\n  extra:\n"
+    + "".join(
         f"    - {{name: s{k}, steps_per_period: {30 + k}, method: improved, "
         f"figures: {str(k < 2).lower()}}}\n"
         for k in range(60)
-    )
-    configs = {
-        "config.yaml": "",
-        "sweep.yaml": "cases:\n  chunk_size: 25\n  extra:\n" + extra,
-        "design.yaml": "studies: {design: {chunk_size: 100}}\n",
-    }
-    for name, text in configs.items():
-        (root / name).write_text((root / name).read_text() if name == "config.yaml" else text)
-        planned = sum(planned_jobs(root, "--configfile", name).values())
-        expected = load_config_files([root / "config.yaml", root / name]).job_count()
-        assert planned == expected, name
+    ),
+    "extra.yaml": EXTRA_CASE
+    + "    - {name: quiet, T: 0.1, method: conventional, figures: false}\n",
+    "design.yaml": "studies: {design: {chunk_size: 100}}\n",
+    # a grid of no steps, and one of steps and no method: no errors or residual figure
+    "nogrid.yaml": NO_PDF
+    + "cases:\n  grid: {steps_per_period: []}\n  extra:\n"
+    + "    - {name: mine, steps_per_period: 30, method: improved}\n"
+    + "    - {name: quiet, steps_per_period: 31, method: improved, figures: false}\n",
+    "nomethod.yaml": NO_PDF
+    + "cases:\n  grid: {steps_per_period: [40], method: []}\n  extra:\n"
+    + "    - {name: mine, steps_per_period: 30, method: improved}\n",
+    "timing.yaml": "studies: {workprecision: {timing: true}}\n",
+    "never.yaml": NO_PDF,
+}
+
+
+def test_the_plans_job_table_is_what_snakemake_plans(tmp_path):
+    root = checkout(tmp_path / "piperobot")
+    totals = {}
+    for name, text in JOB_CONFIGS.items():
+        if text:
+            (root / name).write_text(text)
+        planned = planned_jobs(root, "--configfile", name)
+        plan = plan_config_files([root / "config.yaml", root / name])
+        assert planned == plan.jobs(pdf=builds_pdf(plan.config.paper.pdf)), name
+        totals[name] = sum(planned.values())
+    # the table's shape: chunks are one job each, and a grid without cases draws nothing
+    assert totals["sweep.yaml"] == totals["config.yaml"] + 3 * 2 + 3
+    assert totals["design.yaml"] == totals["config.yaml"] + 16 - 1
+    assert totals["timing.yaml"] == totals["config.yaml"]
+    assert totals["never.yaml"] == totals["config.yaml"] - int(builds_pdf("auto"))
+    assert totals["nogrid.yaml"] == totals["never.yaml"] - 4 * 3 - 2 - 1 + 3 + 1
+    assert totals["nomethod.yaml"] == totals["nogrid.yaml"] - 1
 
 
 def test_rebuilds_are_identical_to_the_byte(two_builds):

@@ -25,6 +25,7 @@ from piperobot.config import (
 )
 from piperobot.configfile import load_config_files
 from piperobot.numerics.methods import simulate
+from piperobot.plan import Plan
 from piperobot.plotting.cases import case_figures
 from piperobot.plotting.studies import (
     convergence_figure,
@@ -86,7 +87,7 @@ def test_case_figures_print_cleanly(case_id):
 def test_the_config_has_26_extra_cases_with_figures():
     config = load_config_files([REPO / "config.yaml", EXTRA_CONFIG])
     assert len(config.cases.extra) == 26
-    assert len(config.cases.with_figures()) == len(CONFIG) == 30
+    assert len(Plan(config).drawn) == len(CONFIG) == 30
 
 
 def _grid_runs(model: ModelParams, steps: list[int]):

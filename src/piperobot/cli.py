@@ -335,11 +335,11 @@ def _run_metrics(args: argparse.Namespace) -> None:
 
 
 def _run_check_config(args: argparse.Namespace) -> None:
-    import shutil
     from pathlib import Path
 
     from piperobot.config import ConfigError
-    from piperobot.configfile import load_config_files
+    from piperobot.configfile import plan_config_files
+    from piperobot.plan import builds_pdf
 
     if not args.path:
         raise UsageError("FILE: empty path")
@@ -351,15 +351,13 @@ def _run_check_config(args: argparse.Namespace) -> None:
     if base.is_file() and not (path.exists() and base.samefile(path)):
         paths = [base, path]
     try:
-        settings = load_config_files(paths)
+        plan = plan_config_files(paths)
+        if problem := plan.paper_problem():
+            raise UsageError(problem)
+        builds_pdf(plan.config.paper.pdf)  # refuses 'always' where latexmk is not installed
     except ConfigError as error:
         raise UsageError(str(error).splitlines()[0]) from None
-    problem = settings.paper_problem()
-    if problem is None and settings.paper.pdf == "always" and shutil.which("latexmk") is None:
-        problem = "paper.pdf: 'always' but latexmk is not installed here"
-    if problem:
-        raise UsageError(problem)
-    ids = list(settings.case_list())
+    ids = list(plan.cases)
     shown = ", ".join(ids[:12]) + (f", ... ({len(ids) - 12} more)" if len(ids) > 12 else "")
     merged = f" (merged over {base})" if len(paths) == 2 else ""
     print(f"{args.path}: valid{merged}; {len(ids)} cases: {shown}")

@@ -64,6 +64,7 @@ MAX_MAGNITUDE = 1e100
 MAX_DAMPING = 1e12
 #: Jobs one config may make: Snakemake plans them all before the first runs
 #: (measured: about 2 ms and 40 kB each, so 40,000 take about 80 s and 1.6 GB).
+#: :func:`piperobot.plan.load_plan` counts them and refuses the config.
 MAX_JOBS = 40_000
 #: Cases of the pipeline (each a few jobs) and points of the design map.
 MAX_CASES = 10_000
@@ -286,17 +287,13 @@ class ExtraCase(StrictModel):
         return self
 
 
-#: Jobs of every config: each study's computation and figure, the design map's
-#: gather and summary, the tables, the PDF and ``all``.
-FIXED_JOBS = 13
-
-
 class CaseList(StrictModel):
     """The cases of a pipeline run: a grid, then extra items.
 
     The cases without figures are simulated and scored ``chunk_size`` at a
     time, in one job per chunk on the batch solver; the cases with figures
-    take a job each to simulate, to score and to draw.
+    take a job each to simulate, to score and to draw
+    (:class:`piperobot.plan.Plan` says which is which).
     """
 
     grid: Grid = Grid()
@@ -320,13 +317,6 @@ class CaseList(StrictModel):
         extra = [x.name or case_id(x.steps_per_period or 0, x.method) for x in self.extra]
         return self.grid_ids() + extra
 
-    def grid_steps(self) -> list[int]:
-        """List the grid's step sizes (steps per period) that have cases, each once, in order.
-
-        None without a method: steps and no method make no case, so no figure of a step.
-        """
-        return list(dict.fromkeys(self.grid.steps_per_period)) if self.grid.method else []
-
     def grid_ids(self, steps_per_period: int | None = None) -> list[str]:
         """Ids of the grid's cases, in order; only those of one step size if given."""
         return [
@@ -335,18 +325,6 @@ class CaseList(StrictModel):
             for m in self.grid.method
             if steps_per_period in (None, n)
         ]
-
-    def with_figures(self) -> list[str]:
-        """Ids of the cases that draw figures, in figure order."""
-        return [i for i, drawn in zip(self.ids(), self._figure_flags(), strict=True) if drawn]
-
-    def chunks(self) -> list[list[str]]:
-        """Ids of the cases without figures, in figure order, ``chunk_size`` to a chunk job."""
-        ids = [i for i, drawn in zip(self.ids(), self._figure_flags(), strict=True) if not drawn]
-        return [ids[k : k + self.chunk_size] for k in range(0, len(ids), self.chunk_size)]
-
-    def _figure_flags(self) -> list[bool]:
-        return [self.grid.figures] * len(self.grid_ids()) + [x.figures for x in self.extra]
 
 
 class PaperSettings(StrictModel):
@@ -599,28 +577,10 @@ class PipelineConfig(StrictModel):
 
     @model_validator(mode="after")
     def _cases_valid(self) -> PipelineConfig:
-        jobs = self.job_count()
-        if jobs > MAX_JOBS:
-            raise ValueError(
-                f"the config makes about {jobs:,} jobs, over the limit of {MAX_JOBS:,}; use "
-                "fewer cases or figures, or a larger cases.chunk_size or studies.design.chunk_size"
-            )
         self.case_list()  # each case within its bounds, with its overrides applied
         if problem := self.studies.design.damping_problem(self.model):
             raise ValueError(f"studies.design: {problem}")
         return self
-
-    def job_count(self) -> int:
-        """Jobs the pipeline makes of this config, counted before any is planned.
-
-        Three per case with figures (simulate, score, draw), one per chunk
-        of the cases without figures, one per design chunk and per step size
-        of the grid, and :data:`FIXED_JOBS` for the studies and the paper
-        (one fewer without the PDF).
-        """
-        drawn, chunks = len(self.cases.with_figures()), len(self.cases.chunks())
-        grid_steps = len(self.cases.grid_steps())
-        return 3 * drawn + chunks + self.studies.design.n_chunks + grid_steps + FIXED_JOBS
 
     def case_list(self) -> dict[str, Case]:
         """Cases by id, in figure order: the grid, then the extra items."""
@@ -649,86 +609,6 @@ class PipelineConfig(StrictModel):
                 raise ValueError(f"{where}: {first}") from None
         return dict(zip(self.cases.ids(), built, strict=True))
 
-    def paper_problem(self) -> str | None:
-        """Why the paper's PDF cannot be built from this config, or None.
-
-        The text discusses the paper's four cases by name and shows their
-        figures, so it needs them unless ``paper.pdf`` is ``never``; each must
-        also be the case the text describes (:meth:`paper_case_difference`),
-        whether it comes from the grid or from an extra item that takes its id.
-        The studies must make the numbers the text quotes.
-        """
-        if self.paper.pdf == "never":
-            return None
-        never = "or set paper: {pdf: never}"
-        cases, drawn = self.case_list(), self.cases.with_figures()
-        for steps in PAPER_STEPS:
-            for method in METHODS:
-                name = case_id(steps, method)
-                if name not in cases:
-                    return (
-                        f"paper.pdf: the paper's text needs case {name} (steps_per_period "
-                        f"{steps}, method {method}, in cases.grid or cases.extra); add it {never}"
-                    )
-                if name not in drawn:
-                    return (
-                        f"paper.pdf: the paper's text shows the figures of case {name}; "
-                        f"set figures: true for it {never}"
-                    )
-                if difference := self.paper_case_difference(cases[name], steps, method):
-                    return (
-                        f"paper.pdf: case {name} is one of the paper's four, but its "
-                        f"{difference}; give it another name (name: ...) {never}"
-                    )
-        for name in ("convergence", "design"):
-            methods = getattr(self.studies, name).method
-            if set(methods) != {"conventional", "improved"}:
-                return (
-                    f"paper.pdf: the paper's text compares both methods in studies.{name}; "
-                    f"set studies.{name}.method: [conventional, improved] {never}"
-                )
-        design = self.studies.design
-        if set(design.forcing) != {"constant", "unbalance"}:
-            return (
-                "paper.pdf: the paper's text compares both forcings of studies.design; set "
-                f"studies.design.forcing: [constant, unbalance] {never}"
-            )
-        if missing := [n for n in PAPER_STEPS if n not in design.steps_per_period]:
-            return (
-                "paper.pdf: the paper's text quotes the design map at steps_per_period "
-                f"{' and '.join(map(str, PAPER_STEPS))}; add {', '.join(map(str, missing))} to "
-                f"studies.design.steps_per_period {never}"
-            )
-        span = self.studies.sensitivity.steps_per_period
-        if not span.start <= min(PAPER_STEPS) <= max(PAPER_STEPS) <= span.stop:
-            return (
-                "paper.pdf: the paper's text places the steps 2 pi/40 and 2 pi/80 in "
-                f"studies.sensitivity; let its steps_per_period span 40 to 80 {never}"
-            )
-        return None
-
-    def paper_case_difference(self, case: Case, steps: int, method: str) -> str | None:
-        """Say how ``case`` differs from the paper case the text describes, or None.
-
-        The text gives its four cases the config's ``model`` (one model for
-        all), the step ``2 pi / steps`` by steps per period, the method and
-        the duration of ``simulation.periods``; the result names the first
-        field that differs, with both values.
-        """
-        for field, value in case.model:
-            if value != (wanted := getattr(self.model, field)):
-                return f"model.{field} is {value!r}, not the config's {wanted!r}"
-        if case.steps_per_period != steps:
-            given = f"T {case.T:g}" if case.steps_per_period is None else case.steps_per_period
-            return f"step is {given}, not steps_per_period {steps}"
-        if case.method != method:
-            return f"method is {case.method}, not {method}"
-        if case.periods != self.simulation.periods:
-            return (
-                f"periods is {case.periods!r}, not simulation.periods {self.simulation.periods!r}"
-            )
-        return None
-
 
 class ConfigError(ValueError):
     """An invalid pipeline configuration; the message names every bad key path."""
@@ -736,6 +616,9 @@ class ConfigError(ValueError):
 
 def load_pipeline_config(values: dict) -> PipelineConfig:
     """Validate a parsed ``config.yaml`` (or a merge of several).
+
+    A run loads it with :func:`piperobot.plan.load_plan`, which also refuses
+    a config of more than :data:`MAX_JOBS` jobs.
 
     Raises
     ------

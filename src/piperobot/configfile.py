@@ -18,7 +18,8 @@ from pathlib import Path
 
 import yaml
 
-from piperobot.config import ConfigError, PipelineConfig, load_pipeline_config
+from piperobot.config import ConfigError, PipelineConfig
+from piperobot.plan import Plan, load_plan
 
 #: Nodes a file may expand to, aliases counted at every use. The paper's
 #: config has about 40; a case list of thousands stays far below.
@@ -147,8 +148,8 @@ def read_config_files(paths: Iterable[str | Path]) -> dict:
     return merged
 
 
-def load_config_files(paths: Iterable[str | Path]) -> PipelineConfig:
-    """Read, merge in order and validate config files.
+def plan_config_files(paths: Iterable[str | Path]) -> Plan:
+    """Read, merge in order, validate and plan config files (:func:`piperobot.plan.load_plan`).
 
     Raises
     ------
@@ -156,4 +157,15 @@ def load_config_files(paths: Iterable[str | Path]) -> PipelineConfig:
         Lines that start with the file name where a file is at fault, or
         with the key path where the merged values are.
     """
-    return load_pipeline_config(read_config_files(paths))
+    return load_plan(read_config_files(paths))
+
+
+def load_config_files(paths: Iterable[str | Path]) -> PipelineConfig:
+    """Read, merge in order and validate config files, each refused as a run refuses it.
+
+    Raises
+    ------
+    ConfigError
+        As :func:`plan_config_files` raises it.
+    """
+    return plan_config_files(paths).config

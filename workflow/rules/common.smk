@@ -3,7 +3,6 @@
 import copy
 import os
 import re
-import shutil
 import sys
 from pathlib import Path
 
@@ -14,10 +13,11 @@ sys.path.insert(0, str(SRC))
 os.environ["PYTHONPATH"] = str(SRC)
 
 from piperobot import outputs  # noqa: E402
-from piperobot.config import CASE_PATTERN, ConfigError, load_pipeline_config  # noqa: E402
+from piperobot.config import CASE_PATTERN, ConfigError  # noqa: E402
 from piperobot.configfile import merge_config, read_config_files  # noqa: E402
 from piperobot.environment import environment_id  # noqa: E402
 from piperobot.imports import code_files  # noqa: E402
+from piperobot.plan import NO_TEX_NOTE, TEX_HINT, builds_pdf, load_plan  # noqa: E402
 
 
 def _config_values():
@@ -40,15 +40,15 @@ def _config_values():
     return merge_config(values, copy.deepcopy(dict(workflow.config_settings.config)))
 
 
-def _load_settings():
-    """Validate the config of this run; stop with one line per problem."""
+def _load_plan():
+    """Validate and plan the config of this run; stop with one line per problem."""
     try:
-        settings = load_pipeline_config(_config_values())
+        plan = load_plan(_config_values())
     except ConfigError as error:
         sys.exit("\n".join(f"config error: {line}" for line in str(error).splitlines()))
-    if problem := settings.paper_problem():
+    if problem := plan.paper_problem():
         sys.exit(f"config error: {problem}")
-    return settings
+    return plan
 
 
 def _check_writable():
@@ -58,35 +58,31 @@ def _check_writable():
             sys.exit(f"piperobot: {folder} is not writable; make it writable or remove it")
 
 
-SETTINGS = _load_settings()
+# what this config makes (piperobot.plan); each rule takes its slice of it
+PLAN = _load_plan()
+SETTINGS = PLAN.config
 # the environment the jobs run in: a rule's parameter, so that a change of it reruns the rule
 ENVIRONMENT = environment_id()
 if not (workflow.remote_exec or workflow.subprocess_exec):
     _check_writable()
-CASES = SETTINGS.case_list()
+CASES = PLAN.cases
 CASE_IDS = list(CASES)
-DRAWN = SETTINGS.cases.with_figures()
+DRAWN = PLAN.drawn
 # The cases without figures, a chunk job each (cases.chunk_size of them)
-CASE_CHUNKS = SETTINGS.cases.chunks()
+CASE_CHUNKS = PLAN.chunks
 # simulate_case and compute_metrics make the files of every case but those of
 # the chunks, whose jobs make them (a case outside the config is refused by
 # their input function, not left to match no rule)
-CHUNKED = [case_id for ids in CASE_CHUNKS for case_id in ids]
+CHUNKED = PLAN.chunked
 NOT_CHUNKED = (
     f"(?!(?:{'|'.join(map(re.escape, CHUNKED))})(?:\\.parquet|\\.json|\\.log)$){CASE_PATTERN}"
     if CHUNKED
     else CASE_PATTERN
 )
-GRID_STEPS = SETTINGS.cases.grid_steps()
-GRID_CASES = SETTINGS.cases.grid_ids()
-TIMED = SETTINGS.studies.workprecision.timing
-STUDY_FIGURE_NAMES = outputs.study_figure_names(GRID_STEPS, bool(GRID_CASES), TIMED)
-STUDY_FIGURE_FILES = [
-    outputs.study_figure(name, ext)
-    for name in STUDY_FIGURE_NAMES
-    for ext in outputs.FIGURE_FORMATS
-]
-FIGURE_NUMBERS = outputs.figure_numbers(DRAWN, STUDY_FIGURE_NAMES)
+GRID_CASES = PLAN.grid_cases
+TIMED = PLAN.figures.timed
+STUDY_FIGURE_FILES = PLAN.figures.study_files
+FIGURE_NUMBERS = PLAN.figures.numbers
 
 
 wildcard_constraints:
@@ -99,20 +95,11 @@ def planned(kind, wildcard):
     """An input function that stops the run in one line where a wildcard is outside the plan.
 
     Snakemake calls it while it plans, before any job runs;
-    :func:`piperobot.outputs.unplanned` says what ``kind`` means.
+    :meth:`piperobot.plan.Plan.unplanned` says what ``kind`` means.
     """
 
     def check(wildcards):
-        problem = outputs.unplanned(
-            kind,
-            wildcards[wildcard],
-            CASE_IDS,
-            DRAWN,
-            GRID_STEPS,
-            len(CASE_CHUNKS),
-            SETTINGS.studies.design.n_chunks,
-        )
-        if problem:
+        if problem := PLAN.unplanned(kind, wildcards[wildcard]):
             sys.exit(f"piperobot: {problem}")
         return []
 
@@ -185,28 +172,21 @@ def study_figures(name, key="", **labels):
     }
 
 
-TEX_HINT = (
-    "install TeX with `bash scripts/setup.sh` or `apt-get install latexmk texlive-latex-base "
-    "texlive-latex-recommended texlive-latex-extra texlive-science texlive-fonts-recommended "
-    "lmodern`"
-)
-
-
-def builds_pdf():
-    """Whether this run builds the PDF (paper.pdf, and TeX where it is ``auto``).
+def _builds_pdf():
+    """Whether this run builds the PDF (:func:`piperobot.plan.builds_pdf`).
 
     A job on a cluster node parses this file too, but never builds the PDF
     (a local rule): TeX is looked for only where Snakemake was started.
     """
-    mode = SETTINGS.paper.pdf
     if workflow.remote_exec or workflow.subprocess_exec:
         return False
-    has_tex = shutil.which("latexmk") is not None
-    if mode == "always" and not has_tex:
-        sys.exit(f"config error: paper.pdf is 'always' but latexmk is not installed; {TEX_HINT}")
-    if mode == "auto" and not has_tex:
-        print(f"paper.pdf: latexmk not found, skipping the PDF; {TEX_HINT}", file=sys.stderr)
-    return mode == "always" or (mode == "auto" and has_tex)
+    try:
+        builds = builds_pdf(SETTINGS.paper.pdf)
+    except ConfigError as error:
+        sys.exit(f"config error: {error}")
+    if SETTINGS.paper.pdf == "auto" and not builds:
+        print(NO_TEX_NOTE, file=sys.stderr)
+    return builds
 
 
-BUILDS_PDF = builds_pdf()
+BUILDS_PDF = _builds_pdf()

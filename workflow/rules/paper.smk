@@ -17,9 +17,10 @@ rule make_tables:
     params:
         environment=ENVIRONMENT,
         cases={case_id: case.model_dump_json() for case_id, case in CASES.items()},
-        drawn=DRAWN,
-        grid_steps=GRID_STEPS,
-        timed=TIMED,
+        # the three values of piperobot.plan.PaperFigures, which numbers the figures
+        drawn=PLAN.figures.drawn,
+        grid_steps=PLAN.figures.grid_steps,
+        timed=PLAN.figures.timed,
         model=SETTINGS.model.model_dump_json(),
     script:
         "../scripts/make_tables.py"

@@ -8,7 +8,7 @@ rule plot_errors:
         planned("step", "steps"),
         samples=lambda wildcards: expand(
             rules.simulate_case.output.samples,
-            case=SETTINGS.cases.grid_ids(int(wildcards.steps)),
+            case=PLAN.grid_cases_at(int(wildcards.steps)),
         ),
         code=script_code("plot_errors"),
     output:
@@ -18,7 +18,7 @@ rule plot_errors:
     params:
         environment=ENVIRONMENT,
         cases=lambda wildcards: [
-            CASES[i].model_dump_json() for i in SETTINGS.cases.grid_ids(int(wildcards.steps))
+            CASES[i].model_dump_json() for i in PLAN.grid_cases_at(int(wildcards.steps))
         ],
     script:
         "../scripts/plot_errors.py"
@@ -159,7 +159,7 @@ rule gather_design:
     input:
         chunks=expand(
             rules.compute_design_chunk.output.chunk,
-            chunk=range(SETTINGS.studies.design.n_chunks),
+            chunk=range(PLAN.design_chunks),
         ),
         code=script_code("gather_design"),
     output:

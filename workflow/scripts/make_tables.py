@@ -6,7 +6,7 @@ from piperobot.jobs import job_log, read_input_metrics
 from piperobot.latex.cases import case_texts
 from piperobot.latex.studies import study_figures_tex
 from piperobot.metrics import metrics_frame
-from piperobot.outputs import figure_numbers, study_figure_names
+from piperobot.plan import PaperFigures
 from piperobot.studies.cases import first_switch_times
 
 with job_log(snakemake.log[0], "make_tables") as log:
@@ -18,11 +18,13 @@ with job_log(snakemake.log[0], "make_tables") as log:
     model = ModelParams.model_validate_json(params.model)
     metrics = metrics_frame(rows)
     write_text(metrics.to_csv(index=False), snakemake.output.csv)
-    drawn, grid_steps, timed = list(params.drawn), list(params.grid_steps), bool(params.timed)
-    numbers = figure_numbers(drawn, study_figure_names(grid_steps, bool(grid_steps), timed))
+    figures = PaperFigures(list(params.drawn), list(params.grid_steps), bool(params.timed))
+    numbers = figures.numbers
     switches = first_switch_times(model)
-    texts = case_texts(metrics, cases, model, drawn, switches, params.environment, numbers)
-    texts["studyfigures"] = study_figures_tex(grid_steps, bool(grid_steps), timed, numbers)
+    texts = case_texts(metrics, cases, model, figures.drawn, switches, params.environment, numbers)
+    texts["studyfigures"] = study_figures_tex(
+        figures.grid_steps, figures.has_grid, figures.timed, numbers
+    )
     for name, text in texts.items():
         write_text(text, snakemake.output[name])
     log.info("%d cases tabulated", len(cases))
