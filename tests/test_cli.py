@@ -6,12 +6,21 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from typing import get_args
 
 import pandas as pd
 import pytest
 
 from piperobot.cli import REPEAT_ADDS, REPEAT_REFUSED, build_parser, main
-from piperobot.config import Case, DesignStudy, ModelParams
+from piperobot.config import (
+    Case,
+    DesignStudy,
+    ExactRun,
+    Forcing,
+    Method,
+    ModelParams,
+    OmegaRange,
+)
 from piperobot.io import read_samples, read_table
 from piperobot.numerics.exact import solve_exact
 from piperobot.studies.design import design_points, design_table
@@ -298,3 +307,75 @@ def test_a_large_step_count_is_shown_short(tmp_path, capsys, step, shown):
         f"{shown} time steps exceed the limit of 2,000,000 per case; "
         "use a larger time step or fewer periods\n"
     )
+
+
+# --- the choices and defaults are the models', and --help shows every default ------------
+
+
+@pytest.mark.parametrize("command, dest", OPTIONS)
+def test_every_options_help_shows_its_default_or_that_it_is_required(command, dest):
+    sub = _subcommands()[command]
+    (action,) = [a for a in sub._actions if a.dest == dest]
+    required = action.required or any(
+        action in group._group_actions and group.required
+        for group in sub._mutually_exclusive_groups
+    )
+    if required:
+        assert action.default is None and "required" in action.help
+    else:
+        assert "(default " in action.help or action.help.startswith("default ")
+
+
+def _defaults(command):
+    sub = _subcommands()[command]
+    return {a.dest: a.default for a in sub._actions if a.option_strings}, {
+        a.dest: a.choices for a in sub._actions if a.choices
+    }
+
+
+def test_the_commands_defaults_and_choices_are_the_models():
+    model = ModelParams().model_dump()
+    simulate, simulate_choices = _defaults("simulate")
+    assert simulate["periods"] == Case.model_fields["periods"].default
+    assert simulate_choices["method"] == get_args(Method)
+    exact, _ = _defaults("exact")
+    run = ExactRun()
+    assert (exact["periods"], exact["points_per_period"]) == (run.periods, run.points_per_period)
+    for defaults in (simulate, exact):
+        assert {name: defaults[name] for name in model} == model
+    design, choices = _defaults("design")
+    study = DesignStudy()
+    omega = [design[f"omega_{k}"] for k in ("start", "stop", "num", "spacing")]
+    assert omega == [study.omega.start, study.omega.stop, study.omega.num, study.omega.spacing]
+    assert [design[k] for k in ("h_ratio", "steps_per_period", "method", "forcing")] == [
+        study.h_ratio,
+        study.steps_per_period,
+        study.method,
+        study.forcing,
+    ]
+    assert design["periods"] == study.periods
+    assert choices["omega_spacing"] == get_args(OmegaRange.model_fields["spacing"].annotation)
+    assert choices["forcing"] == get_args(Forcing)
+    assert {name: design[name] for name in ("f", "h1", "x0", "v0")} == {
+        name: model[name] for name in ("f", "h1", "x0", "v0")
+    }
+
+
+def test_check_config_refuses_always_without_latexmk_as_the_pipeline_does(
+    tmp_path, monkeypatch, capsys
+):
+    import piperobot.plan
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "always.yaml").write_text("paper: {pdf: always}\n")
+    monkeypatch.setattr(piperobot.plan.shutil, "which", {}.get)
+    assert main(["check-config", "always.yaml"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(
+        "piperobot check-config: error: paper.pdf is 'always' but latexmk is not installed; "
+        "install TeX with"
+    )
+    assert len(err.splitlines()) == 1
+    monkeypatch.setattr(piperobot.plan.shutil, "which", {"latexmk": "/bin/latexmk"}.get)
+    assert main(["check-config", "always.yaml"]) == 0
+    assert capsys.readouterr().out.startswith("always.yaml: valid; 4 cases: n40-conventional")

@@ -17,11 +17,9 @@ import re
 import signal
 import sys
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, get_args
 
-#: Options of the model's fields, with their defaults (those of ModelParams).
-MODEL_OPTIONS = ("omega", "f", "h1", "h2", "x0", "v0")
-#: Command-line spelling of each validated field.
+#: Command-line spelling of each validated field (and ``--<name>`` of each model field).
 OPTION_NAMES = {
     "steps_per_period": "--steps-per-period",
     "T": "--time-step",
@@ -34,7 +32,6 @@ OPTION_NAMES = {
     "h_ratio": "--h-ratio",
     "forcing": "--forcing",
     "model": "--h1/--h2/--omega",
-    **{name: f"--{name}" for name in MODEL_OPTIONS},
 }
 #: Options a check of the whole run (e.g. the step limit) is about.
 RUN_OPTIONS = {
@@ -42,7 +39,6 @@ RUN_OPTIONS = {
     "exact": "--points-per-period/--periods",
     "design": "--periods/--steps-per-period/--omega-num",
 }
-METHODS = ("conventional", "improved")
 
 
 class UsageError(Exception):
@@ -102,13 +98,31 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+def _shown(value: Any) -> str:
+    """Show a default in --help: ``0.1``, ``400``, ``conventional improved``."""
+    if isinstance(value, list | tuple):
+        return " ".join(_shown(v) for v in value)
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    """Build the argument parser of the ``piperobot`` command."""
+    """Build the argument parser of the ``piperobot`` command.
+
+    Every choice and default is the validating model's (:mod:`piperobot.config`),
+    and every option's --help shows its default, or that it is required.
+    """
     from importlib.metadata import version
 
-    from piperobot.config import DesignStudy, ModelParams
+    from piperobot.config import (
+        METHODS,
+        Case,
+        DesignStudy,
+        ExactRun,
+        Forcing,
+        ModelParams,
+        Spacing,
+    )
 
-    model = ModelParams()
     parser = _Parser(prog="piperobot", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"%(prog)s {version('piperobot')}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -118,12 +132,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     def model_options(sub: argparse.ArgumentParser, names: Sequence[str]) -> None:
         for name in names:
-            default = getattr(model, name)
-            sub.add_argument(f"--{name}", type=float, default=default, help=f"default {default}")
+            default = ModelParams.model_fields[name].default
+            sub.add_argument(
+                f"--{name}", type=float, default=default, help=f"default {_shown(default)}"
+            )
 
     def out_option(sub: argparse.ArgumentParser, what: str) -> None:
         # a str, not a Path: Path("dir/") drops the slash that marks a folder
-        sub.add_argument("--out", required=True, metavar="FILE.parquet", help=what)
+        sub.add_argument("--out", required=True, metavar="FILE.parquet", help=f"{what} (required)")
 
     simulate = command(
         "simulate",
@@ -133,10 +149,23 @@ def build_parser() -> argparse.ArgumentParser:
         "the samples (t, x, v, a, va, P, coef, crossing) to a Parquet file.",
     )
     step = simulate.add_mutually_exclusive_group(required=True)
-    step.add_argument("--steps-per-period", type=int, metavar="N", help="T = (2 pi / w) / N")
-    step.add_argument("--time-step", type=float, metavar="T", help="the time step itself")
+    step.add_argument(
+        "--steps-per-period",
+        type=int,
+        metavar="N",
+        help="T = (2 pi / w) / N (this or --time-step is required)",
+    )
+    step.add_argument(
+        "--time-step",
+        type=float,
+        metavar="T",
+        help="the time step itself (this or --steps-per-period is required)",
+    )
     simulate.add_argument(
-        "--method", required=True, choices=METHODS, help="friction treatment at the switches"
+        "--method",
+        required=True,
+        choices=METHODS,
+        help="friction treatment at the switches (required)",
     )
 
     exact = command(
@@ -145,18 +174,24 @@ def build_parser() -> argparse.ArgumentParser:
         "Sample the closed-form piecewise solution on a uniform grid and at every switch "
         "of the velocity's sign, with the columns of a simulation.",
     )
+    points = ExactRun.model_fields["points_per_period"].default
     exact.add_argument(
         "--points-per-period",
         type=int,
-        default=400,
+        default=points,
         metavar="N",
-        help="uniform samples per period, besides every switch (default 400)",
+        help=f"uniform samples per period, besides every switch (default {points})",
     )
-    for sub in (simulate, exact):
+    for sub, run in ((simulate, Case), (exact, ExactRun)):
+        periods = run.model_fields["periods"].default
         sub.add_argument(
-            "--periods", type=float, default=10.0, metavar="K", help="duration in periods"
+            "--periods",
+            type=float,
+            default=periods,
+            metavar="K",
+            help=f"duration in periods (default {_shown(periods)})",
         )
-        model_options(sub, MODEL_OPTIONS)
+        model_options(sub, list(ModelParams.model_fields))
         out_option(sub, "where to write")
 
     metrics = command(
@@ -209,25 +244,33 @@ def build_parser() -> argparse.ArgumentParser:
         ("--h-ratio", float, study.h_ratio, "R", "h2/h1 values in [0, 1)"),
         ("--steps-per-period", int, study.steps_per_period, "N", "step sizes"),
     ):
-        shown = " ".join(f"{v:g}" for v in defaults)
         design.add_argument(
-            flag, type=kind, nargs="+", default=defaults, metavar=metavar, help=f"{what} ({shown})"
+            flag,
+            type=kind,
+            nargs="+",
+            default=defaults,
+            metavar=metavar,
+            help=f"{what} (default {_shown(defaults)})",
         )
     design.add_argument(
         "--omega-spacing",
-        choices=("log", "linear"),
+        choices=get_args(Spacing),
         default=study.omega.spacing,
         help=f"evenly in log(omega) or in omega (default {study.omega.spacing})",
     )
     design.add_argument(
-        "--method", nargs="+", choices=METHODS, default=study.method, help="default both"
+        "--method",
+        nargs="+",
+        choices=METHODS,
+        default=study.method,
+        help=f"friction treatments (default {_shown(study.method)})",
     )
     design.add_argument(
         "--forcing",
         nargs="+",
-        choices=("constant", "unbalance"),
+        choices=get_args(Forcing),
         default=study.forcing,
-        help="f fixed, or f omega^2 of an unbalanced rotor (default both)",
+        help=f"f fixed, or f omega^2 of an unbalanced rotor (default {_shown(study.forcing)})",
     )
     model_options(design, ("f", "h1", "x0", "v0"))
     out_option(design, "where to write the table")
@@ -238,7 +281,9 @@ def build_parser() -> argparse.ArgumentParser:
         "Print (or write) the JSON Schema of config.yaml, generated from the models that "
         "validate it.",
     )
-    schema.add_argument("--out", metavar="FILE.json", help="write it here instead of stdout")
+    schema.add_argument(
+        "--out", metavar="FILE.json", help="write it here instead of stdout (default stdout)"
+    )
     return parser
 
 
@@ -253,17 +298,22 @@ def _validate(
     """
     from pydantic import ValidationError
 
+    from piperobot.config import ModelParams
     from piperobot.config_errors import option_error
 
     try:
         return model.model_validate(values)
     except ValidationError as error:
-        names = OPTION_NAMES | (options or {})
+        fields = {name: f"--{name}" for name in ModelParams.model_fields}
+        names = OPTION_NAMES | fields | (options or {})
         raise UsageError(option_error(error, names, whole or RUN_OPTIONS[command])) from None
 
 
-def _model_values(args: argparse.Namespace, names: Sequence[str] = MODEL_OPTIONS) -> dict:
-    return {name: getattr(args, name) for name in names}
+def _model_values(args: argparse.Namespace, names: Sequence[str] | None = None) -> dict:
+    """Take the model's values from ``args``: those of ``names``, or of every model field."""
+    from piperobot.config import ModelParams
+
+    return {name: getattr(args, name) for name in names or list(ModelParams.model_fields)}
 
 
 def _checked_out(path: str) -> str:

@@ -48,6 +48,8 @@ Method = Literal["conventional", "improved"]
 PdfMode = Literal["auto", "always", "never"]
 #: How the design map's force amplitude depends on omega: fixed, or f * omega^2.
 Forcing = Literal["constant", "unbalance"]
+#: How the design map spaces its frequencies: evenly in log(omega), or in omega.
+Spacing = Literal["log", "linear"]
 
 #: Full steps one case may take (see the module docstring).
 MAX_STEPS = 2_000_000
@@ -292,8 +294,7 @@ class CaseList(StrictModel):
 
     The cases without figures are simulated and scored ``chunk_size`` at a
     time, in one job per chunk on the batch solver; the cases with figures
-    take a job each to simulate, to score and to draw
-    (:class:`piperobot.plan.Plan` says which is which).
+    take a job each to simulate, to score and to draw.
     """
 
     grid: Grid = Grid()
@@ -372,7 +373,7 @@ class OmegaRange(StrictModel):
     start: Frequency = 0.1
     stop: Frequency = 5.0
     num: Annotated[int, Field(ge=1, le=MAX_DESIGN_POINTS)] = 400
-    spacing: Literal["log", "linear"] = "log"
+    spacing: Spacing = "log"
 
     @model_validator(mode="after")
     def _ordered(self) -> OmegaRange:
