@@ -12,7 +12,8 @@ the lines a user reads.
 Work is bounded before it starts, by limits that are the same on every
 machine (so a config is valid everywhere or nowhere):
 
-- :data:`MAX_STEPS` full steps per case. A sample takes about 200 bytes
+- :data:`MAX_STEPS` full steps per case, counted as the loops take them
+  (:func:`piperobot.numerics.stepping.full_steps`). A sample takes about 200 bytes
   while a case is stepped (four Python lists of floats, then the columns),
   and the improved method can add one sample per step, so a case needs at
   most about 0.8 GB. The bound also keeps T far above the rounding unit of
@@ -41,11 +42,14 @@ from pydantic import (
 )
 
 from piperobot.config_errors import format_validation_error
+from piperobot.numerics.stepping import full_steps
 
 Method = Literal["conventional", "improved"]
 PdfMode = Literal["auto", "always", "never"]
 #: How the design map's force amplitude depends on omega: fixed, or f * omega^2.
 Forcing = Literal["constant", "unbalance"]
+#: How the design map spaces its frequencies: evenly in log(omega), or in omega.
+Spacing = Literal["log", "linear"]
 
 #: Full steps one case may take (see the module docstring).
 MAX_STEPS = 2_000_000
@@ -62,6 +66,7 @@ MAX_MAGNITUDE = 1e100
 MAX_DAMPING = 1e12
 #: Jobs one config may make: Snakemake plans them all before the first runs
 #: (measured: about 2 ms and 40 kB each, so 40,000 take about 80 s and 1.6 GB).
+#: :func:`piperobot.plan.load_plan` counts them and refuses the config.
 MAX_JOBS = 40_000
 #: Cases of the pipeline (each a few jobs) and points of the design map.
 MAX_CASES = 10_000
@@ -154,26 +159,6 @@ def _check_one_time_step(steps_per_period: int | None, T: float | None) -> None:
         raise ValueError(
             "give exactly one of steps_per_period (a positive integer) or T (a positive time step)"
         )
-
-
-#: A full step that would stop closer than this fraction of T short of t_end
-#: is merged into the last step, so rounding in t never leaves a vanishing
-#: last step (the loops of :mod:`piperobot.numerics.methods` and the step
-#: count below follow this rule alike).
-MERGE_FRACTION = 1e-9
-
-
-def full_steps(t_end: float, T: float) -> float:
-    """Count the steps of length T that reach ``t_end``, as the stepping loop takes them.
-
-    The last step is shortened to end at t_end, and a full step ending within
-    :data:`MERGE_FRACTION` of T of t_end is merged into it, so t_end = N T
-    takes N steps even where rounding makes t_end / T a hair above N.
-    Infinite where t_end / T overflows. (The improved method adds a reduced
-    step at each switch on top of these.)
-    """
-    ratio = t_end / T
-    return max(1, math.ceil(ratio - MERGE_FRACTION)) if math.isfinite(ratio) else math.inf
 
 
 def _count(n: float) -> str:
@@ -304,11 +289,6 @@ class ExtraCase(StrictModel):
         return self
 
 
-#: Jobs of every config: each study's computation and figure, the design map's
-#: gather and summary, the tables, the PDF and ``all``.
-FIXED_JOBS = 13
-
-
 class CaseList(StrictModel):
     """The cases of a pipeline run: a grid, then extra items.
 
@@ -338,13 +318,6 @@ class CaseList(StrictModel):
         extra = [x.name or case_id(x.steps_per_period or 0, x.method) for x in self.extra]
         return self.grid_ids() + extra
 
-    def grid_steps(self) -> list[int]:
-        """List the grid's step sizes (steps per period) that have cases, each once, in order.
-
-        None without a method: steps and no method make no case, so no figure of a step.
-        """
-        return list(dict.fromkeys(self.grid.steps_per_period)) if self.grid.method else []
-
     def grid_ids(self, steps_per_period: int | None = None) -> list[str]:
         """Ids of the grid's cases, in order; only those of one step size if given."""
         return [
@@ -353,18 +326,6 @@ class CaseList(StrictModel):
             for m in self.grid.method
             if steps_per_period in (None, n)
         ]
-
-    def with_figures(self) -> list[str]:
-        """Ids of the cases that draw figures, in figure order."""
-        return [i for i, drawn in zip(self.ids(), self._figure_flags(), strict=True) if drawn]
-
-    def chunks(self) -> list[list[str]]:
-        """Ids of the cases without figures, in figure order, ``chunk_size`` to a chunk job."""
-        ids = [i for i, drawn in zip(self.ids(), self._figure_flags(), strict=True) if not drawn]
-        return [ids[k : k + self.chunk_size] for k in range(0, len(ids), self.chunk_size)]
-
-    def _figure_flags(self) -> list[bool]:
-        return [self.grid.figures] * len(self.grid_ids()) + [x.figures for x in self.extra]
 
 
 class PaperSettings(StrictModel):
@@ -412,7 +373,7 @@ class OmegaRange(StrictModel):
     start: Frequency = 0.1
     stop: Frequency = 5.0
     num: Annotated[int, Field(ge=1, le=MAX_DESIGN_POINTS)] = 400
-    spacing: Literal["log", "linear"] = "log"
+    spacing: Spacing = "log"
 
     @model_validator(mode="after")
     def _ordered(self) -> OmegaRange:
@@ -617,28 +578,10 @@ class PipelineConfig(StrictModel):
 
     @model_validator(mode="after")
     def _cases_valid(self) -> PipelineConfig:
-        jobs = self.job_count()
-        if jobs > MAX_JOBS:
-            raise ValueError(
-                f"the config makes about {jobs:,} jobs, over the limit of {MAX_JOBS:,}; use "
-                "fewer cases or figures, or a larger cases.chunk_size or studies.design.chunk_size"
-            )
         self.case_list()  # each case within its bounds, with its overrides applied
         if problem := self.studies.design.damping_problem(self.model):
             raise ValueError(f"studies.design: {problem}")
         return self
-
-    def job_count(self) -> int:
-        """Jobs the pipeline makes of this config, counted before any is planned.
-
-        Three per case with figures (simulate, score, draw), one per chunk
-        of the cases without figures, one per design chunk and per step size
-        of the grid, and :data:`FIXED_JOBS` for the studies and the paper
-        (one fewer without the PDF).
-        """
-        drawn, chunks = len(self.cases.with_figures()), len(self.cases.chunks())
-        grid_steps = len(self.cases.grid_steps())
-        return 3 * drawn + chunks + self.studies.design.n_chunks + grid_steps + FIXED_JOBS
 
     def case_list(self) -> dict[str, Case]:
         """Cases by id, in figure order: the grid, then the extra items."""
@@ -667,86 +610,6 @@ class PipelineConfig(StrictModel):
                 raise ValueError(f"{where}: {first}") from None
         return dict(zip(self.cases.ids(), built, strict=True))
 
-    def paper_problem(self) -> str | None:
-        """Why the paper's PDF cannot be built from this config, or None.
-
-        The text discusses the paper's four cases by name and shows their
-        figures, so it needs them unless ``paper.pdf`` is ``never``; each must
-        also be the case the text describes (:meth:`paper_case_difference`),
-        whether it comes from the grid or from an extra item that takes its id.
-        The studies must make the numbers the text quotes.
-        """
-        if self.paper.pdf == "never":
-            return None
-        never = "or set paper: {pdf: never}"
-        cases, drawn = self.case_list(), self.cases.with_figures()
-        for steps in PAPER_STEPS:
-            for method in METHODS:
-                name = case_id(steps, method)
-                if name not in cases:
-                    return (
-                        f"paper.pdf: the paper's text needs case {name} (steps_per_period "
-                        f"{steps}, method {method}, in cases.grid or cases.extra); add it {never}"
-                    )
-                if name not in drawn:
-                    return (
-                        f"paper.pdf: the paper's text shows the figures of case {name}; "
-                        f"set figures: true for it {never}"
-                    )
-                if difference := self.paper_case_difference(cases[name], steps, method):
-                    return (
-                        f"paper.pdf: case {name} is one of the paper's four, but its "
-                        f"{difference}; give it another name (name: ...) {never}"
-                    )
-        for name in ("convergence", "design"):
-            methods = getattr(self.studies, name).method
-            if set(methods) != {"conventional", "improved"}:
-                return (
-                    f"paper.pdf: the paper's text compares both methods in studies.{name}; "
-                    f"set studies.{name}.method: [conventional, improved] {never}"
-                )
-        design = self.studies.design
-        if set(design.forcing) != {"constant", "unbalance"}:
-            return (
-                "paper.pdf: the paper's text compares both forcings of studies.design; set "
-                f"studies.design.forcing: [constant, unbalance] {never}"
-            )
-        if missing := [n for n in PAPER_STEPS if n not in design.steps_per_period]:
-            return (
-                "paper.pdf: the paper's text quotes the design map at steps_per_period "
-                f"{' and '.join(map(str, PAPER_STEPS))}; add {', '.join(map(str, missing))} to "
-                f"studies.design.steps_per_period {never}"
-            )
-        span = self.studies.sensitivity.steps_per_period
-        if not span.start <= min(PAPER_STEPS) <= max(PAPER_STEPS) <= span.stop:
-            return (
-                "paper.pdf: the paper's text places the steps 2 pi/40 and 2 pi/80 in "
-                f"studies.sensitivity; let its steps_per_period span 40 to 80 {never}"
-            )
-        return None
-
-    def paper_case_difference(self, case: Case, steps: int, method: str) -> str | None:
-        """Say how ``case`` differs from the paper case the text describes, or None.
-
-        The text gives its four cases the config's ``model`` (one model for
-        all), the step ``2 pi / steps`` by steps per period, the method and
-        the duration of ``simulation.periods``; the result names the first
-        field that differs, with both values.
-        """
-        for field, value in case.model:
-            if value != (wanted := getattr(self.model, field)):
-                return f"model.{field} is {value!r}, not the config's {wanted!r}"
-        if case.steps_per_period != steps:
-            given = f"T {case.T:g}" if case.steps_per_period is None else case.steps_per_period
-            return f"step is {given}, not steps_per_period {steps}"
-        if case.method != method:
-            return f"method is {case.method}, not {method}"
-        if case.periods != self.simulation.periods:
-            return (
-                f"periods is {case.periods!r}, not simulation.periods {self.simulation.periods!r}"
-            )
-        return None
-
 
 class ConfigError(ValueError):
     """An invalid pipeline configuration; the message names every bad key path."""
@@ -754,6 +617,9 @@ class ConfigError(ValueError):
 
 def load_pipeline_config(values: dict) -> PipelineConfig:
     """Validate a parsed ``config.yaml`` (or a merge of several).
+
+    A run loads it with :func:`piperobot.plan.load_plan`, which also refuses
+    a config of more than :data:`MAX_JOBS` jobs.
 
     Raises
     ------
