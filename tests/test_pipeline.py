@@ -570,7 +570,7 @@ def test_lint_leaves_only_the_documented_warnings(two_builds):
         for line in (out.stdout + out.stderr).splitlines()
         if line.strip().startswith("* ")
     }
-    # both explained in the README
+    # both explained in docs/development.md
     assert warnings == {
         "* Specify a conda environment or container for each rule.:",
         "* Environment variable PYTHONPATH used but not asserted with envvars directive",

@@ -13,10 +13,10 @@ Work is bounded before it starts, by limits that are the same on every
 machine (so a config is valid everywhere or nowhere):
 
 - :data:`MAX_STEPS` full steps per case, counted as the loops take them
-  (:func:`piperobot.numerics.stepping.full_steps`). A sample takes about 200 bytes
-  while a case is stepped (four Python lists of floats, then the columns),
-  and the improved method can add one sample per step, so a case needs at
-  most about 0.8 GB. The bound also keeps T far above the rounding unit of
+  (:func:`piperobot.numerics.stepping.full_steps`). A sample takes about 70
+  bytes at the peak of a case (32 in the loop's four ``array('d')`` buffers,
+  the rest in the columns built from them), and the improved method can add
+  one sample per step, so a case needs at most about 0.3 GB. The bound also keeps T far above the rounding unit of
   t (T >= t_end / MAX_STEPS), so t + T == t cannot happen.
 - :data:`MAX_PERIODS` excitation periods per run: the exact solution locates
   its two switches per period one by one.
