@@ -7,13 +7,8 @@ from hypothesis import strategies as st
 
 from piperobot.config import DesignStudy, ModelParams
 from piperobot.numerics import steady
-from piperobot.numerics.exact import (
-    Phase,
-    _next_switch,
-    iter_phases,
-    solve_exact,
-    velocity_of_phase,
-)
+from piperobot.numerics.exact import solve_exact
+from piperobot.numerics.phases import Moving, Phase, iter_phases, next_switch, phase_ends
 from piperobot.numerics.steady import (
     WEAK_DAMPING,
     drift_exact_last_period,
@@ -138,9 +133,10 @@ def test_mean_velocity_approaches_the_quasi_static_limit(h2, f):
 # ---------------------------------------------------------------------------
 # many points at once
 
-# The batch evaluates the same closed-form phases and locates each switch to
-# machine precision by the same Newton rules, so it differs from the
-# single-point code by rounding only: measured <= 1.3e-13 relative. A drift
+# The batch runs the engine of the single-point code (numerics.phases) on
+# arrays: the same formulas, brackets and Newton rules, with numpy's exp,
+# sin and cos for math's, so it differs from it by rounding only: measured
+# <= 1.3e-13 relative. A drift
 # or velocity near zero (h1 = h2 makes the drift vanish by symmetry) is
 # rounding itself, whose size is set by the terms of the one-period
 # solution, up to the velocity scale |v0| + |f|/w (times P for x), each
@@ -270,59 +266,6 @@ def test_batch_last_switches_where_the_last_period_has_none_of_a_kind(p):
     assert not np.isnan(np.array(got)[:, 1]).any()  # the default model switches both ways
 
 
-phase_floats = st.floats(-50.0, 50.0, **finite)
-
-
-@settings(derandomize=True, max_examples=100, deadline=None)
-@given(
-    st.lists(
-        st.tuples(
-            st.floats(0.05, 20.0),  # omega
-            phase_floats,  # f
-            st.floats(0.0, 100.0),  # t0
-            phase_floats,  # v0
-            st.floats(0.0, 10.0),  # c
-            st.sampled_from([-1.0, 1.0]),  # sign
-            st.floats(0.0, 20.0),  # t - t0
-        ),
-        min_size=1,
-        max_size=6,
-    )
-)
-def test_batch_velocity_has_the_bits_of_velocity_of_phase(rows):
-    # the batch keeps its own copy of the arithmetic, with the t-free
-    # constants computed once per phase: it must give the very same floats
-    omega, f, t0, v0, c, sign, tau = (np.array(column) for column in zip(*rows, strict=True))
-    t = t0 + tau
-    zeros = np.zeros(len(t))
-    walk = steady._Walk(
-        point=np.arange(len(t)),
-        omega=omega,
-        f=f,
-        c_forward=c,
-        c_backward=c,
-        t_end=t,
-        t_query=zeros,
-        t0=t0,
-        x0=zeros,
-        v0=v0,
-        sign=sign,
-        c=c,
-        damping=zeros,
-    )
-    phases = steady._phases(walk)
-    expected = sign * velocity_of_phase(omega, f, t0, v0, c, t)
-    g, slope = steady._signed_velocity_and_slope(phases, t)
-    assert np.array_equal(g, expected)
-    assert np.array_equal(slope, sign * f * np.sin(omega * t) - c * expected)
-    # and on a grid of times, one row per phase
-    grid = t0[:, None] + np.linspace(0.0, 1.0, 5) * tau[:, None]
-    expected = sign[:, None] * velocity_of_phase(
-        omega[:, None], f[:, None], t0[:, None], v0[:, None], c[:, None], grid
-    )
-    assert np.array_equal(steady._signed_velocity(phases, grid), expected)
-
-
 @pytest.mark.parametrize(
     "p",
     [
@@ -390,12 +333,10 @@ def test_batch_below_one_period_and_empty():
 def test_a_velocity_within_rounding_of_zero_is_a_touch_not_a_switch():
     # undamped forward phase: v = v0 + (f/w)(1 - cos wt) is back at v0 at
     # t = P; with v0 = -1e-17, far below the noise rule's 64 ulps of the
-    # scale, the scan of the single-point code sees no sign change, and the
-    # batch, which only looks at t = P/2 and P, must agree
+    # scale, the engine sees no sign change at t = P/2 or P, on floats as on
+    # arrays
     p = ModelParams(h2=0.0)
     phase = Phase(0.0, 0.0, -1e-17, 1, 0.0)
-    assert _next_switch(p, phase, p.period) is None
-    values = dict(omega=p.omega, f=p.f, c_forward=0.0, c_backward=2.0, t_end=p.period)
-    values |= dict(t_query=math.nan, t0=0.0, x0=0.0, v0=phase.v0, sign=1.0, c=0.0, damping=0.0)
-    walk = steady._Walk(point=np.arange(1), **{k: np.array([v]) for k, v in values.items()})
-    assert np.isnan(steady._next_switches(walk)[0])
+    assert next_switch(p, phase, p.period) is None
+    moving = Moving.of(*(np.array([v]) for v in (p.omega, p.f, 0.0, phase.v0, 0.0, 1.0)))
+    assert np.isnan(phase_ends(moving, np.array([p.period]))[0])

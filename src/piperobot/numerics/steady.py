@@ -4,11 +4,12 @@ The displacement does not enter eqs (1)-(2), and the forcing repeats every
 period P = 2*pi/w, so the motion over one period depends on the velocity at
 its start alone: the period map F takes v(kP) to v((k+1)P), and the same
 period also yields the displacement gained, dx(v). Both come from the
-closed-form phases of :mod:`piperobot.numerics.exact` over one period started at
-t = 0. F is increasing (solutions of a one-dimensional equation cannot
-cross), with slope exp(-integral of 2h over the period) in (0, 1] (the
-switches add nothing: at v = 0 the two phases share v' = f sin(wt)). Its
-fixed point, found by a bracketed Newton iteration in a few evaluations,
+closed-form phases of :mod:`piperobot.numerics.phases` over one period
+started at t = 0, walked on floats for one model and on arrays for many.
+F is increasing (solutions of a one-dimensional equation cannot cross),
+with slope exp(-integral of 2h over the period) in (0, 1] (the switches
+add nothing: at v = 0 the two phases share v' = f sin(wt)). Its fixed
+point, found by a bracketed Newton iteration in a few evaluations,
 is the periodic orbit; iterating F from v0 gives the transient.
 :func:`exact_drifts_batch` does the same for many models at once.
 """
@@ -22,12 +23,14 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from piperobot.config import ModelParams
-from piperobot.numerics.exact import (
+from piperobot.numerics.exact import solve_exact
+from piperobot.numerics.model import moves_forward, phase_coefficients
+from piperobot.numerics.phases import (
     NOISE_ULPS,
+    Moving,
     displacement_of_phase,
     iter_phases,
-    phase_state,
-    solve_exact,
+    phase_ends,
     state_of_phase,
 )
 
@@ -95,7 +98,9 @@ def period_map(p: ModelParams, v_start: float) -> PeriodStep:
     ends = [phase.t0 for phase in phases[1:]] + [period]
     damping = sum(phase.c * (end - phase.t0) for phase, end in zip(phases, ends, strict=True))
     last = phases[-1]
-    x_end, v_end = phase_state(p, last.t0, last.x0, last.v0, last.c, period, lib=math)
+    x_end, v_end = state_of_phase(
+        p.omega, p.f, last.t0, last.x0, last.v0, last.c, period, lib=math
+    )
     return PeriodStep(v_end, x_end, math.exp(-damping))
 
 
@@ -269,7 +274,10 @@ class _Points(NamedTuple):
             np.array([getattr(p, name) for p in models], dtype=np.float64)
             for name in ("omega", "f", "h1", "h2", "v0")
         )
-        return cls(omega, f, 2.0 * h2, 2.0 * h1, 2.0 * math.pi / omega, abs(v0) + abs(f) / omega)
+        c_forward, c_backward = phase_coefficients(h1, h2)
+        return cls(
+            omega, f, c_forward, c_backward, 2.0 * math.pi / omega, abs(v0) + abs(f) / omega
+        )
 
     def take(self, rows) -> _Points:
         return _Points(*(a[rows] for a in self))
@@ -281,10 +289,10 @@ class _Points(NamedTuple):
     def starts_forward(self, v: np.ndarray) -> np.ndarray:
         """Whether a period started at velocity ``v`` (one per point) starts forward.
 
-        At rest at t = 0 the force f sin(0) is 0 and its derivative f w gives
-        the direction, as in exact._starts_forward.
+        The direction from rest at t = 0,
+        :func:`~piperobot.numerics.model.moves_forward`, as for one run.
         """
-        return np.where(v != 0.0, v > 0.0, self.f * self.omega > 0.0)
+        return moves_forward(v, self.f, self.omega, 0.0)
 
 
 def exact_drifts_batch(
@@ -386,10 +394,9 @@ def last_switches_batch(
     first_forward = points.starts_forward(v)
     k = np.arange(switches.shape[1])
     into_forward = first_forward[:, None] != (k % 2 == 0)
-    coefficient = np.where(into_forward, points.c_forward[:, None], points.c_backward[:, None])
     start = (periods - 1) * points.period
     found = ~np.isnan(switches)
-    into_backward = coefficient == points.c_backward[:, None]
+    into_backward = ~into_forward
     last = []
     for kind in (into_backward, ~into_backward):
         local = np.where(found & kind, switches, -math.inf).max(axis=1)
@@ -541,7 +548,8 @@ def _walk_phases(
         near = None
         if guess is not None and phase < GUESSED_SWITCHES:
             near = guess[walk.point, phase]
-        t_switch = _next_switches(walk, near)
+        moving = Moving.of(walk.omega, walk.f, walk.t0, walk.v0, walk.c, walk.sign)
+        t_switch = phase_ends(moving, walk.t_end, near)
         if phase < GUESSED_SWITCHES:
             switches[walk.point, phase] = t_switch
         if (t_switch <= walk.t0).any():
@@ -581,129 +589,3 @@ def _state(walk: _Walk, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def _displacement(walk: _Walk, t: np.ndarray) -> np.ndarray:
     """Return x of each point's current phase at its time in ``t``."""
     return displacement_of_phase(walk.omega, walk.f, walk.t0, walk.x0, walk.v0, walk.c, t)
-
-
-def _phases(walk: _Walk) -> tuple[np.ndarray, ...]:
-    """Return what :func:`_signed_velocity` needs of the current phases.
-
-    Besides the phases' own arrays, the constants of
-    :func:`~piperobot.numerics.exact.velocity_of_phase` that do not depend
-    on t: the gain k = f / (c^2 + w^2) and the forced velocity at t0,
-    computed once per phase instead of at every time the root search tries.
-    """
-    w, f, t0, c = walk.omega, walk.f, walk.t0, walk.c
-    k = f / (c * c + w * w)
-    forced_0 = k * (c * np.sin(w * t0) - w * np.cos(w * t0))
-    return w, f, t0, walk.v0, c, walk.sign, k, forced_0
-
-
-def _signed_velocity(phases: tuple[np.ndarray, ...], t: np.ndarray) -> np.ndarray:
-    """Return g = sign * v at ``t``, >= 0 while the phase holds.
-
-    ``phases`` is :func:`_phases` of a walk; ``t`` has one entry or one
-    row per point.
-    """
-    return _signed_velocity_and_sine(phases, t)[0]
-
-
-def _signed_velocity_and_sine(
-    phases: tuple[np.ndarray, ...], t: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Return g at ``t`` and sin(wt), which the slope needs too.
-
-    The arithmetic of :func:`~piperobot.numerics.exact.velocity_of_phase`,
-    operation for operation (a test holds them to the same bits), with its
-    t-free constants taken from ``phases``.
-    """
-    if np.ndim(t) == 2:
-        phases = tuple(a[:, None] for a in phases)
-    w, _, t0, v0, c, sign, k, forced_0 = phases
-    decay = np.exp(-c * (t - t0))
-    sine = np.sin(w * t)
-    forced_t = k * (c * sine - w * np.cos(w * t))
-    return sign * (v0 * decay + (forced_t - forced_0 * decay)), sine
-
-
-def _signed_velocity_and_slope(
-    phases: tuple[np.ndarray, ...], t: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Return g and g' = sign * a = sign * f sin(wt) - c g at ``t`` (one entry per point)."""
-    _, f, _, _, c, sign, _, _ = phases
-    g, sine = _signed_velocity_and_sine(phases, t)
-    return g, sign * f * sine - c * g
-
-
-def _next_switches(walk: _Walk, guess: np.ndarray | None = None) -> np.ndarray:
-    """First time in (t0, t_end] where the velocity of each point's phase changes sign, or NaN.
-
-    With g = sign * v and h = g exp(c (t - t0)), h' = exp(c (t - t0)) sign
-    f sin(wt): h is monotone between consecutive multiples of P/2, where
-    sin(wt) = 0, so g changes sign at most once between them. Its values
-    there and at t_end therefore bracket the first sign change, which the
-    scan of :func:`exact._next_switch` looks for point by point; the
-    bracket is then chosen as there, with the same noise rule, and the
-    root found by the same safeguarded Newton iteration, started at
-    ``guess`` where that lies in the bracket (NaN: no guess).
-    """
-    half = math.pi / walk.omega
-    first = np.floor(walk.t0 / half) + 1.0
-    width = max(1, int((np.ceil(walk.t_end / half) - first).max()) + 1)
-    t_grid = np.minimum((first[:, None] + np.arange(width)) * half[:, None], walk.t_end[:, None])
-    phases = _phases(walk)
-    g_grid = _signed_velocity(phases, t_grid)
-    t_grid = np.concatenate([walk.t0[:, None], t_grid], axis=1)
-    g_grid = np.concatenate([(walk.sign * walk.v0)[:, None], g_grid], axis=1)
-    v_scale = np.abs(walk.v0) + 2.0 * np.abs(walk.f) / np.sqrt(walk.c**2 + walk.omega**2)
-    noise = NOISE_ULPS * EPS * np.maximum(v_scale, np.finfo(np.float64).tiny)
-    bad = g_grid < -noise[:, None]
-    rows = bad.any(axis=1).nonzero()[0]
-    t_switch = np.full(len(walk.t0), math.nan)
-    if not rows.size:
-        return t_switch
-    if len(rows) < len(walk.t0):
-        walk, t_grid, g_grid, bad = walk.take(rows), t_grid[rows], g_grid[rows], bad[rows]
-        phases = tuple(a[rows] for a in phases)
-        guess = None if guess is None else guess[rows]
-    # as exact._first_bracket: from the first value below the noise back
-    # to the last one >= 0 (values between -noise and 0 are a touch)
-    pick, j = np.arange(len(rows)), bad.argmax(axis=1) - 1
-    while (back := (j > 0) & (g_grid[pick, j] < 0.0)).any():
-        j = j - back
-    lo, hi = t_grid[pick, j], t_grid[pick, j + 1]
-    g_lo, g_hi = g_grid[pick, j], g_grid[pick, j + 1]
-    # regula falsi; g(lo) = 0 only for a phase at rest whose first
-    # stretch ends within the noise of zero: start inside, not at rest
-    t = np.where(g_lo > 0.0, lo + g_lo / (g_lo - g_hi) * (hi - lo), lo + 0.5 * (hi - lo))
-    if guess is not None:
-        t = np.where((lo < guess) & (guess < hi), guess, t)
-    t_switch[rows] = _locate_roots(phases, lo, hi, t)
-    return t_switch
-
-
-def _locate_roots(
-    phases: tuple[np.ndarray, ...], lo: np.ndarray, hi: np.ndarray, t: np.ndarray
-) -> np.ndarray:
-    """:func:`exact._locate_root` for each point: the zero of g in [lo, hi], from ``t``.
-
-    Newton's method on the analytic derivative, falling back to bisection
-    whenever a step leaves the bracket; each point stops by the same rules.
-    A point that has stopped keeps its root but stays in the arrays: on a
-    chunk's few hundred points, taking the others apart would cost more
-    numpy calls than the iterations left.
-    """
-    root = t.copy()
-    found = np.zeros(len(t), dtype=bool)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        for _ in range(200):
-            g, dg = _signed_velocity_and_slope(phases, t)
-            lo, hi = np.where(g > 0.0, t, lo), np.where(g < 0.0, t, hi)
-            step = g / dg
-            done = (g == 0.0) | (hi - lo <= 2.0 * np.spacing(hi)) | (abs(step) <= np.spacing(t))
-            np.copyto(root, t, where=done & ~found)
-            found |= done
-            if found.all():
-                return root
-            t_new = t - step
-            t = np.where((lo < t_new) & (t_new < hi), t_new, lo + 0.5 * (hi - lo))
-    np.copyto(root, t, where=~found)
-    return root
