@@ -1,8 +1,9 @@
 """Each idea is written once: a read of the package and the workflow says so.
 
 Line tools see repeated lines; these checks see repeated ideas that look
-different each time: the friction law (4), the reduced step (eqs 9-12), the
-merge rule of the last step, the case id, each output path and each colour.
+different each time: the friction law (4), the direction from rest, the
+phase coefficients, the reduced step (eqs 9-12), the merge rule of the last
+step, the case id, each output path and each colour.
 """
 
 import io
@@ -45,6 +46,10 @@ STRINGS = [text for path in SOURCES for text in _strings(path)]
     "idea, pattern",
     [
         ("law (4): v = 0 and a > 0", r"== 0\.0 \) & \( \w+ > 0\.0"),
+        # the direction from rest: the force's derivative f w cos(wt) where
+        # the force is 0 (or f w alone, its value at t = 0)
+        ("the direction from rest", r"(?:\w+ \. )?f \* (?:\w+ \. )?omega (?:\* \w+ \. cos|>)"),
+        ("the backward coefficient 2 h1", r"2\.0 \* (?:\w+ \. )?h1\b"),
         ("eq (9): the reduced step's length", r"- \w+ / \( \w+ - \w+ \) \* \w+"),
         ("the merge rule of the last step", r"MERGE_FRACTION \*"),
         ("the three figure kinds", r"FIGURE_KINDS ="),

@@ -31,7 +31,7 @@ from piperobot.numerics.methods import (
     loop_samples,
     start_acceleration,
 )
-from piperobot.numerics.model import forward_phase
+from piperobot.numerics.model import forward_phase, phase_coefficients
 
 
 def simulate_batch(
@@ -183,7 +183,7 @@ def _start(cases: Sequence[Case]) -> _Running:
     T, periods, period, f, omega, h1, h2, x0, v0 = np.array(rows, dtype=np.float64).reshape(n, 9).T
     t_end = periods * period  # Case.t_end, operation for operation
     t_query = t_end - period
-    c_forward, c_backward = 2.0 * h2, 2.0 * h1
+    c_forward, c_backward = phase_coefficients(h1, h2)
     a0 = start_acceleration(f, v0, c_forward, c_backward)
     predictor_factor, _, beta_step_squared = newmark_factors(T, np.zeros(n))
     c_table = np.array([c_backward, c_forward])

@@ -17,7 +17,7 @@ import pandas as pd
 
 from piperobot.config import MERGE_FRACTION, Case, ModelParams
 from piperobot.numerics.integrators import newmark_stepper, reduced_step
-from piperobot.numerics.model import forward_phase
+from piperobot.numerics.model import forward_phase, phase_coefficients
 from piperobot.numerics.samples import samples_frame
 
 
@@ -155,7 +155,7 @@ def step_loop(case: Case) -> LoopRecord:
     improved = case.method == "improved"
     T, t_end = case.time_step, case.t_end
     f, omega = p.f, p.omega
-    c_forward, c_backward = 2.0 * p.h2, 2.0 * p.h1
+    c_forward, c_backward = phase_coefficients(p.h1, p.h2)
     full_steps = {True: newmark_stepper(T, c_forward), False: newmark_stepper(T, c_backward)}
     last_start = last_full_start(t_end, T)
 
@@ -230,8 +230,12 @@ def _steps_keeping_sign(step, forward, t, x, v, a, anchor, k, T, last_start, f, 
 
 
 def initial_acceleration(p: ModelParams) -> float:
-    """Acceleration at t = 0 from eq (1), with the coefficient law (4) picks there."""
-    return float(start_acceleration(p.f, p.v0, 2.0 * p.h2, 2.0 * p.h1))
+    """Acceleration at t = 0 from eq (1), with the coefficient law (4) picks there.
+
+    Law (4) (:func:`~piperobot.numerics.model.forward_phase`), as every step of
+    the loops: at v0 = 0 it gives 2 h1, the paper's first-step rule.
+    """
+    return float(start_acceleration(p.f, p.v0, *phase_coefficients(p.h1, p.h2)))
 
 
 def start_acceleration(f, v0, c_forward, c_backward):

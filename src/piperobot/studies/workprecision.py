@@ -48,7 +48,13 @@ from piperobot.metrics import compute_metrics, crossing_times
 from piperobot.numerics.batch import drift_last_period_batch
 from piperobot.numerics.exact import ExactSolution, solve_exact
 from piperobot.numerics.methods import simulate
-from piperobot.numerics.model import forcing, friction_coefficient
+from piperobot.numerics.model import (
+    forcing,
+    friction_coefficient,
+    moves_forward,
+    phase_coefficients,
+)
+from piperobot.numerics.model import rest_direction as _rest_direction
 
 #: Dimension of the first-order system (x, v).
 DIMENSION = 2
@@ -133,11 +139,11 @@ class IvpRun:
 def rest_direction(p: ModelParams, t: float) -> float:
     """Return a number whose sign the velocity takes just after rest at ``t``.
 
-    The acceleration at rest, f sin(w t); where that is zero, its
-    derivative f w cos(w t) (spec section 5).
+    :func:`piperobot.numerics.model.rest_direction` of the model: the
+    acceleration at rest, f sin(w t), or where that is zero its derivative
+    f w cos(w t) (spec section 5).
     """
-    a = float(forcing(p, t))
-    return a if a != 0.0 else p.f * p.omega * math.cos(p.omega * t)
+    return float(_rest_direction(p.f, p.omega, t))
 
 
 def ivp_solve(
@@ -148,14 +154,14 @@ def ivp_solve(
     With ``events``, each segment holds one coefficient and ends at a
     terminal event v = 0 that fires in either direction; the next segment
     starts at the event time from the solver's state there (``y_events``),
-    with v set to exactly 0 and the coefficient that law (4) gives at rest,
-    :func:`piperobot.numerics.model.friction_coefficient` with a = f sin(w t).
-    Where that acceleration is 0 (t = 0 for the paper's data), (4) gives
-    2 h1, the paper's rule for Newmark's first step, but the velocity grows
-    with the sign of the forcing's derivative; a solver that held 2 h1 there
-    would stop on its event at once. So the derivative stands in for a
-    there (:func:`rest_direction`), which picks the phase the exact solution
-    starts with.
+    with v set to exactly 0 and the coefficient of the direction from rest,
+    :func:`piperobot.numerics.model.moves_forward`, the exact solution's
+    rule: law (4) with a = f sin(w t), except where that acceleration is 0
+    (t = 0 for the paper's data). There (4) gives 2 h1, the paper's rule
+    for Newmark's first step, but the velocity grows with the sign of the
+    forcing's derivative; a solver that held 2 h1 there would stop on its
+    event at once. So the derivative stands in for a there
+    (:func:`rest_direction`).
 
     scipy does not skip an event at the start of an integration: with
     g(t0) = v = 0 the first step's sign change (up or down) counts, and the
@@ -208,7 +214,8 @@ def ivp_solve(
         event, coefficient = None, None
         if events:
             start = y0[1] if y0[1] != 0.0 else rest_direction(p, t0)
-            coefficient = friction_coefficient(p, y0[1], start)
+            forward = moves_forward(y0[1], p.f, p.omega, t0)
+            coefficient = phase_coefficients(p.h1, p.h2)[0 if forward else 1]
             event = _counted_event(counts, t0, start)
         coefficients.append(math.nan if coefficient is None else coefficient)
         sol = solve_ivp(
