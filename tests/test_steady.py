@@ -225,9 +225,17 @@ def test_batch_period_map_and_its_switches_equal_the_single_point_ones(starts):
 @settings(derandomize=True, max_examples=60, deadline=None)
 @given(st.lists(batch_models, min_size=1, max_size=6), st.integers(1, 40))
 def test_batch_last_switches_are_those_of_the_whole_solution(models, periods):
+    for expected in assert_last_switches_of_whole_solutions(models, periods):
+        event(f"{sum(math.isnan(t) for t in expected)} kinds without a switch")
+
+
+def assert_last_switches_of_whole_solutions(models, periods):
+    """Check last_switches_batch against solve_exact run by run; return the expected pairs."""
     backward, forward = last_switches_batch(models, periods)
+    pairs = []
     for i, p in enumerate(models):
         expected = solve_exact(p, periods * p.period).last_switches()
+        pairs.append(expected)
         for got, want in zip((backward[i], forward[i]), expected, strict=True):
             assert math.isnan(got) == math.isnan(want), (p, periods)
             if math.isnan(want):
@@ -244,7 +252,35 @@ def test_batch_last_switches_are_those_of_the_whole_solution(models, periods):
             a = abs(p.f * math.sin(p.omega * want))
             tolerance = 1e-14 * periods * p.period + 1e3 * EPS * scale / max(a, 1e-300)
             assert abs(got - want) <= tolerance, (p, periods, got, want)
-        event(f"{sum(math.isnan(t) for t in expected)} kinds without a switch")
+    return pairs
+
+
+weak_models = st.builds(
+    lambda omega, small, other, swap, f, v0: ModelParams(
+        omega=omega,
+        f=f,
+        h1=other if swap else small * omega,
+        h2=small * omega if swap else other,
+        v0=v0,
+    ),
+    omega=st.floats(0.05, 20.0),
+    small=st.one_of(st.just(0.0), st.floats(0.0, WEAK_DAMPING / (2 * math.pi))),  # h * P / w
+    other=st.one_of(st.just(0.0), st.floats(0.0, 5.0)),
+    swap=st.booleans(),
+    f=st.floats(-5.0, 5.0, **finite),
+    v0=st.one_of(st.floats(-3.0, 3.0, **finite), st.just(0.0)),
+)
+
+
+@settings(derandomize=True, max_examples=40, deadline=None)
+@given(st.lists(weak_models, min_size=1, max_size=6), st.integers(1, 40))
+def test_batch_last_switches_of_weakly_damped_runs(models, periods):
+    # read off the last period like the others (no run solved whole for its
+    # weak damping): the iterates of F only accumulate rounding, so the
+    # switches are the whole solution's to the bound of the test above
+    # (measured: at most 12% of it in 800 such runs)
+    assert all(is_weak(p) for p in models)
+    assert_last_switches_of_whole_solutions(models, periods)
 
 
 @pytest.mark.parametrize(
@@ -253,7 +289,7 @@ def test_batch_last_switches_are_those_of_the_whole_solution(models, periods):
         ModelParams(h2=0.0),  # forward for good: touches zero, never switches
         ModelParams(h2=0.0, v0=-0.5),  # one switch into the forward phase, in the first period
         ModelParams(f=0.0, v0=0.3),  # decays without a switch
-        ModelParams(omega=20.0, h1=0.01, h2=0.01),  # weakly damped: solved whole
+        ModelParams(omega=20.0, h1=0.01, h2=0.01),  # weakly damped
         # forced velocity 1e-210 of v0: the whole solution's first phase sees
         # no switch within the noise of v0, a later period would (solved whole)
         ModelParams(omega=0.0625, f=1.3e-211, v0=1.0, h2=2.0),
@@ -262,7 +298,9 @@ def test_batch_last_switches_are_those_of_the_whole_solution(models, periods):
 def test_batch_last_switches_where_the_last_period_has_none_of_a_kind(p):
     got = last_switches_batch([p, ModelParams()], 30)
     expected = solve_exact(p, 30 * p.period).last_switches()
-    assert np.array_equal(np.array(got)[:, 0], expected, equal_nan=True)
+    # the same switches: solved whole, or read off the last period (to the
+    # rounding of absolute time, 1e-14 of 30 periods below)
+    np.testing.assert_allclose(np.array(got)[:, 0], expected, rtol=1e-14, equal_nan=True)
     assert not np.isnan(np.array(got)[:, 1]).any()  # the default model switches both ways
 
 

@@ -360,11 +360,13 @@ def last_switches_batch(
     iteration of :func:`exact_drifts_batch`); its switches are those the
     map finds, moved to absolute time. Where the last period holds no
     switch of a kind the last one lies further back: such runs are solved
-    whole by :func:`solve_exact`, and so are weakly damped ones and those
-    whose forced velocity is within :data:`SWAMPED` rounding units of v0.
-    (The whole solution tells a switch from a touch by the rounding of the
-    velocities of its first phase, which start at v0; a period started
-    later sees the rounding of its own, smaller ones.)
+    whole by :func:`solve_exact`, and so are those whose forced velocity is
+    within :data:`SWAMPED` rounding units of v0. (The whole solution tells a
+    switch from a touch by the rounding of the velocities of its first
+    phase, which start at v0; a period started later sees the rounding of
+    its own, smaller ones: the same rule of the one engine, on other
+    velocities.) Weakly damped runs need no exception: the iterates of F
+    only accumulate rounding, which no 1 - slope divides here.
 
     Parameters
     ----------
@@ -383,7 +385,7 @@ def last_switches_batch(
     v0 = np.array([p.v0 for p in models], dtype=np.float64)
     c_most = np.maximum(points.c_forward, points.c_backward)
     forced = np.abs(points.f) / np.sqrt(c_most**2 + points.omega**2)
-    whole = points.weakly_damped() | (forced <= SWAMPED * EPS * np.abs(v0))
+    whole = forced <= SWAMPED * EPS * np.abs(v0)
     rows = np.flatnonzero(~whole)
     points, v = points.take(rows), v0[rows]
     if periods > 1:
@@ -426,8 +428,10 @@ def _iterate_batch(
         (v_end, _, slope), switches[rows] = _period_maps(points, v[rows], switches[rows])
         step = np.abs(v_end - v[rows])
         v[rows] = v_end
-        # slope < 1: F contracts, there being no weakly damped points here
-        done = _unmoved(step, points.scale) & (step * slope / (1.0 - slope) <= EPS * points.scale)
+        # as _iterate: the estimate of the distance left only where F contracts
+        with np.errstate(divide="ignore", invalid="ignore"):
+            left = step * slope / (1.0 - slope)
+        done = _unmoved(step, points.scale) & (slope < 1.0) & (left <= EPS * points.scale)
         if done.any():
             settled[rows[done]] = True
             rows, points = rows[~done], points.take(~done)
