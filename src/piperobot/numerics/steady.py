@@ -47,9 +47,11 @@ ROUNDING_ULPS = 4
 MAX_ITERATIONS = 200
 EPS = np.finfo(np.float64).eps
 #: exact_drifts_batch leaves a point to exact_drifts when min(h1, h2) * P is
-#: below this: its steady drift depends on the rounding of F (measured: the
-#: batch and the single-point code differ by more than 1e-12 up to 6e-4,
-#: by at most 2e-13 above 1e-3).
+#: below this: its steady drift depends on the rounding of F, which the
+#: floats and the arrays of the one engine round differently (measured with
+#: numerics.phases: the batch and the single-point code differ by up to
+#: 1.7e-9 below 1e-4, 8e-12 up to 1e-3, 8e-13 above), and where the slope
+#: is 1 only the single-point code searches the range of fixed points.
 WEAK_DAMPING = 1e-2
 #: last_switches_batch solves a run whole where its forced velocity
 #: |f| / sqrt(c^2 + w^2) is within this many rounding units of |v0|, a
@@ -300,12 +302,13 @@ def exact_drifts_batch(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Compute :func:`exact_drifts` for many models at once, as arrays.
 
-    The period maps of all points advance together as arrays, each switch
-    bracketed between multiples of P/2 and located by a safeguarded Newton
-    iteration that stops point by point. Points with a weakly damped phase,
-    ``min(h1, h2) * P <`` WEAK_DAMPING, are computed by :func:`exact_drifts`
-    itself: their steady drift is only known to the rounding of F divided
-    by 1 - slope, so only the same arithmetic reproduces it to 1e-12.
+    The period maps of all points advance together as arrays, each phase's
+    end found by the engine of :mod:`piperobot.numerics.phases` on arrays
+    (:func:`~piperobot.numerics.phases.phase_ends`), which stops point by
+    point. Points with a weakly damped phase, ``min(h1, h2) * P <``
+    WEAK_DAMPING, are computed by :func:`exact_drifts` itself: their steady
+    drift is only known to the rounding of F divided by 1 - slope, so only
+    the same arithmetic reproduces it to 1e-12.
 
     Parameters
     ----------
