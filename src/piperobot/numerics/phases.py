@@ -36,13 +36,21 @@ a multiple of P/2, |f| w / (c^2 + w^2), at least 2.5e-13 of the scale
 2 |f| / sqrt(c^2 + w^2), over ten times the band: for every admissible
 model a crossing of the forced motion ends its half period outside it.
 
+The two drivers differ only in where Newton starts inside the bracket:
+on floats, by regula falsi on the cell of a finer grid that holds the sign
+change (:func:`_start_cell`, the scan of the code before this engine, so
+that single runs keep their bits), on arrays by regula falsi on the
+bracket itself or at the previous period's switch time (as the batch code
+before it did). Newton converges to the same root to machine precision
+from either start.
+
 The two arithmetics. ``np.exp``, ``np.sin`` and ``np.cos`` differ from
 ``math``'s in the last bit on a few percent of arguments. Both drivers
 compare the same values with the same rules, and run the same safeguarded
 Newton iteration, which stops at the root to machine precision: a last-bit
-difference in g moves the root by that rounding over |g'|, and can flip a
-comparison only for a value within rounding of 0 or of -noise, where the
-velocity is zero to rounding either way. A period map on arrays therefore
+difference in g (or another start) moves the root by about that rounding
+over |g'|, and can flip a comparison only for a value within rounding of 0
+or of -noise, where the velocity is zero to rounding either way. A period map on arrays therefore
 gives the single run's velocity, displacement and switches to rounding
 (``tests/test_steady.py`` holds them to 1e-12, measured <= 2e-13), except
 where a fixed point divides that rounding by 1 - slope
@@ -51,6 +59,7 @@ where a fixed point divides that rounding by 1 - slope
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -332,11 +341,94 @@ def next_switch(p: ModelParams, phase: Phase, t_end: float) -> float | None:
     """First time in ``(t0, t_end]`` where the velocity of ``phase`` changes sign, or None.
 
     The driver on floats: :func:`bracket_end` and :func:`locate_end` with
-    ``lib`` = :data:`FLOATS`.
+    ``lib`` = :data:`FLOATS`, Newton started on the cell of :func:`_start_cell`.
     """
     ph = Moving.of(p.omega, p.f, phase.t0, phase.v0, phase.c, float(phase.sign), FLOATS)
-    found, lo, hi, g_lo, g_hi = bracket_end(ph, t_end, FLOATS)
-    return float(locate_end(ph, lo, hi, g_lo, g_hi, lib=FLOATS)) if found else None
+    found, lo, hi, _, _ = bracket_end(ph, t_end, FLOATS)
+    if not found:
+        return None
+    lo, hi = _start_cell(ph, lo, hi, t_end)
+    g_lo, g_hi = ph.signed_velocity(lo, FLOATS)[0], ph.signed_velocity(hi, FLOATS)[0]
+    if g_lo <= 0.0:
+        # a phase at rest whose first cell holds its end: it rises (g' > 0)
+        # before it falls back through zero, so start from the maximum between
+        lo = _bisect(lambda t: ph.signed_velocity_and_slope(t, FLOATS)[1] < 0.0, lo, hi)
+        g_lo = ph.signed_velocity(lo, FLOATS)[0]
+    return float(locate_end(ph, lo, hi, g_lo, g_hi, lib=FLOATS))
+
+
+#: The cells the floats driver starts Newton on: this many a period.
+START_CELLS_PER_PERIOD = 64
+
+
+def _start_cell(ph: Moving, lo: float, hi: float, t_end: float) -> tuple[float, float]:
+    """Return the cell of the start grid inside the bracket ``(lo, hi)`` where g changes sign.
+
+    The start grid is the scan of the code before this engine, which the
+    floats driver keeps as its Newton start so that its roots (and every
+    output of ``solve_exact``) keep their bits: START_CELLS_PER_PERIOD
+    points a period from t0, restarted each period, and in a phase's first
+    period also the times 1/c, 2/c, ..., 40/c where the exponential is
+    faster than the spacing. The bracket still decides whether and where
+    the phase ends; the grid only narrows it, by bisection on the sign of g
+    (about six evaluations): regula falsi on a 64th of a period starts
+    Newton within a few steps of the root.
+    """
+    w, c, t0 = ph.omega, ph.c, ph.t0
+    coarse = 2.0 * math.pi / w / START_CELLS_PER_PERIOD
+    tau = coarse * np.arange(1, START_CELLS_PER_PERIOD + 1)
+    span = float(tau[-1])
+    t_lo = t0
+    while t_lo + span <= lo:  # periods of the grid wholly before the bracket
+        t_lo = t_lo + span
+    points: list[float] = []
+    while True:
+        offsets = tau
+        if t_lo == t0 and c * coarse > 1.0:
+            fine = np.arange(1, 41) / c
+            offsets = np.union1d(fine[fine < tau[-1]], tau)
+        grid = t_lo + np.concatenate(([0.0], offsets))
+        if grid[-1] >= t_end:
+            grid = np.append(grid[grid < t_end], t_end)
+        points += grid.tolist()[1 if points else 0 :]
+        if grid[-1] >= min(hi, t_end):
+            break
+        t_lo = float(grid[-1])
+    # bisect for the cell of the grid where g changes sign, between the
+    # grid points around the bracket (lo itself where g < 0 at the one before)
+    left = bisect.bisect_right(points, lo) - 1  # the grid is sorted
+    right = bisect.bisect_left(points, hi)
+    if ph.signed_velocity(points[left], FLOATS)[0] < 0.0:
+        points[left] = lo
+    while right - left > 1:
+        middle = (left + right) // 2
+        if ph.signed_velocity(points[middle], FLOATS)[0] >= 0.0:
+            left = middle
+        else:
+            right = middle
+    start, end = points[left], points[right]
+    slope_start, slope_end = (ph.signed_velocity_and_slope(t, FLOATS)[1] for t in (start, end))
+    if slope_start < 0.0 < slope_end:
+        # g falls through zero to a minimum inside the cell and rises again
+        # (as it does past a zero of the force): end the cell at the minimum
+        bottom = _bisect(lambda t: ph.signed_velocity_and_slope(t, FLOATS)[1] > 0.0, start, end)
+        if ph.signed_velocity(bottom, FLOATS)[0] < -touch_band(ph, FLOATS):
+            return start, bottom
+    if end > hi and ph.signed_velocity(end, FLOATS)[0] >= 0.0:
+        end = hi  # back above zero past the bracket: end at the bracket
+    return start, end
+
+
+def _bisect(is_right, lo: float, hi: float) -> float:
+    """Boundary of a predicate that is False at ``lo`` and True at ``hi``."""
+    while True:
+        middle = lo + 0.5 * (hi - lo)
+        if middle <= lo or middle >= hi:
+            return hi
+        if is_right(middle):
+            hi = middle
+        else:
+            lo = middle
 
 
 def iter_phases(p: ModelParams, t_end: float, x0: float, v0: float) -> Iterator[Phase]:
