@@ -115,6 +115,25 @@ def test_last_switches_tell_the_directions_apart_when_h1_equals_h2(h):
     np.testing.assert_allclose(batch, [backward, forward], rtol=1e-12)
 
 
-def test_touch_band_is_the_noise_of_the_velocity_scale():
+def test_touch_band_is_the_noise_of_the_velocity_terms():
     ph = Moving.of(1.0, 2.0, 0.0, -3.0, 0.0, -1.0, lib=FLOATS)
-    assert touch_band(ph, FLOATS) == 64 * EPS * (3.0 + 2 * 2.0)
+    assert touch_band(ph, 5.0, FLOATS) == 64 * EPS * (3.0 + 2 * 2.0)
+    # the start's term decays with the phase, the forced one stays
+    damped = Moving.of(1.0, 2.0, 0.0, -3.0, 1e3, -1.0, lib=FLOATS)
+    forced = 4.0 / math.sqrt(1e6 + 1.0)
+    assert touch_band(damped, 0.0, FLOATS) == pytest.approx(64 * EPS * (3.0 + forced))
+    assert touch_band(damped, 1.0, FLOATS) == pytest.approx(64 * EPS * forced)
+
+
+def test_a_crossing_of_the_forced_motion_is_not_hidden_by_the_start():
+    # h1 / w = 1e9 from v0 = -2.7: the start's velocity dies within 1e-9 of
+    # a period, the forced one, (f/c) sin(wt - lag), crosses zero just after
+    # each zero of the force and is only f w / c^2 there: far below the
+    # rounding of v0, far above that of the forced motion. Every half period
+    # holds a switch (a band kept at v0's size once hid them all)
+    p = ModelParams(omega=1.0, f=3.0, h1=1e9, h2=5e8, v0=-2.7)
+    solution = solve_exact(p, 3 * p.period)
+    assert len(solution.switch_times) >= 5
+    t = np.linspace(0.0, solution.t_end, 20001)
+    _, v, _ = solution(t)
+    assert np.all(solution.signs[solution.phase_index(t)] * v >= -1e-3 * p.f / (2 * p.h1))

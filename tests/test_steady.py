@@ -283,6 +283,25 @@ def test_batch_last_switches_of_weakly_damped_runs(models, periods):
     assert_last_switches_of_whole_solutions(models, periods)
 
 
+swamped_models = st.builds(
+    ModelParams,
+    omega=st.floats(0.03, 10.0),
+    f=st.builds(lambda sign, e: sign * 10.0**e, st.sampled_from([-1.0, 1.0]), st.floats(-250, -3)),
+    h1=st.floats(0.0, 5.0),
+    h2=st.floats(0.0, 5.0),
+    v0=st.floats(0.1, 3.0) | st.floats(-3.0, -0.1),
+)
+
+
+@settings(derandomize=True, max_examples=40, deadline=None)
+@given(st.lists(swamped_models, min_size=1, max_size=6), st.integers(1, 40))
+def test_batch_last_switches_of_runs_whose_force_is_far_below_v0(models, periods):
+    # the forced velocity down to 1e-250 of v0: the whole solution switches
+    # once v0's velocity has decayed below it, as the period map does (the
+    # touch band decays with it), so no such run is solved whole
+    assert_last_switches_of_whole_solutions(models, periods)
+
+
 @pytest.mark.parametrize(
     "p",
     [
@@ -290,8 +309,8 @@ def test_batch_last_switches_of_weakly_damped_runs(models, periods):
         ModelParams(h2=0.0, v0=-0.5),  # one switch into the forward phase, in the first period
         ModelParams(f=0.0, v0=0.3),  # decays without a switch
         ModelParams(omega=20.0, h1=0.01, h2=0.01),  # weakly damped
-        # forced velocity 1e-210 of v0: the whole solution's first phase sees
-        # no switch within the noise of v0, a later period would (solved whole)
+        # forced velocity 1e-210 of v0: it switches once v0's velocity has
+        # decayed below it, in the whole solution as in a later period
         ModelParams(omega=0.0625, f=1.3e-211, v0=1.0, h2=2.0),
     ],
 )

@@ -27,14 +27,18 @@ the values of g at t0, at the multiples of P/2 after it and at t_end. The
 bracket is read off those values alone, whatever c, w and the length of
 the phase (no scan spacing to choose, no dip between scan points to look
 for). The one value read as no change is one in the band [-noise, 0) of
-:func:`touch_band`, NOISE_ULPS rounding units of the phase's velocity
-scale: rounding cannot tell such a velocity from zero, and with it or
-without a switch there the motions differ by about that rounding (a touch,
-such as the undamped forward phase's v = (f/w)(1 - cos wt) at t = P). The
-bound h / w <= MAX_DAMPING of the configuration keeps the forced velocity at
-a multiple of P/2, |f| w / (c^2 + w^2), at least 2.5e-13 of the scale
-2 |f| / sqrt(c^2 + w^2), over ten times the band: for every admissible
-model a crossing of the forced motion ends its half period outside it.
+:func:`touch_band`, NOISE_ULPS rounding units of the size of the
+velocity's terms there: rounding cannot tell such a velocity from zero, and
+with it or without a switch there the motions differ by about that rounding
+(a touch, such as the undamped forward phase's v = (f/w)(1 - cos wt) at
+t = P). A crossing of the forced motion leaves it below zero up to the
+next multiple of P/2, where it is still |f| w / (c^2 + w^2) (the forced
+motion lags the force): the bound h / w <= MAX_DAMPING of the
+configuration keeps that at least 2.5e-13 of the forced scale
+2 |f| / sqrt(c^2 + w^2), over ten times the band once the start's term
+has decayed (within the phase's first few 1/c, the band with it), so for
+every admissible model such a crossing ends its half period outside the
+band.
 
 The two drivers differ only in where Newton starts inside the bracket:
 on floats, by regula falsi on the cell of a finer grid that holds the sign
@@ -230,13 +234,21 @@ class Moving(NamedTuple):
         return g, self.sign * self.f * sine - self.c * g
 
 
-def touch_band(ph: Moving, lib=np):
-    """Size of the band [-noise, 0) of g that counts as a touch of zero, not a switch.
+def touch_band(ph: Moving, t, lib=np):
+    """Size of the band [-noise, 0) of g at ``t`` that counts as a touch of zero, not a switch.
 
-    NOISE_ULPS rounding units of the phase's velocity scale, |v0| plus twice
-    the forced amplitude |f| / sqrt(c^2 + w^2).
+    NOISE_ULPS rounding units of the size of the terms of the velocity at
+    ``t``: the start's |v0| exp(-c tau), tau = t - t0, times 1 + c tau (the
+    rounding of its exponent), and twice the forced amplitude
+    |f| / sqrt(c^2 + w^2). The start's term decays (it is at most its size
+    at t0, where the scan of the code before this engine held it all
+    along): where it dominated the rounding at t0 it no longer hides a
+    crossing of the forced motion later, at a multiple of P/2 (module
+    docstring).
     """
-    scale = abs(ph.v0) + 2.0 * abs(ph.f) / lib.sqrt(ph.c * ph.c + ph.omega * ph.omega)
+    exponent = ph.c * (t - ph.t0)
+    start = abs(ph.v0) * lib.exp(-exponent) * (1.0 + exponent)
+    scale = start + 2.0 * abs(ph.f) / lib.sqrt(ph.c * ph.c + ph.omega * ph.omega)
     return NOISE_ULPS * EPS * lib.maximum(scale, TINY)
 
 
@@ -254,7 +266,6 @@ def bracket_end(ph: Moving, t_end, lib=np):
         Whether a sign change was found, the bracket and g at its ends
         (``hi`` and ``g_hi`` NaN where none was).
     """
-    noise = touch_band(ph, lib)
     half = math.pi / ph.omega
     column = lib.floor(ph.t0 / half) + 1.0  # the next multiple of P/2, counted in P/2
     lo, g_lo = ph.t0, ph.sign * ph.v0  # >= 0: a phase starts at rest or moving its way
@@ -264,6 +275,7 @@ def bracket_end(ph: Moving, t_end, lib=np):
     while lib.any(looking):
         t = lib.minimum(column * half, t_end)
         g = ph.signed_velocity(t, lib)[0]
+        noise = touch_band(ph, t, lib)
         crossed = looking & (g < -noise)
         hi, g_hi = lib.where(crossed, t, hi), lib.where(crossed, g, g_hi)
         moving = looking & (g >= 0.0)
@@ -412,7 +424,8 @@ def _start_cell(ph: Moving, lo: float, hi: float, t_end: float) -> tuple[float, 
         # g falls through zero to a minimum inside the cell and rises again
         # (as it does past a zero of the force): end the cell at the minimum
         bottom = _bisect(lambda t: ph.signed_velocity_and_slope(t, FLOATS)[1] > 0.0, start, end)
-        if ph.signed_velocity(bottom, FLOATS)[0] < -touch_band(ph, FLOATS):
+        # (by the band at t0, as the scan did)
+        if ph.signed_velocity(bottom, FLOATS)[0] < -touch_band(ph, t0, FLOATS):
             return start, bottom
     if end > hi and ph.signed_velocity(end, FLOATS)[0] >= 0.0:
         end = hi  # back above zero past the bracket: end at the bracket

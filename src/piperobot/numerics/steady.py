@@ -26,7 +26,6 @@ from piperobot.config import ModelParams
 from piperobot.numerics.exact import solve_exact
 from piperobot.numerics.model import moves_forward, phase_coefficients
 from piperobot.numerics.phases import (
-    NOISE_ULPS,
     Moving,
     displacement_of_phase,
     iter_phases,
@@ -53,10 +52,6 @@ EPS = np.finfo(np.float64).eps
 #: 1.7e-9 below 1e-4, 8e-12 up to 1e-3, 8e-13 above), and where the slope
 #: is 1 only the single-point code searches the range of fixed points.
 WEAK_DAMPING = 1e-2
-#: last_switches_batch solves a run whole where its forced velocity
-#: |f| / sqrt(c^2 + w^2) is within this many rounding units of |v0|, a
-#: thousand times NOISE_ULPS: there a switch may lie within the noise of v0.
-SWAMPED = 1e3 * NOISE_ULPS
 #: The batch code keeps this many switch times of a period as first guesses
 #: for the next (a settled motion switches twice a period).
 GUESSED_SWITCHES = 4
@@ -363,13 +358,12 @@ def last_switches_batch(
     iteration of :func:`exact_drifts_batch`); its switches are those the
     map finds, moved to absolute time. Where the last period holds no
     switch of a kind the last one lies further back: such runs are solved
-    whole by :func:`solve_exact`, and so are those whose forced velocity is
-    within :data:`SWAMPED` rounding units of v0. (The whole solution tells a
-    switch from a touch by the rounding of the velocities of its first
-    phase, which start at v0; a period started later sees the rounding of
-    its own, smaller ones: the same rule of the one engine, on other
-    velocities.) Weakly damped runs need no exception: the iterates of F
-    only accumulate rounding, which no 1 - slope divides here.
+    whole by :func:`solve_exact`. No other run needs to be: the whole
+    solution and the map find their switches by the same engine, whose
+    touch band follows the decay of the start's velocity (a forced motion
+    far below the rounding of v0 switches in both), and the iterates of F
+    only accumulate rounding, which no 1 - slope divides here (weakly
+    damped runs included).
 
     Parameters
     ----------
@@ -385,12 +379,7 @@ def last_switches_batch(
         with 2h = 2 h1) and into the forward one; NaN where there is none.
     """
     points = _Points.of(models)
-    v0 = np.array([p.v0 for p in models], dtype=np.float64)
-    c_most = np.maximum(points.c_forward, points.c_backward)
-    forced = np.abs(points.f) / np.sqrt(c_most**2 + points.omega**2)
-    whole = forced <= SWAMPED * EPS * np.abs(v0)
-    rows = np.flatnonzero(~whole)
-    points, v = points.take(rows), v0[rows]
+    v = np.array([p.v0 for p in models], dtype=np.float64)
     if periods > 1:
         v = _iterate_batch(points, v, periods - 1)[0]
     switches = _period_maps(points, v)[1]
@@ -406,9 +395,8 @@ def last_switches_batch(
     for kind in (into_backward, ~into_backward):
         local = np.where(found & kind, switches, -math.inf).max(axis=1)
         last.append(np.where(local > -math.inf, start + local, math.nan))
-    backward, forward = (np.full(len(models), math.nan) for _ in range(2))
-    backward[rows], forward[rows] = last
-    missing = np.flatnonzero(np.isnan(backward) | np.isnan(forward) | whole)
+    backward, forward = last
+    missing = np.flatnonzero(np.isnan(backward) | np.isnan(forward))
     for i in missing.tolist():
         p = models[i]
         backward[i], forward[i] = solve_exact(p, periods * p.period).last_switches()
