@@ -14,6 +14,7 @@ from piperobot.numerics.phases import (
     Phase,
     bracket_end,
     next_switch,
+    past_start,
     phase_ends,
     touch_band,
 )
@@ -137,3 +138,15 @@ def test_a_crossing_of_the_forced_motion_is_not_hidden_by_the_start():
     t = np.linspace(0.0, solution.t_end, 20001)
     _, v, _ = solution(t)
     assert np.all(solution.signs[solution.phase_index(t)] * v >= -1e-3 * p.f / (2 * p.h1))
+
+
+def test_a_phase_that_ends_at_its_start_ends_one_unit_later_on_floats_and_arrays():
+    t0 = 1e6
+    assert past_start(t0, t0, 3, FLOATS) == (math.nextafter(t0, math.inf), 4)
+    assert past_start(t0 + 1.0, t0, 3, FLOATS) == (t0 + 1.0, 0)
+    ends, stalled = past_start(
+        np.array([t0, t0 + 1.0, math.nan]), np.full(3, t0), np.array([3.0, 3.0, 3.0])
+    )
+    assert ends[0] == math.nextafter(t0, math.inf) and ends[1] == t0 + 1.0
+    assert math.isnan(ends[2])  # no end: passes, and resets the count
+    assert stalled.tolist() == [4.0, 0.0, 0.0]

@@ -110,6 +110,7 @@ FLOATS = SimpleNamespace(
     minimum=min,
     maximum=max,
     spacing=math.ulp,  # np.spacing of the times (>= 0) the engine asks it of
+    nextafter=math.nextafter,
     isnan=math.isnan,
     any=bool,
     divide=_divide,
@@ -334,6 +335,22 @@ def phase_ends(ph: Moving, t_end: np.ndarray, guess: np.ndarray | None = None) -
     return t_switch
 
 
+def past_start(t_switch, t0, stalled, lib=np):
+    """Return the end of a phase made to lie past its start, and the stalled phases in a row.
+
+    Under strong damping a switch can fall within 1/(2h) of a zero of the
+    forcing, which t cannot resolve: a phase whose end is not past its start
+    ends one rounding unit of t later instead, and ``stalled`` (the count of
+    such phases in a row before this one) grows by one; any other end
+    resets it. NaN (no end) passes. The walks give up beyond
+    MAX_STALLED_PHASES.
+    """
+    short = t_switch <= t0
+    return lib.where(short, lib.nextafter(t0, math.inf), t_switch), lib.where(
+        short, stalled + 1, 0
+    )
+
+
 @dataclass(frozen=True)
 class Phase:
     """A stretch of constant coefficient ``c`` starting at ``(t0, x0, v0)``.
@@ -473,16 +490,9 @@ def iter_phases(p: ModelParams, t_end: float, x0: float, v0: float) -> Iterator[
     yield phase
     stalled = 0
     while (t_switch := next_switch(p, phase, t_end)) is not None:
-        if not t_switch > phase.t0:
-            # the phase is shorter than the rounding unit of t: under strong
-            # damping a switch falls within 1/(2h) of a zero of the forcing,
-            # which t cannot resolve. It ends one unit later instead.
-            stalled += 1
-            if stalled > MAX_STALLED_PHASES:
-                raise RuntimeError(f"exact solution: no progress past t = {phase.t0!r} ({p})")
-            t_switch = math.nextafter(phase.t0, math.inf)
-        else:
-            stalled = 0
+        t_switch, stalled = past_start(t_switch, phase.t0, stalled, FLOATS)
+        if stalled > MAX_STALLED_PHASES:
+            raise RuntimeError(f"exact solution: no progress past t = {phase.t0!r} ({p})")
         x_switch = displacement_of_phase(
             p.omega, p.f, phase.t0, phase.x0, phase.v0, phase.c, t_switch, lib=math
         )

@@ -26,9 +26,11 @@ from piperobot.config import ModelParams
 from piperobot.numerics.exact import solve_exact
 from piperobot.numerics.model import moves_forward, phase_coefficients
 from piperobot.numerics.phases import (
+    MAX_STALLED_PHASES,
     Moving,
     displacement_of_phase,
     iter_phases,
+    past_start,
     phase_ends,
     state_of_phase,
 )
@@ -498,6 +500,7 @@ class _Walk(NamedTuple):
     sign: np.ndarray
     c: np.ndarray
     damping: np.ndarray  # integral of c over the phases so far
+    stalled: np.ndarray  # phases in a row that ended at their start (phases.past_start)
 
     def take(self, rows) -> _Walk:
         return _Walk(*(a[rows] for a in self))
@@ -535,6 +538,7 @@ def _walk_phases(
         sign=np.where(forward, 1.0, -1.0),
         c=np.where(forward, points.c_forward, points.c_backward),
         damping=zeros,
+        stalled=zeros,
     )
     x_end, v_end, damping, x_query = (np.full(n, math.nan) for _ in range(4))
     switches = np.full((n, GUESSED_SWITCHES), math.nan)
@@ -544,11 +548,12 @@ def _walk_phases(
         if guess is not None and phase < GUESSED_SWITCHES:
             near = guess[walk.point, phase]
         moving = Moving.of(walk.omega, walk.f, walk.t0, walk.v0, walk.c, walk.sign)
-        t_switch = phase_ends(moving, walk.t_end, near)
+        t_switch, stalled = past_start(phase_ends(moving, walk.t_end, near), walk.t0, walk.stalled)
+        if (stalled > MAX_STALLED_PHASES).any():
+            raise RuntimeError("exact solution: a phase that makes no progress")
+        walk = walk._replace(stalled=stalled)
         if phase < GUESSED_SWITCHES:
             switches[walk.point, phase] = t_switch
-        if (t_switch <= walk.t0).any():
-            raise RuntimeError("exact solution: a switch that makes no progress")
         switched = ~np.isnan(t_switch)
         t_stop = np.where(switched, t_switch, walk.t_end)
         walk = walk._replace(damping=walk.damping + walk.c * (t_stop - walk.t0))
