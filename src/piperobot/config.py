@@ -16,8 +16,9 @@ machine (so a config is valid everywhere or nowhere):
   (:func:`piperobot.numerics.stepping.full_steps`). A sample takes about 70
   bytes at the peak of a case (32 in the loop's four ``array('d')`` buffers,
   the rest in the columns built from them), and the improved method can add
-  one sample per step, so a case needs at most about 0.3 GB. The bound also keeps T far above the rounding unit of
-  t (T >= t_end / MAX_STEPS), so t + T == t cannot happen.
+  one sample per step, so a case needs at most about 0.3 GB. The bound also
+  keeps T far above the rounding unit of t (T >= t_end / MAX_STEPS), so
+  t + T == t cannot happen.
 - :data:`MAX_PERIODS` excitation periods per run: the exact solution locates
   its two switches per period one by one.
 - :data:`MAX_SAMPLES` samples of the exact solution written by one run.
