@@ -7,6 +7,7 @@ from hypothesis import strategies as st
 
 from piperobot.config import ModelParams
 from piperobot.numerics.exact import solve_exact
+from piperobot.numerics.model import rest_direction
 from piperobot.numerics.phases import (
     EPS,
     FLOATS,
@@ -21,14 +22,27 @@ from piperobot.numerics.phases import (
 from piperobot.numerics.steady import last_switches_batch
 
 finite = dict(allow_nan=False, allow_infinity=False, allow_subnormal=False)
+# A phase starts where the engine starts one: at a switch (v0 = 0, any t0),
+# or with any v0 at the start of a run or of a period (t0 a multiple of P,
+# where the forcing is zero). A tiny v0 at a time of nonzero forcing is no
+# start any caller makes: there the floats driver may take the start itself
+# for the end (g(t0) is within rounding of zero), where the arrays find the
+# later one.
 phases = st.tuples(
     st.floats(0.05, 20.0),  # omega
     st.one_of(st.floats(-50.0, 50.0, **finite), st.just(0.0)),  # f
-    st.floats(0.0, 100.0),  # t0
-    st.one_of(st.floats(0.0, 50.0, **finite), st.just(0.0)),  # |v0|
+    st.one_of(st.floats(0.0, 100.0), st.integers(0, 30)),  # t0, or t0 / P where an int
+    st.one_of(st.floats(0.0, 50.0, **finite), st.just(0.0)),  # |v0| at a period's start
     st.one_of(st.floats(0.0, 10.0), st.just(0.0)),  # c
     st.sampled_from([-1.0, 1.0]),  # sign
     st.floats(0.1, 3.0),  # (t_end - t0) / P
+).map(
+    lambda r: (
+        r[0],
+        r[1],
+        *((r[2] * 2 * math.pi / r[0], r[3]) if isinstance(r[2], int) else (r[2], 0.0)),
+        *r[4:],
+    )
 )
 
 
@@ -38,10 +52,12 @@ def test_the_engine_on_floats_and_on_arrays_finds_the_same_ends(rows):
     # one code, two arithmetics (math for floats, numpy for arrays): the same
     # brackets and roots to rounding. A root moves by the rounding of g over
     # |g'| = |a|; g is known to a few ulps of its scale (1e3 below), t to a
-    # few ulps of itself. A touch-like double root (a ~ 0) is located to
-    # sqrt(eps) only, hence the cap at 1e-8 of the period.
+    # few ulps of itself.
     columns = [np.array(column) for column in zip(*rows, strict=True)]
     omega, f, t0, speed, c, sign, length = columns
+    # at rest the sign is the direction from rest, as every caller takes it
+    rest = rest_direction(f, omega, t0)
+    sign = np.where((speed == 0.0) & (rest != 0.0), np.sign(rest), sign)
     v0 = sign * speed
     t_end = t0 + length * 2 * math.pi / omega
     on_arrays = phase_ends(Moving.of(omega, f, t0, v0, c, sign), t_end)
@@ -56,8 +72,15 @@ def test_the_engine_on_floats_and_on_arrays_finds_the_same_ends(rows):
         assert t0[i] <= on_floats <= t_end[i]
         scale = abs(v0[i]) + abs(f[i]) / omega[i]
         a = abs(f[i] * math.sin(omega[i] * on_floats))
-        tolerance = 16 * math.ulp(on_floats) + 1e3 * EPS * scale / max(a, 1e-300)
-        tolerance = min(tolerance, 1e-8 * 2 * math.pi / omega[i] + 16 * math.ulp(on_floats))
+        # below the normal floats g carries an absolute rounding of 2**-1074 too
+        rounding = 1e3 * max(EPS * scale, 2.0**-1074)
+        # a simple root moves by rounding / |g'|; a near-double one (g' = a ~ 0)
+        # by sqrt(2 rounding / |g''|), g'' ~ f w cos(wt): scale-free bounds, so a
+        # tiny model (f = 1e-300) is held as tightly as f = 1
+        curvature = abs(f[i] * omega[i] * math.cos(omega[i] * on_floats))
+        simple = rounding / a if a > 0 else math.inf
+        double = math.sqrt(2 * rounding / curvature) if curvature > 0 else math.inf
+        tolerance = 16 * math.ulp(on_floats) + min(simple, double)
         assert abs(on_floats - on_arrays[i]) <= tolerance, (rows[i], on_floats, on_arrays[i])
 
 

@@ -264,7 +264,8 @@ weak_models = st.builds(
         v0=v0,
     ),
     omega=st.floats(0.05, 20.0),
-    small=st.one_of(st.just(0.0), st.floats(0.0, WEAK_DAMPING / (2 * math.pi))),  # h * P / w
+    # h * P / w, below the bound (is_weak's <) by more than the rounding of h * P
+    small=st.one_of(st.just(0.0), st.floats(0.0, 0.999 * WEAK_DAMPING / (2 * math.pi))),
     other=st.one_of(st.just(0.0), st.floats(0.0, 5.0)),
     swap=st.booleans(),
     f=st.floats(-5.0, 5.0, **finite),
