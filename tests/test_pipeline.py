@@ -34,7 +34,7 @@ from piperobot.baseline import compare_metrics, read_metrics_table
 from piperobot.cli import main
 from piperobot.config import PAPER_CASES, PipelineConfig, config_schema
 from piperobot.configfile import load_config_files, plan_config_files
-from piperobot.jobs import FINAL_LOG_MARK
+from piperobot.latex.pdf import FINAL_LOG_MARK
 from piperobot.outputs import figure_numbers, study_figure_names
 from piperobot.plan import builds_pdf
 

@@ -1,6 +1,7 @@
 """Compile paper/main.tex with latexmk against results/; copy the PDF out."""
 
-from piperobot.jobs import build_pdf, job_log
+from piperobot.jobs import job_log
+from piperobot.latex.pdf import build_pdf
 from piperobot.outputs import RESULTS
 
 with job_log(snakemake.log[0], "build_paper") as log:
