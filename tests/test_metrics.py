@@ -11,11 +11,11 @@ from piperobot.metrics import (
     METRIC_NAMES,
     compute_metrics,
     crossing_times,
-    last_switch_offsets,
     metrics_frame,
 )
 from piperobot.numerics.exact import exact_samples, solve_exact
 from piperobot.numerics.methods import simulate
+from piperobot.studies.sensitivity import last_switch_offsets
 
 
 def test_metric_names_are_exactly_the_documented_ones():

@@ -159,53 +159,6 @@ def crossing_times(samples: pd.DataFrame) -> np.ndarray:
     return np.sort(np.concatenate((inserted, between)))
 
 
-def last_switch_offsets(exact: ExactSolution, T: float) -> tuple[float, float]:
-    """Where the last switches of the exact solution fall inside steps of length ``T`` from 0.
-
-    A conventional run's steps end at the multiples of T (the last one
-    aside). A step that holds a switch keeps the old coefficient from the
-    switch to its end, for (1 - offset) T, with offset the switch's position
-    in its step as a fraction of T.
-
-    Parameters
-    ----------
-    exact : ExactSolution
-        The exact solution of the run.
-    T : float
-        The time step.
-
-    Returns
-    -------
-    tuple of float
-        The offset in [0, 1) of the last switch into the backward phase
-        (v turns negative, 2h = 2 h1) and of the last one into the forward
-        phase; NaN where there is none.
-    """
-    backward, forward = exact.last_switches()
-    return step_offset(backward, T), step_offset(forward, T)
-
-
-def step_offset(t: float, T: float) -> float:
-    """Position of time ``t`` inside its step, steps of length ``T`` counted from 0.
-
-    Parameters
-    ----------
-    t : float
-        A time, or NaN.
-    T : float
-        The step length.
-
-    Returns
-    -------
-    float
-        The offset in [0, 1) of ``t`` in its step, as a fraction of T; NaN for NaN.
-    """
-    if math.isnan(t):
-        return math.nan
-    steps = t / T
-    return float(steps - math.floor(steps))
-
-
 #: A sample lies on the friction law when |P - 2h v| is at most this fraction
 #: of the largest |P| of its run: rounding leaves about 1e-16 of it, the
 #: smallest defect of a switch in the studies is about 1e-6.

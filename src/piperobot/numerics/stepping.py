@@ -1,4 +1,4 @@
-"""The last-step merge rule of the stepping loops, in one place (a leaf: no package imports).
+"""The steps of a run: the last-step merge rule, in one place (a leaf: no package imports).
 
 Every loop takes full steps of length T and shortens the last one to end at
 t_end. A full step that would stop closer than :data:`MERGE_FRACTION` of T
@@ -6,7 +6,8 @@ short of t_end is merged into the last step, so rounding in t never leaves a
 vanishing last step. The loops of :mod:`piperobot.numerics.methods` and
 :mod:`piperobot.numerics.batch` stop their full steps at
 :func:`last_full_start`; :func:`full_steps` counts the steps they take, for
-the step limit of :class:`piperobot.config.Case`.
+the step limit of :class:`piperobot.config.Case`; :func:`step_offset` says
+where a time falls inside its step (the studies' switch offsets).
 """
 
 from __future__ import annotations
@@ -37,3 +38,24 @@ def full_steps(t_end: float, T: float) -> float:
     """
     ratio = t_end / T
     return max(1, math.ceil(ratio - MERGE_FRACTION)) if math.isfinite(ratio) else math.inf
+
+
+def step_offset(t: float, T: float) -> float:
+    """Position of time ``t`` inside its step, steps of length ``T`` counted from 0.
+
+    Parameters
+    ----------
+    t : float
+        A time, or NaN.
+    T : float
+        The step length.
+
+    Returns
+    -------
+    float
+        The offset in [0, 1) of ``t`` in its step, as a fraction of T; NaN for NaN.
+    """
+    if math.isnan(t):
+        return math.nan
+    steps = t / T
+    return float(steps - math.floor(steps))

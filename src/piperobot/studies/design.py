@@ -30,10 +30,10 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import Case, DesignStudy, Forcing, Method, ModelParams
-from piperobot.metrics import step_offset
 from piperobot.numerics.batch import drift_last_period_batch
 from piperobot.numerics.model import quasi_static_velocity
 from piperobot.numerics.steady import exact_drifts_batch, last_switches_batch
+from piperobot.numerics.stepping import step_offset
 
 #: Columns of the design table, in order (spec section 9, and ``forcing``).
 DESIGN_COLUMNS = (
@@ -499,7 +499,7 @@ def switch_offsets(
 
     The conventional method's steps end at the multiples of T = 2 pi / (N
     omega); a step that holds a switch keeps the old coefficient for
-    (1 - offset) T (:func:`piperobot.metrics.last_switch_offsets`). The
+    (1 - offset) T (:func:`piperobot.studies.sensitivity.last_switch_offsets`). The
     error this leaves in the drift grows with that time and jumps back when
     a switch passes a step's end as omega changes: the sawtooth of the
     conventional error.

@@ -16,9 +16,10 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import METHODS, Case, ModelParams, SensitivityStudy
-from piperobot.metrics import compute_metrics, last_switch_offsets
+from piperobot.metrics import compute_metrics
 from piperobot.numerics.batch import simulate_batch
-from piperobot.numerics.exact import solve_exact
+from piperobot.numerics.exact import ExactSolution, solve_exact
+from piperobot.numerics.stepping import step_offset
 
 #: Metrics whose conventional/improved ratio the study reports (spec section 10).
 RATIO_METRICS = (
@@ -102,7 +103,7 @@ def sensitivity_ratios(study: SensitivityStudy, model: ModelParams) -> pd.DataFr
         signed, numerical minus exact), then ``offset_backward`` and
         ``offset_forward``: where the run's last switch into each phase
         falls inside its conventional step, as a fraction of T
-        (:func:`piperobot.metrics.last_switch_offsets`). On a commensurate
+        (:func:`last_switch_offsets`). On a commensurate
         step the settled switches fall there every period.
     """
     listed = sensitivity_cases(study, model)
@@ -187,3 +188,29 @@ def sensitivity_study(study: SensitivityStudy, model: ModelParams) -> dict[str, 
     """Run the study: frames ``ratios`` (:func:`sensitivity_ratios`) and ``summary``."""
     ratios = sensitivity_ratios(study, model)
     return {"ratios": ratios, "summary": sensitivity_summary(ratios)}
+
+
+def last_switch_offsets(exact: ExactSolution, T: float) -> tuple[float, float]:
+    """Where the last switches of the exact solution fall inside steps of length ``T`` from 0.
+
+    A conventional run's steps end at the multiples of T (the last one
+    aside). A step that holds a switch keeps the old coefficient from the
+    switch to its end, for (1 - offset) T, with offset the switch's position
+    in its step as a fraction of T.
+
+    Parameters
+    ----------
+    exact : ExactSolution
+        The exact solution of the run.
+    T : float
+        The time step.
+
+    Returns
+    -------
+    tuple of float
+        The offset in [0, 1) of the last switch into the backward phase
+        (v turns negative, 2h = 2 h1) and of the last one into the forward
+        phase; NaN where there is none.
+    """
+    backward, forward = exact.last_switches()
+    return step_offset(backward, T), step_offset(forward, T)
