@@ -31,12 +31,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import reference.plotting_before as before  # noqa: E402
 from reference.plotting_before import save_figure as save_before  # noqa: E402
 
+from piperobot.casedata import case_figure_data, residuals, time_errors  # noqa: E402
 from piperobot.config import PAPER_CASES, PipelineConfig  # noqa: E402
 from piperobot.io import read_samples, read_table  # noqa: E402
 from piperobot.plotting import cases as case_plots  # noqa: E402
 from piperobot.plotting import studies as study_plots  # noqa: E402
 from piperobot.plotting.style import save_figure  # noqa: E402
-from piperobot.studies.cases import case_figure_data, residuals, time_errors  # noqa: E402
 from piperobot.studies.convergence import ORDER_METRICS  # noqa: E402
 
 Draw = Callable[[Path], None]

@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
+from piperobot.casedata import case_figure_data
 from piperobot.config import PipelineConfig
 from piperobot.metrics import force_law_residual, off_law
 from piperobot.numerics.methods import simulate
 from piperobot.plotting.cases import case_figures, force_figure
 from piperobot.plotting.style import save_figure
-from piperobot.studies.cases import case_figure_data
 
 
 def test_case_figures_have_the_papers_panels_and_stable_bytes(tmp_path):

@@ -14,6 +14,7 @@ import pytest
 from checkout import REPO
 from figure_checks import figure_defects
 
+from piperobot.casedata import case_figure_data, residuals, time_errors
 from piperobot.config import (
     PAPER_STEPS,
     ConvergenceStudy,
@@ -37,7 +38,6 @@ from piperobot.plotting.studies import (
     time_errors_figure,
     workprecision_figure,
 )
-from piperobot.studies.cases import case_figure_data, residuals, time_errors
 from piperobot.studies.convergence import ORDER_METRICS, convergence_errors
 from piperobot.studies.design import design_points, design_table, switch_offsets
 from piperobot.studies.sensitivity import sensitivity_ratios

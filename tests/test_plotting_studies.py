@@ -8,6 +8,7 @@ import pandas as pd
 import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
+from piperobot.casedata import residuals, time_errors
 from piperobot.config import PAPER_STEPS, PipelineConfig
 from piperobot.numerics.methods import simulate
 from piperobot.plotting.studies import (
@@ -21,7 +22,6 @@ from piperobot.plotting.studies import (
     workprecision_figure,
 )
 from piperobot.plotting.style import METHOD_COLORS, SOLVER_COLORS, STYLE, save_figure
-from piperobot.studies.cases import residuals, time_errors
 from piperobot.studies.sensitivity import RATIO_METRICS
 
 

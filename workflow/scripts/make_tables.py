@@ -1,13 +1,13 @@
 """Collect the metrics of every case: the CSV, the LaTeX tables, numbers and figure lists."""
 
 from piperobot.atomic import write_text
+from piperobot.casedata import first_switch_times
 from piperobot.config import Case, ModelParams
 from piperobot.jobs import job_log, read_input_metrics
 from piperobot.latex.cases import case_texts
 from piperobot.latex.studies import study_figures_tex
 from piperobot.metrics import metrics_frame
 from piperobot.plan import PaperFigures
-from piperobot.studies.cases import first_switch_times
 
 with job_log(snakemake.log[0], "make_tables") as log:
     params = snakemake.params

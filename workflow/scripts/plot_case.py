@@ -1,10 +1,10 @@
 """Draw the three figures of one case: dynamics, phase trajectories, force."""
 
+from piperobot.casedata import case_figure_data
 from piperobot.config import Case
 from piperobot.jobs import job_log, read_input_samples
 from piperobot.plotting.cases import case_figures
 from piperobot.plotting.style import save_figure
-from piperobot.studies.cases import case_figure_data
 
 with job_log(snakemake.log[0], f"plot_case {snakemake.wildcards.case}") as log:
     case = Case.model_validate_json(snakemake.params.case)

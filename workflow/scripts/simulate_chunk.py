@@ -1,11 +1,11 @@
 """Simulate and score one chunk of the cases without figures; write each case's files."""
 
 from piperobot.atomic import write_text
+from piperobot.chunkjob import simulate_and_score
 from piperobot.config import Case
 from piperobot.io import write_samples
 from piperobot.jobs import job_log
 from piperobot.metrics import metrics_json
-from piperobot.studies.chunks import simulate_and_score
 
 with job_log(snakemake.log[0], f"simulate_chunk {snakemake.params.chunk}") as log:
     cases = [Case.model_validate_json(text) for text in snakemake.params.cases]

@@ -12,6 +12,7 @@ import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from piperobot.casedata import CaseFigureData
 from piperobot.config import Case, ModelParams
 from piperobot.outputs import FIGURE_KINDS
 from piperobot.plotting.style import (
@@ -30,7 +31,6 @@ from piperobot.plotting.style import (
     panels,
     title_above,
 )
-from piperobot.studies.cases import CaseFigureData
 
 
 def dynamics_figure(

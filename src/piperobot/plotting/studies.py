@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
+from piperobot.casedata import Residuals, TimeErrors
 from piperobot.numerics.model import quasi_static_velocity
 from piperobot.plotting.style import (
     GREEN,
@@ -38,7 +39,6 @@ from piperobot.plotting.style import (
     panels,
     title_above,
 )
-from piperobot.studies.cases import Residuals, TimeErrors
 
 
 def time_errors_figure(errors: TimeErrors) -> Figure:

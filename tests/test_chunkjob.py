@@ -1,4 +1,4 @@
-"""The cases without figures, simulated and scored a chunk at a time (studies.chunks)."""
+"""The cases without figures, simulated and scored a chunk at a time (chunkjob)."""
 
 import runpy
 from pathlib import Path
@@ -6,11 +6,11 @@ from types import SimpleNamespace
 
 import pytest
 
+from piperobot.chunkjob import simulate_and_score
 from piperobot.config import Case
 from piperobot.io import samples_bytes
 from piperobot.metrics import compute_metrics, metrics_json
 from piperobot.numerics.methods import SimulationError, simulate
-from piperobot.studies.chunks import simulate_and_score
 
 CHUNK = [
     Case(steps_per_period=40, method="improved"),
