@@ -42,9 +42,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from reference_ivp import solve_ivp_reference  # noqa: E402
 
-from piperobot.atomic import write_output  # noqa: E402
 from piperobot.config import Case, ModelParams  # noqa: E402
-from piperobot.io import SCHEMA, content_digest, samples_bytes  # noqa: E402
+from piperobot.io import SCHEMA, content_digest, write_samples  # noqa: E402
 from piperobot.numerics.exact import solve_exact  # noqa: E402
 from piperobot.numerics.integrators import newmark_step  # noqa: E402
 from piperobot.numerics.methods import simulate, step_loop  # noqa: E402
@@ -209,11 +208,14 @@ def command_parts(out: Path) -> dict[str, float]:
     content_digest(samples)
     parts["  content digest (SHA-256)"] = time.perf_counter() - start
     start = time.perf_counter()
-    data = samples_bytes(samples, STEP_CASE)
-    parts["Parquet bytes (table, digest, write)"] = time.perf_counter() - start
+    write_samples(samples, STEP_CASE, os.devnull)  # written through, to no file
+    encoding = time.perf_counter() - start
+    parts["Parquet bytes (table, digest, write)"] = encoding
     start = time.perf_counter()
-    write_output(data, out)
-    parts["write the file"] = time.perf_counter() - start
+    write_samples(samples, STEP_CASE, out)
+    parts["write the file (the same into a file, less the above)"] = (
+        time.perf_counter() - start - encoding
+    )
     return parts
 
 

@@ -9,7 +9,7 @@ import pytest
 
 from piperobot.atomic import OutputError, remove_stale_temporaries, write_output
 from piperobot.config import Case
-from piperobot.io import read_samples, samples_bytes, write_samples
+from piperobot.io import read_samples, write_samples
 from piperobot.numerics.methods import simulate
 
 CASE = Case(steps_per_period=40, method="improved")
@@ -59,7 +59,8 @@ def test_character_devices_and_fifos_are_written_through(tmp_path, samples):
     write_samples(samples, CASE, fifo)
     data = reader.communicate(timeout=30)[0]
     assert stat.S_ISFIFO(fifo.lstat().st_mode)
-    assert data == samples_bytes(samples, CASE)
+    write_samples(samples, CASE, tmp_path / "file.parquet")
+    assert data == (tmp_path / "file.parquet").read_bytes()
 
 
 @pytest.mark.parametrize(

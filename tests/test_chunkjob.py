@@ -5,10 +5,10 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
+from samplefiles import samples_bytes
 
 from piperobot.chunkjob import simulate_and_score
 from piperobot.config import Case
-from piperobot.io import samples_bytes
 from piperobot.metrics import compute_metrics, metrics_json
 from piperobot.numerics.methods import SimulationError, simulate
 

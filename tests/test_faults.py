@@ -189,8 +189,9 @@ def test_compare_metrics_refuses_bad_tables_with_status_2(tmp_path, text, expect
 
 
 def test_metrics_of_bad_files_give_one_line(tmp_path):
+    from samplefiles import samples_bytes
+
     from piperobot import Case, simulate
-    from piperobot.io import samples_bytes
 
     case = Case(steps_per_period=40)
     samples = simulate(case)
@@ -533,8 +534,7 @@ def test_a_run_shorter_than_a_float_is_refused_up_front(tmp_path):
 def test_metadata_that_is_not_text_and_null_crossings_give_one_line(tmp_path):
     import pyarrow as pa
     import pyarrow.parquet as pq
-
-    from piperobot.io import samples_bytes
+    from samplefiles import samples_bytes
 
     case = Case(steps_per_period=40)
     path = tmp_path / "a.parquet"

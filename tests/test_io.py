@@ -11,17 +11,21 @@ import pytest
 from piperobot.config import Case, ExactRun
 from piperobot.environment import environment_id, lock_differences
 from piperobot.io import (
-    SamplesError,
+    ParquetError,
     library_versions,
-    read_metadata,
     read_samples,
-    samples_bytes,
     write_samples,
 )
 from piperobot.numerics.exact import exact_samples, solve_exact
 from piperobot.numerics.methods import simulate
 
 CASE = Case(steps_per_period=40, method="improved")
+
+
+def stored_metadata(path):
+    """The piperobot key-value metadata of a file, as pyarrow reads it."""
+    raw = pq.read_schema(path).metadata
+    return {k.decode(): v.decode() for k, v in raw.items() if k.startswith(b"piperobot.")}
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +42,7 @@ def test_round_trip_keeps_values_and_metadata(tmp_path):
     assert run == case
     assert back.equals(samples)
     assert list(back.columns) == list(samples.columns)
-    metadata = read_metadata(path)
+    metadata = stored_metadata(path)
     assert metadata["piperobot.kind"] == "simulation"
     assert json.loads(metadata["piperobot.versions"]) == library_versions()
 
@@ -88,7 +92,7 @@ BAD_VALUES = {
 def test_metadata_holds_nothing_that_varies(tmp_path, samples):
     path = tmp_path / "a.parquet"
     write_samples(samples, CASE, path)
-    metadata = read_metadata(path)
+    metadata = stored_metadata(path)
     assert set(metadata) == {
         "piperobot.kind",
         "piperobot.run",
@@ -105,14 +109,14 @@ def test_metadata_holds_nothing_that_varies(tmp_path, samples):
 
 def _bad_file(tmp_path, frame, run=CASE):
     path = tmp_path / "bad.parquet"
-    path.write_bytes(samples_bytes(frame, run))
+    write_samples(frame, run, path)
     return path
 
 
 @pytest.mark.parametrize("name", BAD_VALUES)
 def test_values_no_run_produces_are_refused(tmp_path, samples, name):
     path = _bad_file(tmp_path, BAD_VALUES[name](samples.copy()))
-    with pytest.raises(SamplesError) as info:
+    with pytest.raises(ParquetError) as info:
         read_samples(path)
     assert "\n" not in str(info.value)
 
@@ -124,7 +128,7 @@ def test_overwritten_bytes_fail_the_checksums(tmp_path, samples, where):
     data = bytearray(path.read_bytes())
     data[where : where + 64] = bytes(64)
     path.write_bytes(bytes(data))
-    with pytest.raises(SamplesError, match="corrupt"):
+    with pytest.raises(ParquetError, match="corrupt"):
         read_samples(path)
 
 
@@ -144,7 +148,7 @@ def test_files_that_are_not_samples_are_refused(tmp_path, content, expected):
         path.mkdir()
     elif content is not None:
         path.write_bytes(content)
-    with pytest.raises(SamplesError, match=expected):
+    with pytest.raises(ParquetError, match=expected):
         read_samples(path)
 
 
@@ -152,11 +156,11 @@ def test_truncated_file_is_refused(tmp_path, samples):
     path = tmp_path / "a.parquet"
     write_samples(samples, CASE, path)
     path.write_bytes(path.read_bytes()[:-100])
-    with pytest.raises(SamplesError, match="corrupt"):
+    with pytest.raises(ParquetError, match="corrupt"):
         read_samples(path)
 
 
 def test_foreign_parquet_is_refused(tmp_path):
     pd.DataFrame({"t": np.arange(3.0)}).to_parquet(tmp_path / "other.parquet")
-    with pytest.raises(SamplesError, match="not a piperobot samples file"):
+    with pytest.raises(ParquetError, match="not a piperobot samples file"):
         read_samples(tmp_path / "other.parquet")

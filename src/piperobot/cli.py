@@ -374,12 +374,12 @@ def _run_exact(args: argparse.Namespace) -> None:
 
 
 def _run_metrics(args: argparse.Namespace) -> None:
-    from piperobot.io import SamplesError, read_samples
+    from piperobot.io import ParquetError, read_samples
     from piperobot.metrics import compute_metrics, metrics_json
 
     try:
         samples, run = read_samples(args.file)
-    except SamplesError as error:
+    except ParquetError as error:
         raise UsageError(f"FILE: {args.file}: {error}") from None
     print(metrics_json(compute_metrics(samples, run)), end="")
 

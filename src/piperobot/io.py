@@ -15,7 +15,6 @@ non-finite numbers, times that go backwards, or an end other than the run's.
 from __future__ import annotations
 
 import hashlib
-import io
 import json
 import os
 from collections.abc import Callable
@@ -40,8 +39,8 @@ _LIBRARIES = ("numpy", "pandas", "pyarrow", "pydantic")
 _KIND = {Case: "simulation", ExactRun: "exact"}
 
 
-class SamplesError(ValueError):
-    """A samples file that cannot be trusted; the message is one line."""
+class ParquetError(ValueError):
+    """A samples file or study table that cannot be trusted; the message is one line."""
 
 
 def library_versions() -> dict[str, str]:
@@ -68,13 +67,6 @@ def content_digest(frame: pd.DataFrame) -> str:
             digest.update(f"\0{name}:text\0".encode())
             digest.update("\0".join(map(str, values)).encode("utf-8", "surrogateescape"))
     return digest.hexdigest()
-
-
-def samples_bytes(samples: pd.DataFrame, run: Case | ExactRun) -> bytes:
-    """Serialize ``samples`` and their run description to Parquet bytes."""
-    buffer = io.BytesIO()
-    _samples_writer(samples, run)(buffer)
-    return buffer.getvalue()
 
 
 def _samples_writer(samples: pd.DataFrame, run: Case | ExactRun) -> Callable[[BinaryIO], None]:
@@ -143,22 +135,22 @@ def read_samples(path: str | Path) -> tuple[pd.DataFrame, Case | ExactRun]:
 
     Raises
     ------
-    SamplesError
+    ParquetError
         One line saying what is wrong with the file.
     """
     table = _read_checked(path)
     metadata = _metadata(table.schema)
     if metadata.get("piperobot.kind") not in ("simulation", "exact"):
-        raise SamplesError("not a piperobot samples file (no run metadata)")
+        raise ParquetError("not a piperobot samples file (no run metadata)")
     if not table.schema.remove_metadata().equals(SCHEMA):
-        raise SamplesError(f"columns are not those of piperobot samples: {table.schema.names}")
+        raise ParquetError(f"columns are not those of piperobot samples: {table.schema.names}")
     if table.column("crossing").null_count:
-        raise SamplesError("the crossing column has missing values")
+        raise ParquetError("the crossing column has missing values")
     model = Case if metadata["piperobot.kind"] == "simulation" else ExactRun
     try:
         run = model.model_validate_json(metadata.get("piperobot.run", ""))
     except ValueError:
-        raise SamplesError("its run description is not valid") from None
+        raise ParquetError("its run description is not valid") from None
     samples = table.replace_schema_metadata(None).to_pandas()
     _check_digest(samples, metadata)
     _check_values(samples, run)
@@ -171,43 +163,43 @@ def _metadata(schema: pa.Schema) -> dict[str, str]:
     try:
         return {k.decode(): v.decode() for k, v in raw.items() if k.startswith(b"piperobot.")}
     except UnicodeDecodeError:
-        raise SamplesError("its piperobot metadata is not UTF-8 text") from None
+        raise ParquetError("its piperobot metadata is not UTF-8 text") from None
 
 
 def _check_digest(frame: pd.DataFrame, metadata: dict[str, str]) -> None:
     stored = metadata.get("piperobot.digest")
     if stored is None:
-        raise SamplesError("it carries no content digest: piperobot did not write it")
+        raise ParquetError("it carries no content digest: piperobot did not write it")
     if stored != content_digest(frame):
-        raise SamplesError("its content does not match the digest piperobot wrote with it")
+        raise ParquetError("its content does not match the digest piperobot wrote with it")
 
 
 def _read_checked(path: str | Path) -> pa.Table:
     """Read a Parquet file, verifying its page checksums; refuse in one line."""
     if not os.path.exists(path):
-        raise SamplesError("no such file")
+        raise ParquetError("no such file")
     if os.path.isdir(path):
-        raise SamplesError("is a folder, not a samples file")
+        raise ParquetError("is a folder, not a samples file")
     try:
         return pq.read_table(path, page_checksum_verification=True)
     except (OSError, pa.ArrowException) as error:
         reason = " ".join(str(error).split())[:200]
-        raise SamplesError(f"not a readable Parquet file or corrupt ({reason})") from None
+        raise ParquetError(f"not a readable Parquet file or corrupt ({reason})") from None
 
 
 def _check_values(samples: pd.DataFrame, run: Case | ExactRun) -> None:
     if len(samples) < 2:
-        raise SamplesError(f"{len(samples)} rows; a run has at least 2")
+        raise ParquetError(f"{len(samples)} rows; a run has at least 2")
     numbers = samples[[name for name in SCHEMA.names if name != "crossing"]]
     bad = ~np.isfinite(numbers.to_numpy())
     if bad.any():
         row, column = np.argwhere(bad)[0]
-        raise SamplesError(f"non-finite {numbers.columns[column]} in row {row}")
+        raise ParquetError(f"non-finite {numbers.columns[column]} in row {row}")
     t = samples["t"].to_numpy()
     if (back := np.flatnonzero(np.diff(t) < 0)).size:
-        raise SamplesError(f"time goes backwards at row {back[0] + 1}")
+        raise ParquetError(f"time goes backwards at row {back[0] + 1}")
     if t[0] != 0.0 or not abs(t[-1] - run.t_end) <= 1e-9 * run.t_end:
-        raise SamplesError(
+        raise ParquetError(
             f"runs from t = {t[0]:g} to {t[-1]:g}; its run spans 0 to {run.t_end:g}"
         )
 
@@ -242,18 +234,13 @@ def read_table(path: str | Path) -> tuple[pd.DataFrame, str]:
 
     Raises
     ------
-    SamplesError
+    ParquetError
         One line, when the file is missing, corrupt or not such a table.
     """
     table = _read_checked(path)
     metadata = _metadata(table.schema)
     if metadata.get("piperobot.kind") != "table":
-        raise SamplesError("not a piperobot table")
+        raise ParquetError("not a piperobot table")
     frame = table.replace_schema_metadata(None).to_pandas()
     _check_digest(frame, metadata)
     return frame, metadata.get("piperobot.run", "")
-
-
-def read_metadata(path: str | Path) -> dict[str, str]:
-    """Return the piperobot key-value metadata of a samples file."""
-    return _metadata(pq.read_schema(path))

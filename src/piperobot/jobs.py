@@ -150,11 +150,11 @@ def _refuse(path: str | Path, problem: str) -> NoReturn:
 
 
 def _read_input(read, path: str | Path):
-    from piperobot.io import SamplesError
+    from piperobot.io import ParquetError
 
     try:
         return read(path)
-    except SamplesError as error:
+    except ParquetError as error:
         _refuse(path, str(error))
 
 
