@@ -10,6 +10,7 @@ from scipy.integrate import solve_ivp
 from piperobot.config import Case, ModelParams, PipelineConfig, WorkPrecisionStudy
 from piperobot.numerics.batch import drift_last_period_batch
 from piperobot.numerics.exact import solve_exact
+from piperobot.numerics.ivp import ivp_solve, rest_direction
 from piperobot.numerics.methods import simulate
 from piperobot.numerics.model import forcing, friction_coefficient
 from piperobot.studies.workprecision import (
@@ -18,8 +19,6 @@ from piperobot.studies.workprecision import (
     TIMING_COLUMNS,
     cheapest_to_reach,
     cpu_name,
-    ivp_solve,
-    rest_direction,
     workprecision_cost,
     workprecision_settings,
     workprecision_study,
