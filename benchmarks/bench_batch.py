@@ -42,7 +42,6 @@ from reference_ivp import solve_ivp_reference  # noqa: E402
 from piperobot.config import Case, ModelParams  # noqa: E402
 from piperobot.numerics.batch import drift_last_period_batch, simulate_batch  # noqa: E402
 from piperobot.numerics.methods import initial_acceleration, simulate, step_loop  # noqa: E402
-from piperobot.numerics.model import forward_phase  # noqa: E402
 from piperobot.numerics.steady import (  # noqa: E402
     drift_steady_exact,
     exact_drifts,
@@ -165,188 +164,6 @@ def plain_numpy_drift(cases: list[Case]) -> tuple[np.ndarray, int]:
     return x_end - x_back, case_steps
 
 
-class CountingNumpy:
-    """Stands in for numpy in :func:`numpy_floor_step` and counts the calls made through it."""
-
-    def __init__(self) -> None:
-        self.calls: dict[str, int] = {}
-
-    def __getattr__(self, name: str):
-        function = getattr(np, name)
-
-        def counted(*args, **kwargs):
-            self.calls[name] = self.calls.get(name, 0) + 1
-            return function(*args, **kwargs)
-
-        return counted
-
-
-def numpy_floor_step(xp, state: dict[str, np.ndarray]) -> None:
-    """One step of the numpy floor, in place: spec section 2's update and nothing else.
-
-    t1 = t0 + T, the forcing f sin(w t1), and a1, v1, x1 by the spec's
-    formulas with beta = 1/4, gamma = 1/2, every operation a ufunc call
-    into a buffer; the factors (1 - gamma) T and 1 + gamma T c are computed
-    once, outside the loop. No coefficient law (c stays the first step's),
-    no reduced step, no last step, no bookkeeping. ``xp`` is numpy, or a
-    :class:`CountingNumpy` to count the calls.
-    """
-    t, x, v, a, a1 = state["t"], state["x"], state["v"], state["a"], state["a1"]
-    T, c, f, omega = state["T"], state["c"], state["f"], state["omega"]
-    predictor, denominator, T_squared = state["predictor"], state["denominator"], state["T2"]
-    force, work, other = state["force"], state["work"], state["other"]
-    xp.add(t, T, out=t)  # t1 = t0 + T
-    xp.multiply(omega, t, out=force)
-    xp.sin(force, out=force)
-    xp.multiply(f, force, out=force)  # f sin(w t1)
-    # a1 = (f sin(w t1) - c (v0 + (1 - gamma) T a0)) / (1 + gamma T c)
-    xp.multiply(predictor, a, out=work)
-    xp.add(v, work, out=work)
-    xp.multiply(c, work, out=work)
-    xp.subtract(force, work, out=a1)
-    xp.divide(a1, denominator, out=a1)
-    # x1 = x0 + T v0 + T^2 ((1/2 - beta) a0 + beta a1), before v0 is overwritten
-    xp.multiply(T, v, out=work)
-    xp.add(x, work, out=x)
-    xp.multiply(0.25, a, out=work)
-    xp.multiply(0.25, a1, out=other)
-    xp.add(work, other, out=work)
-    xp.multiply(T_squared, work, out=work)
-    xp.add(x, work, out=x)
-    # v1 = v0 + T ((1 - gamma) a0 + gamma a1)
-    xp.multiply(0.5, a, out=work)
-    xp.multiply(0.5, a1, out=other)
-    xp.add(work, other, out=work)
-    xp.multiply(T, work, out=work)
-    xp.add(v, work, out=v)
-    state["a"], state["a1"] = a1, a  # a1 is the next step's a0
-
-
-def floor_state(cases: list[Case]) -> dict[str, np.ndarray]:
-    """The numpy floor's arrays for ``cases``, in the order given."""
-    models = [c.model for c in cases]
-    T = np.array([c.time_step for c in cases])
-    v = np.array([p.v0 for p in models])
-    a = np.array([initial_acceleration(p) for p in models])
-    # the first step's coefficient by law (4), kept for the whole run
-    c = np.where(forward_phase(v, a), [2.0 * p.h2 for p in models], [2.0 * p.h1 for p in models])
-    n = len(cases)
-    return {
-        "t": np.zeros(n),
-        "x": np.array([p.x0 for p in models]),
-        "v": v,
-        "a": a,
-        "a1": np.empty(n),
-        "T": T,
-        "c": c,
-        "f": np.array([p.f for p in models]),
-        "omega": np.array([p.omega for p in models]),
-        "predictor": 0.5 * T,
-        "denominator": 1.0 + 0.5 * T * c,
-        "T2": T * T,
-        "force": np.empty(n),
-        "work": np.empty(n),
-        "other": np.empty(n),
-    }
-
-
-def numpy_floor(start: dict[str, np.ndarray], steps: int) -> int:
-    """Run the numpy floor for ``steps`` steps from ``start`` (a :func:`floor_state`).
-
-    The state is copied first (a few microseconds); building it from the
-    cases is left out of the floor, while the batch's timing includes its
-    own start. Returns the case-steps taken.
-    """
-    state = {name: values.copy() for name, values in start.items()}
-    for _ in range(steps):
-        numpy_floor_step(np, state)
-    return steps * len(state["t"])
-
-
-def floor_operations() -> dict[str, int]:
-    """The numpy calls of one step of the floor, by function, counted on a real step."""
-    counting = CountingNumpy()
-    numpy_floor_step(counting, floor_state(random_cases(3)))
-    return counting.calls
-
-
-def numba_drift_kernel():
-    """The drift-only batch as a numba kernel, a case at a time, or None without numba.
-
-    A measurement, not a second solver: law (4), the Newmark factors, the
-    reduced step and the Hermite step are the package's own functions
-    compiled by numba; the Newmark update is written out here in the
-    package's 12 operations. Its drifts are compared with the batch solver's.
-    """
-    try:
-        import numba
-    except ImportError:
-        return None
-    from piperobot.numerics.integrators import newmark_factors, reduced_step
-    from piperobot.numerics.interpolation import hermite_interpolate
-
-    law = numba.njit(forward_phase)
-    factors = numba.njit(newmark_factors)
-    reduce = numba.njit(reduced_step)
-    hermite = numba.njit(hermite_interpolate)
-
-    @numba.njit(cache=False)
-    def drifts(T, t_end, last_start, t_query, f, omega, c_fw, c_bw, improved, x0, v0, a0):
-        out = np.empty(T.size)
-        for i in range(T.size):
-            t, x, v, a, anchor, k, back = 0.0, x0[i], v0[i], a0[i], 0.0, 0.0, np.nan
-            query = t_query[i] if t_query[i] >= 0.0 else np.inf
-            while t < t_end[i]:
-                c = c_fw[i] if law(v, a) else c_bw[i]
-                final = t > last_start[i]
-                if final:
-                    s = t_end[i] - t
-                    t1 = t + s
-                else:
-                    s = T[i]
-                    t1 = anchor + (k + 1.0) * s
-                predictor, denominator, beta_s2 = factors(s, c)
-                a1 = (f[i] * np.sin(omega[i] * t1) - c * (v + predictor * a)) / denominator
-                both = a + a1
-                v1 = v + predictor * both
-                x1 = x + s * v + beta_s2 * both
-                if improved[i] and ((v < 0.0 < v1) or (v > 0.0 > v1)):
-                    t1, x1, v1, a1 = reduce(t, x, v, a, s, x1, v1, a1)
-                    anchor, k = t1, 0.0
-                elif final:
-                    t1 = t_end[i]
-                else:
-                    k += 1.0
-                if t1 > query:
-                    back = hermite(t, x, v, t1, x1, v1, query)
-                    query = np.inf
-                t, x, v, a = t1, x1, v1, a1
-            out[i] = x - back
-        return out
-
-    return drifts
-
-
-def numba_inputs(cases: list[Case]) -> tuple[np.ndarray, ...]:
-    models = [c.model for c in cases]
-    T = np.array([c.time_step for c in cases])
-    t_end = np.array([c.t_end for c in cases])
-    return (
-        T,
-        t_end,
-        t_end - T - MERGE_FRACTION * T,
-        np.array([c.t_end - p.period for c, p in zip(cases, models, strict=True)]),
-        np.array([p.f for p in models]),
-        np.array([p.omega for p in models]),
-        np.array([2.0 * p.h2 for p in models]),
-        np.array([2.0 * p.h1 for p in models]),
-        np.array([c.method == "improved" for c in cases]),
-        np.array([p.x0 for p in models]),
-        np.array([p.v0 for p in models]),
-        np.array([initial_acceleration(p) for p in models]),
-    )
-
-
 def phase_order(cases: list[Case]) -> np.ndarray:
     """The order the batch solver runs the cases in (phase step, then method)."""
     return np.lexsort(
@@ -370,22 +187,13 @@ def bench_stepping(repeats: int) -> None:
     single_sample = cases[:: N_CASES // 50]
     single_case_steps = sum(len(step_loop(c).t) - 1 for c in single_sample)
     saved = cases[:: N_CASES // SAVED_CASES]
-    _, batch_case_steps = plain_numpy_drift(cases)
-    floor_steps = round(batch_case_steps / N_CASES)
-    floor_start = floor_state(sorted_cases)
     candidates = {
         "batch (drift mode)": lambda: drift_last_period_batch(cases),
-        "numpy floor": lambda: numpy_floor(floor_start, floor_steps),
         "plain numpy loop": lambda: plain_numpy_drift(cases),
         "plain numpy, sorted": lambda: plain_numpy_drift(sorted_cases),
         f"simulate_batch, {SAVED_CASES}": lambda: simulate_batch(saved),
         f"simulate loop, {SAVED_CASES}": lambda: [simulate(c) for c in saved],
     }
-    kernel = numba_drift_kernel()
-    if kernel is not None:
-        inputs = numba_inputs(cases)
-        compile_time = timed(kernel, *inputs)[0]  # the first call compiles
-        candidates["numba kernel"] = lambda: kernel(*inputs)
     times = {name: [] for name in [*candidates, "single-case step_loop"]}
     results = {}
     for _ in range(repeats):
@@ -405,9 +213,6 @@ def bench_stepping(repeats: int) -> None:
     medians = {name: statistics.median(values) for name, values in times.items()}
     rates = {name: case_steps / median for name, median in medians.items()}
     rates["single-case step_loop"] = single_case_steps / medians["single-case step_loop"]
-    rates["numpy floor"] = floor_steps * N_CASES / medians["numpy floor"]
-    if kernel is not None:
-        rates["numba kernel"] = case_steps / medians["numba kernel"]
     saved_steps = sum(len(frame) - 1 for frame in results[f"simulate_batch, {SAVED_CASES}"])
     for name in (f"simulate_batch, {SAVED_CASES}", f"simulate loop, {SAVED_CASES}"):
         rates[name] = saved_steps / medians[name]
@@ -428,34 +233,7 @@ def bench_stepping(repeats: int) -> None:
         f"plain numpy loop time / batch time: median {statistics.median(per_round):.2f} "
         f"(paired per round); target batch >= 3.5e7 case-steps/s"
     )
-    # per case-step, so that the crossings' extra steps do not count against the batch
-    floor_ratio = [
-        (b / case_steps) / (fl / (floor_steps * N_CASES))
-        for b, fl in zip(times["batch (drift mode)"], times["numpy floor"], strict=True)
-    ]
-    operations = floor_operations()
-    arithmetic = sum(n for name, n in operations.items() if name != "sin")
-    shown = ", ".join(f"{n} {name}" for name, n in sorted(operations.items()))
-    print(
-        f"numpy floor: {floor_steps} steps of the {N_CASES} cases in the batch's order, per step "
-        f"{operations.get('sin', 0)} np.sin and {arithmetic} arithmetic ufunc calls ({shown}), "
-        "all into out= buffers"
-    )
-    print(
-        f"batch time per case-step / numpy floor: median {statistics.median(floor_ratio):.2f}, "
-        f"range {min(floor_ratio):.2f}-{max(floor_ratio):.2f} (paired per round; target <= 1.25)"
-    )
     print(f"batch vs plain loop drifts: max rel diff {agree:.1e}; sorted input {agree_sorted:.1e}")
-    if kernel is None:
-        print("numba kernel: numba is not installed (optional; see numba_drift_kernel)")
-    else:
-        import numba
-
-        same = np.nanmax(np.abs(results["numba kernel"] - drift) / np.abs(drift))
-        print(
-            f"numba kernel (numba {numba.__version__}): first call (compiling) "
-            f"{compile_time:.2f} s; drifts against the batch's: max rel diff {same:.1e}"
-        )
 
 
 def design_points() -> list[ModelParams]:

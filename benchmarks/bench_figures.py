@@ -1,14 +1,17 @@
 """Time every figure of the paper, in both formats, beside the figure code before it.
 
 The reference is the plotting module as it was before the print-quality and
-speed work (``benchmarks/reference/plotting_before.py``). Both draw from the
-same inputs, read from a built ``results`` folder (run ``snakemake -c2``
-first), and write PDF and PNG to a scratch folder. Each round times every
-figure old, then new, in one process, after a first round that is not
-counted (fonts and caches); reported are medians over ``--repeats`` rounds
-and the ratio old/new of the medians:
+speed work: ``src/piperobot/plotting.py`` of the commit ``--base`` (default
+2eec924), checked out with ``git worktree add`` into a temporary folder and
+loaded beside today's package, its two imports of modules that have moved
+since (``exact`` and ``model``, now in ``numerics``) given their new homes.
+Both draw from the same inputs, read from a built ``results`` folder (run
+``snakemake -c2`` first), and write PDF and PNG to a scratch folder. Each
+round times every figure old, then new, in one process, after a first round
+that is not counted (fonts and caches); reported are medians over
+``--repeats`` rounds and the ratio old/new of the medians:
 
-    python benchmarks/bench_figures.py [--repeats 5] [--results results]
+    python benchmarks/bench_figures.py [--repeats 5] [--results results] [--base 2eec924]
 
 A case is its three figures (dynamics, phase, force), with the exact
 solution and the residuals they show; a study figure includes the data
@@ -18,28 +21,52 @@ its job derives from the files it reads.
 from __future__ import annotations
 
 import argparse
+import importlib
+import importlib.util
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
+from types import ModuleType
 
 import pandas as pd
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import reference.plotting_before as before  # noqa: E402
-from reference.plotting_before import save_figure as save_before  # noqa: E402
+from piperobot.casedata import case_figure_data, residuals, time_errors
+from piperobot.config import PAPER_CASES, PipelineConfig
+from piperobot.io import read_samples, read_table
+from piperobot.plotting import cases as case_plots
+from piperobot.plotting import studies as study_plots
+from piperobot.plotting.style import save_figure
+from piperobot.studies.convergence import ORDER_METRICS
 
-from piperobot.casedata import case_figure_data, residuals, time_errors  # noqa: E402
-from piperobot.config import PAPER_CASES, PipelineConfig  # noqa: E402
-from piperobot.io import read_samples, read_table  # noqa: E402
-from piperobot.plotting import cases as case_plots  # noqa: E402
-from piperobot.plotting import studies as study_plots  # noqa: E402
-from piperobot.plotting.style import save_figure  # noqa: E402
-from piperobot.studies.convergence import ORDER_METRICS  # noqa: E402
+HERE = Path(__file__).resolve().parents[1]
+#: The modules the old figure code imports that have moved since, to where they are now.
+MOVED = {
+    "piperobot.exact": "piperobot.numerics.exact",
+    "piperobot.model": "piperobot.numerics.model",
+}
 
 Draw = Callable[[Path], None]
+
+
+def figure_code_before(base: str, folder: Path) -> ModuleType:
+    """Check ``base`` out into ``folder`` and load its plotting module beside today's."""
+    subprocess.run(
+        ["git", "-C", str(HERE), "worktree", "add", "--detach", str(folder), base],
+        check=True,
+        capture_output=True,
+    )
+    for old, new in MOVED.items():
+        sys.modules.setdefault(old, importlib.import_module(new))
+    path = folder / "src" / "piperobot" / "plotting.py"
+    spec = importlib.util.spec_from_file_location("plotting_before", path)
+    assert spec is not None and spec.loader is not None, path
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def saved(figures: dict, folder: Path, save) -> None:
@@ -47,8 +74,9 @@ def saved(figures: dict, folder: Path, save) -> None:
         save(figure, folder / f"{name}.pdf", folder / f"{name}.png")
 
 
-def tasks(results: Path) -> dict[str, tuple[Draw, Draw | None]]:
+def tasks(results: Path, before: ModuleType) -> dict[str, tuple[Draw | None, Draw]]:
     """Each figure's (old, new) drawing, by name; old is None for a figure it lacked."""
+    save_before = before.save_figure
     cases = PipelineConfig().case_list()
     samples = {i: read_samples(results / "simulations" / f"{i}.parquet")[0] for i in PAPER_CASES}
     runs = {i: (samples[i], cases[i]) for i in PAPER_CASES}
@@ -126,22 +154,36 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--results", type=Path, default=Path("results"))
+    parser.add_argument("--base", default="2eec924")
     args = parser.parse_args()
     if not (args.results / "studies" / "design" / "design.parquet").is_file():
         sys.exit(f"bench_figures: no built results in {args.results}; run snakemake -c2 first")
-    found = tasks(args.results)
+    with tempfile.TemporaryDirectory(prefix="bench-figures-") as tmp:
+        folder = Path(tmp) / "base"
+        try:
+            measure(tasks(args.results, figure_code_before(args.base, folder)), args.repeats)
+        finally:
+            subprocess.run(
+                ["git", "-C", str(HERE), "worktree", "remove", "--force", str(folder)],
+                check=False,
+                capture_output=True,
+            )
+
+
+def measure(found: dict[str, tuple[Draw | None, Draw]], repeats: int) -> None:
+    """Time each figure old and new over ``repeats`` counted rounds; print the medians."""
     times: dict[str, dict[str, list[float]]] = {n: {"old": [], "new": []} for n in found}
     with tempfile.TemporaryDirectory() as scratch:
         out = Path(scratch)
-        for round_ in range(args.repeats + 1):
+        for round_ in range(repeats + 1):
             for name, (old, new) in found.items():
                 for label, draw in (("old", old), ("new", new)):
                     if draw is not None:
                         elapsed = seconds(draw, out)
                         if round_:
                             times[name][label].append(elapsed)
-            print(f"round {round_}/{args.repeats}", file=sys.stderr)
-    print(f"medians of {args.repeats} interleaved rounds, PDF and PNG of each figure")
+            print(f"round {round_}/{repeats}", file=sys.stderr)
+    print(f"medians of {repeats} interleaved rounds, PDF and PNG of each figure")
     print(f"{'figure':24s} {'before (s)':>11s} {'now (s)':>9s} {'before/now':>11s}")
     for name, got in times.items():
         new = statistics.median(got["new"])
