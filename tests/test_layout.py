@@ -77,10 +77,20 @@ def test_a_case_id_is_made_in_one_place():
     assert len(made) == 1, made
 
 
-def test_each_output_path_is_spelled_once():
-    paths = Counter(s for s in STRINGS if re.fullmatch(r"(\.\./)?results/[\w./{}-]+", s))
-    assert paths, "no output paths found"
-    assert [p for p, n in paths.items() if n > 1] == []
+def test_every_output_path_is_made_in_outputs_py():
+    # the rules, scripts and modules take their paths from piperobot.outputs,
+    # which builds each from RESULTS once
+    outputs = REPO / "src" / "piperobot" / "outputs.py"
+    spelled = [
+        (p.relative_to(REPO), s)
+        for p in SOURCES
+        for s in _strings(p)
+        if re.fullmatch(r"(\.\./)?results/[\w./{}-]+", s)
+    ]
+    assert spelled == []
+    made = Counter(re.findall(r"\{RESULTS\}/([\w./{}-]+)", outputs.read_text()))
+    assert made["logs/{rule}.log"] == 1 and made["studies/{study}/{name}"] == 1
+    assert [p for p, n in made.items() if n > 1] == []
 
 
 def test_each_colour_is_written_once():

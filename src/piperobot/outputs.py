@@ -1,9 +1,9 @@
 """What the pipeline writes, and where: each output path and figure is named here once.
 
-The Snakefile's rules take their output paths from here, the LaTeX writer
-its figure files and labels, the HTML report its figure numbers. Paths are
-relative to the working folder; the LaTeX build finds files relative to
-:data:`RESULTS`.
+The Snakefile's rules take their output and log paths from here, the LaTeX
+writer its figure files and labels, the HTML report its figure numbers.
+Paths are relative to the working folder; the LaTeX build finds files
+relative to :data:`RESULTS`.
 """
 
 from __future__ import annotations
@@ -15,6 +15,62 @@ from piperobot.config import PAPER_CASES
 RESULTS = "results"
 SAMPLES = f"{RESULTS}/simulations/{{case}}.parquet"
 METRICS = f"{RESULTS}/metrics/{{case}}.json"
+#: The metrics of every case, one row each (make_tables).
+METRICS_TABLE = f"{RESULTS}/metrics.csv"
+#: The LaTeX files of make_tables, by output name.
+TABLES = {
+    name: f"{RESULTS}/tables/{name}.tex"
+    for name in ("tables", "macros", "figures", "appendix", "studyfigures")
+}
+#: The paper (build_paper).
+PAPER_PDF = f"{RESULTS}/paper/main.pdf"
+
+
+def study_file(study: str, name: str) -> str:
+    """Path of a file of a study, ``results/studies/<study>/<name>``."""
+    return f"{RESULTS}/studies/{study}/{name}"
+
+
+#: The files each study's rules write, by rule and output name.
+STUDY_OUTPUTS = {
+    "compute_sensitivity": {
+        "ratios": study_file("sensitivity", "ratios.csv"),
+        "summary": study_file("sensitivity", "summary.csv"),
+        "macros": study_file("sensitivity", "macros.tex"),
+    },
+    "compute_workprecision": {
+        "timings": study_file("workprecision", "timings.csv"),
+        "cost": study_file("workprecision", "cost.csv"),
+        "reach": study_file("workprecision", "reach.csv"),
+        "table": study_file("workprecision", "reach.tex"),
+        "macros": study_file("workprecision", "macros.tex"),
+    },
+    "compute_convergence": {
+        "errors": study_file("convergence", "errors.csv"),
+        "orders": study_file("convergence", "orders.csv"),
+        "table": study_file("convergence", "orders.tex"),
+        "macros": study_file("convergence", "macros.tex"),
+    },
+    "compute_design_chunk": {"chunk": study_file("design", "chunks/{chunk}.parquet")},
+    "gather_design": {"table": study_file("design", "design.parquet")},
+    "summarise_design": {
+        "largest": study_file("design", "largest-errors.csv"),
+        "offsets": study_file("design", "switch-offsets.csv"),
+        "macros": study_file("design", "macros.tex"),
+    },
+}
+
+
+def study_outputs(rule: str, timed: bool = True) -> dict[str, str]:
+    """Return the files of a study's rule, by output name (``timings`` only where ``timed``)."""
+    return {k: v for k, v in STUDY_OUTPUTS[rule].items() if timed or k != "timings"}
+
+
+def log(rule: str, job: str = "") -> str:
+    """Path of a job's log: ``results/logs/<rule>.log``, or ``<rule>/<job>.log`` of many."""
+    return f"{RESULTS}/logs/{rule}/{job}.log" if job else f"{RESULTS}/logs/{rule}.log"
+
+
 #: The three figures of every case (spec section 7), in the paper's order.
 FIGURE_KINDS = ("dynamics", "phase", "force")
 #: Every figure is written in both; the PDFs go into the paper, the PNGs into the report.

@@ -10,7 +10,7 @@ rule simulate_case:
     output:
         samples=outputs.SAMPLES,
     log:
-        "results/logs/simulate_case/{case}.log",
+        outputs.log("simulate_case", "{case}"),
     wildcard_constraints:
         case=NOT_CHUNKED,
     group:
@@ -30,7 +30,7 @@ rule compute_metrics:
     output:
         metrics=outputs.METRICS,
     log:
-        "results/logs/compute_metrics/{case}.log",
+        outputs.log("compute_metrics", "{case}"),
     wildcard_constraints:
         case=NOT_CHUNKED,
     group:
@@ -51,7 +51,7 @@ rule plot_case:
         **case_figures("pdf"),
         **case_figures("png"),
     log:
-        "results/logs/plot_case/{case}.log",
+        outputs.log("plot_case", "{case}"),
     group:
         "cases"
     params:
@@ -72,7 +72,7 @@ for chunk, ids in enumerate(CASE_CHUNKS):
             samples=expand(outputs.SAMPLES, case=ids),
             metrics=expand(outputs.METRICS, case=ids),
         log:
-            f"results/logs/simulate_chunk/{chunk}.log",
+            outputs.log("simulate_chunk", str(chunk)),
         group:
             "chunks"
         params:
@@ -91,6 +91,6 @@ rule simulate_chunk_unplanned:
     output:
         "simulate_chunk_{chunk}",
     log:
-        "results/logs/simulate_chunk/{chunk}.log",
+        outputs.log("simulate_chunk", "{chunk}"),
     shell:
         "false"

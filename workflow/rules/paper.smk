@@ -6,14 +6,14 @@ rule make_tables:
         metrics=expand(rules.compute_metrics.output.metrics, case=CASE_IDS),
         code=script_code("make_tables"),
     output:
-        csv=report("results/metrics.csv", caption="../report/metrics.rst", category="Tables"),
-        tables="results/tables/tables.tex",
-        macros="results/tables/macros.tex",
-        figures="results/tables/figures.tex",
-        appendix="results/tables/appendix.tex",
-        studyfigures="results/tables/studyfigures.tex",
+        **{
+            "csv": report(
+                outputs.METRICS_TABLE, caption="../report/metrics.rst", category="Tables"
+            )
+        },
+        **outputs.TABLES,
     log:
-        "results/logs/make_tables.log",
+        outputs.log("make_tables"),
     params:
         environment=ENVIRONMENT,
         cases={case_id: case.model_dump_json() for case_id, case in CASES.items()},
@@ -40,9 +40,9 @@ rule build_paper:
         ),
         study_figures=[path for path in STUDY_FIGURE_FILES if path.endswith(".pdf")],
     output:
-        pdf=report("results/paper/main.pdf", caption="../report/paper.rst", category="Paper"),
+        pdf=report(outputs.PAPER_PDF, caption="../report/paper.rst", category="Paper"),
     log:
-        "results/logs/build_paper.log",
+        outputs.log("build_paper"),
     params:
         environment=ENVIRONMENT,
     script:

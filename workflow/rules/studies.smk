@@ -14,7 +14,7 @@ rule plot_errors:
     output:
         **study_figures("errors-n{steps}", step="2 pi / {steps}"),
     log:
-        "results/logs/plot_errors/n{steps}.log",
+        outputs.log("plot_errors", "n{steps}"),
     params:
         environment=ENVIRONMENT,
         cases=lambda wildcards: [
@@ -31,7 +31,7 @@ rule plot_force_residuals:
     output:
         **study_figures("force-residuals"),
     log:
-        "results/logs/plot_force_residuals.log",
+        outputs.log("plot_force_residuals"),
     params:
         environment=ENVIRONMENT,
         cases={case_id: CASES[case_id].model_dump_json() for case_id in GRID_CASES},
@@ -43,11 +43,9 @@ rule compute_sensitivity:
     input:
         code=script_code("compute_sensitivity"),
     output:
-        ratios="results/studies/sensitivity/ratios.csv",
-        summary="results/studies/sensitivity/summary.csv",
-        macros="results/studies/sensitivity/macros.tex",
+        **outputs.study_outputs("compute_sensitivity"),
     log:
-        "results/logs/compute_sensitivity.log",
+        outputs.log("compute_sensitivity"),
     params:
         environment=ENVIRONMENT,
         study=SETTINGS.studies.sensitivity.model_dump_json(),
@@ -63,7 +61,7 @@ rule plot_sensitivity:
     output:
         **study_figures("sensitivity"),
     log:
-        "results/logs/plot_sensitivity.log",
+        outputs.log("plot_sensitivity"),
     params:
         environment=ENVIRONMENT,
     script:
@@ -74,13 +72,9 @@ rule compute_workprecision:
     input:
         code=script_code("compute_workprecision"),
     output:
-        **({"timings": "results/studies/workprecision/timings.csv"} if TIMED else {}),
-        cost="results/studies/workprecision/cost.csv",
-        reach="results/studies/workprecision/reach.csv",
-        table="results/studies/workprecision/reach.tex",
-        macros="results/studies/workprecision/macros.tex",
+        **outputs.study_outputs("compute_workprecision", timed=TIMED),
     log:
-        "results/logs/compute_workprecision.log",
+        outputs.log("compute_workprecision"),
     params:
         environment=ENVIRONMENT,
         study=SETTINGS.studies.workprecision.model_dump_json(),
@@ -98,7 +92,7 @@ rule plot_workprecision:
         **study_figures("workprecision", "cost"),
         **(study_figures("workprecision-time", "time") if TIMED else {}),
     log:
-        "results/logs/plot_workprecision.log",
+        outputs.log("plot_workprecision"),
     params:
         environment=ENVIRONMENT,
     script:
@@ -109,12 +103,9 @@ rule compute_convergence:
     input:
         code=script_code("compute_convergence"),
     output:
-        errors="results/studies/convergence/errors.csv",
-        orders="results/studies/convergence/orders.csv",
-        table="results/studies/convergence/orders.tex",
-        macros="results/studies/convergence/macros.tex",
+        **outputs.study_outputs("compute_convergence"),
     log:
-        "results/logs/compute_convergence.log",
+        outputs.log("compute_convergence"),
     params:
         environment=ENVIRONMENT,
         study=SETTINGS.studies.convergence.model_dump_json(),
@@ -130,7 +121,7 @@ rule plot_convergence:
     output:
         **study_figures("convergence"),
     log:
-        "results/logs/plot_convergence.log",
+        outputs.log("plot_convergence"),
     params:
         environment=ENVIRONMENT,
     script:
@@ -142,9 +133,9 @@ rule compute_design_chunk:
         planned("design", "chunk"),
         code=script_code("compute_design_chunk"),
     output:
-        chunk="results/studies/design/chunks/{chunk}.parquet",
+        **outputs.study_outputs("compute_design_chunk"),
     log:
-        "results/logs/compute_design_chunk/{chunk}.log",
+        outputs.log("compute_design_chunk", "{chunk}"),
     group:
         "design"
     params:
@@ -163,9 +154,9 @@ rule gather_design:
         ),
         code=script_code("gather_design"),
     output:
-        table="results/studies/design/design.parquet",
+        **outputs.study_outputs("gather_design"),
     log:
-        "results/logs/gather_design.log",
+        outputs.log("gather_design"),
     params:
         environment=ENVIRONMENT,
         study=SETTINGS.studies.design.model_dump_json(),
@@ -178,11 +169,9 @@ rule summarise_design:
         table=rules.gather_design.output.table,
         code=script_code("summarise_design"),
     output:
-        largest="results/studies/design/largest-errors.csv",
-        offsets="results/studies/design/switch-offsets.csv",
-        macros="results/studies/design/macros.tex",
+        **outputs.study_outputs("summarise_design"),
     log:
-        "results/logs/summarise_design.log",
+        outputs.log("summarise_design"),
     params:
         environment=ENVIRONMENT,
         study=SETTINGS.studies.design.model_dump_json(),
@@ -201,7 +190,7 @@ rule plot_design:
         **study_figures("design-errors", "errors"),
         **study_figures("design-sawtooth", "sawtooth"),
     log:
-        "results/logs/plot_design.log",
+        outputs.log("plot_design"),
     params:
         environment=ENVIRONMENT,
         study=SETTINGS.studies.design.model_dump_json(),
