@@ -7,7 +7,9 @@ from piperobot.outputs import (
     case_figure,
     figure_numbers,
     in_results,
+    log,
     study_figure_names,
+    study_outputs,
 )
 
 
@@ -48,3 +50,15 @@ def test_figures_are_numbered_in_one_sequence():
     ]
     assert numbers["mine/dynamics"] == after + 4
     assert sorted(numbers.values()) == list(range(1, len(numbers) + 1))
+
+
+def test_a_log_is_one_per_rule_or_one_per_job_of_a_rule():
+    assert log("make_tables") == "results/logs/make_tables.log"
+    assert log("plot_case", "{case}") == "results/logs/plot_case/{case}.log"
+
+
+def test_the_timings_are_a_work_precision_output_only_when_timed():
+    timed = study_outputs("compute_workprecision", timed=True)
+    assert list(timed) == ["timings", "cost", "reach", "table", "macros"]
+    assert list(study_outputs("compute_workprecision", timed=False)) == list(timed)[1:]
+    assert study_outputs("gather_design") == {"table": "results/studies/design/design.parquet"}
