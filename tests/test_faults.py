@@ -14,7 +14,7 @@ import shutil
 import signal
 import subprocess
 import sys
-import time
+from pathlib import Path
 
 import pytest
 from builds import NO_PDF, SNAKEMAKE, built_copy, result_files, snakemake
@@ -218,30 +218,52 @@ def test_metrics_json_is_valid_even_without_a_full_period(tmp_path, capsys):
     assert json.loads(text)["drift_per_period"] is None
 
 
-def test_ctrl_c_exits_130_quietly(tmp_path):
+HOOKS = REPO / "tests" / "hooks"  # its sitecustomize.py: the Ctrl-C tests' hooks
+
+
+def _hooked_child(command, tmp_path, **hooks):
+    """Start ``command`` with the hooks of ``tests/hooks`` (``PIPEROBOT_TEST_<name>``).
+
+    The child runs this checkout's package (``src`` next on ``PYTHONPATH``);
+    returns it and the read end of the pipe its hooks report on.
+    """
+    report, write_end = os.pipe()
+    path = [str(HOOKS), str(REPO / "src"), os.environ.get("PYTHONPATH", "")]
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, path)))
+    env.update({f"PIPEROBOT_TEST_{name.upper()}": value for name, value in hooks.items()})
+    env["PIPEROBOT_TEST_FD"] = str(write_end)
     child = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "piperobot.cli",
-            "exact",
-            "--periods",
-            "100000",
-            "--points-per-period",
-            "2",
-            "--out",
-            str(tmp_path / "x.parquet"),
-        ],
+        command,
+        stdin=subprocess.PIPE,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
-        text=True,
+        pass_fds=[write_end],
+        env=env,
+        cwd=tmp_path,
     )
-    time.sleep(2.0)  # well inside the solve, which takes several seconds
-    child.send_signal(signal.SIGINT)
-    _, err = child.communicate(timeout=30)
-    assert child.returncode == 130
-    assert err == ""
-    assert not (tmp_path / "x.parquet").exists()
+    os.close(write_end)  # the child's copy is the only one: its exit ends the pipe
+    return child, os.fdopen(report, "rb")
+
+
+def test_ctrl_c_while_it_solves_exits_130_quietly_and_writes_nothing(tmp_path):
+    # the hook holds the child inside solve_exact until its stdin closes: the
+    # signal comes during the work, which cannot have finished first (a sleep
+    # of 2 s guessed this: on a loaded machine the signal could come before
+    # main() had started, or after the solve had finished)
+    out = tmp_path / "x.parquet"
+    command = [sys.executable, "-m", "piperobot.cli", "exact", "--out", str(out)]
+    child, report = _hooked_child(command, tmp_path, hold="piperobot.numerics.exact:solve_exact")
+    try:
+        assert report.readline() == b"ready in piperobot.numerics.exact.solve_exact\n"
+        child.send_signal(signal.SIGINT)
+        _, err = child.communicate(timeout=60)  # closes stdin: the hold ends
+    finally:
+        child.kill()
+        report.close()
+    # the mistakes caught: a traceback or another status for Ctrl-C in the
+    # work, or a file (or its temporary) written after it
+    assert (child.returncode, err) == (130, b"")
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_tiny_forcing_still_counts_the_crossings(capsys, tmp_path):
@@ -434,26 +456,53 @@ def test_a_planted_fifo_with_a_temporary_name_does_not_hang_the_writer(tmp_path)
     assert len(list(tmp_path.glob(".piperobot-*.tmp"))) == 2
 
 
-def test_a_config_that_makes_too_many_jobs_is_refused_at_once(tmp_path):
+def test_a_config_that_makes_too_many_jobs_is_refused_at_once(tmp_path, monkeypatch, capsys):
+    # the mistake caught: counting the jobs by making them (ten million chunk
+    # names and rows are hundreds of MB), which a time bound told only on a
+    # quiet machine; the memory Python allocates is the same on every machine
+    import tracemalloc
+
     path = tmp_path / "jobs.yaml"
-    path.write_text(
-        "studies: {design: {omega: {num: 10000000}, h_ratio: [0.1], chunk_size: 1}}\n"
-        "paper: {pdf: never}\n"
-    )
-    start = time.monotonic()
-    assert_one_line_refusal(run_cli("check-config", str(path), cwd=tmp_path), "limit of 40,000")
-    assert time.monotonic() - start < 20
+    config = "studies: {{design: {{omega: {{num: {}}}, h_ratio: [0.1], chunk_size: 1}}}}\n"
+    monkeypatch.chdir(tmp_path)
+    path.write_text(config.format(10) + "paper: {pdf: never}\n")
+    assert main(["check-config", str(path)]) == 0  # loads what the check needs
+    path.write_text(config.format(10_000_000) + "paper: {pdf: never}\n")
+    capsys.readouterr()
+    tracemalloc.start()
+    try:
+        status = main(["check-config", str(path)])
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert_one_line_refusal(_Ran(status, capsys.readouterr().err), "limit of 40,000")
+    assert peak < 10 * 2**20, peak  # measured: 0.4 MB
 
 
-def test_a_bad_out_is_refused_before_the_work(tmp_path):
-    start = time.monotonic()
-    result = run_cli("design", "--omega-num", "5000", "--out", str(tmp_path), timeout=60)
-    assert_one_line_refusal(result, "--out", "is a folder")
-    assert time.monotonic() - start < 10  # the map itself takes minutes
-    result = run_cli(
-        "simulate", "--steps-per-period", "200000", "--method", "improved", "--out", "."
-    )
-    assert_one_line_refusal(result, "--out")
+class _Ran:
+    """What ``main`` did in-process, as :func:`assert_one_line_refusal` reads a child's."""
+
+    def __init__(self, returncode, stderr):
+        self.returncode, self.stderr = returncode, stderr
+
+
+def _no_work(*args, **kwargs):
+    raise AssertionError("the work started before its --out was checked")
+
+
+def test_a_bad_out_is_refused_before_the_work(tmp_path, monkeypatch, capsys):
+    # the mistake caught: checking --out after the work (a design map of
+    # minutes, a 0.5 GB run), which a time bound told only on a quiet
+    # machine; here the work fails the test if it starts at all
+    import piperobot.numerics.methods
+    import piperobot.studies.design
+
+    monkeypatch.setattr(piperobot.studies.design, "design_table", _no_work)
+    monkeypatch.setattr(piperobot.numerics.methods, "simulate", _no_work)
+    status = main(["design", "--omega-num", "5000", "--out", str(tmp_path)])
+    assert_one_line_refusal(_Ran(status, capsys.readouterr().err), "--out", "is a folder")
+    args = ["simulate", "--steps-per-period", "200000", "--method", "improved", "--out", "."]
+    assert_one_line_refusal(_Ran(main(args), capsys.readouterr().err), "--out")
 
 
 @pytest.mark.parametrize(
@@ -641,35 +690,49 @@ def _frames_before_the_handler(err: bytes) -> bool:
     )
 
 
-def test_ctrl_c_while_the_command_starts_is_quiet(tmp_path):
-    # from the package's handler on, at any moment of the start-up; a signal
-    # that comes while Python itself starts may still show Python's own
-    # frames, and the package's lines before its handler (see above)
-    script = REPO / ".venv" / "bin" / "piperobot"
-    command = [str(script)] if script.exists() else [sys.executable, "-m", "piperobot.cli"]
-    for delay in (0.005, 0.01, 0.02, 0.04, 0.08, 0.15, 0.3, 0.6):
-        child = subprocess.Popen(
-            [*command, "design", "--omega-num", "500", "--out", str(tmp_path / "d.parquet")],
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-        )
-        time.sleep(delay)
-        child.send_signal(signal.SIGINT)
-        _, err = child.communicate(timeout=60)
-        # before the package's first line Python itself may still fail ("Fatal
-        # Python error: init_import_site") or swallow the signal in importlib's
-        # lock callback ("Exception ignored") and run on; never our frames
-        assert _frames_before_the_handler(err), (delay, err)
-    # once numpy is loaded (inside main, past every start-up), our own quiet exit
-    child = subprocess.Popen(
-        [*command, "design", "--omega-num", "500", "--out", str(tmp_path / "d.parquet")],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-    )
-    maps = f"/proc/{child.pid}/maps"
-    deadline = time.monotonic() + 60
-    while "_multiarray_umath" not in open(maps).read() and time.monotonic() < deadline:
-        time.sleep(0.01)
-    child.send_signal(signal.SIGINT)
-    _, err = child.communicate(timeout=60)
-    assert child.returncode == 130 and err == b"", err
+def _piperobot_command(tmp_path):
+    """The ``piperobot`` command, as pip installs it (the package's handler needs its name)."""
+    script = Path(sys.executable).with_name("piperobot")
+    if not script.exists():  # pip's launcher of [project.scripts], for an uninstalled checkout
+        script = tmp_path / "bin" / "piperobot"
+        script.parent.mkdir()
+        script.write_text("import sys\nfrom piperobot.cli import main\nsys.exit(main())\n")
+    return [sys.executable, str(script)]
+
+
+#: Where Ctrl-C lands as the command starts: the import that begins, and
+#: whether the package's handler or main() owns the moment (so that exit 130
+#: with nothing on stderr is the rule), or only Python does (so that no frame
+#: of the package may show, beyond its lines before the handler).
+STARTUP_POINTS = {
+    "re": False,  # the launcher's first import: Python's start-up
+    "piperobot": False,  # before the package's first line
+    "piperobot.cli": True,  # the package's handler is in place
+    "argparse": True,  # the command's module loading: the handler ends it
+    "signal": True,  # which runs enum's Python code
+    "pydantic": True,  # inside main(), whose handler turns it into 130
+    "numpy": True,
+    "pyarrow": True,
+}
+
+
+@pytest.mark.parametrize("module", STARTUP_POINTS)
+def test_ctrl_c_while_the_command_starts_is_quiet(tmp_path, module):
+    # the child sends itself SIGINT as `module` begins to load (tests/hooks):
+    # the mistakes caught are a traceback through the package's modules, or a
+    # status other than 130, when Ctrl-C comes at that point of the start-up;
+    # the hook's line proves the point was reached (a point the command no
+    # longer imports would otherwise pass, by running to the end)
+    out = tmp_path / "d.parquet"
+    command = [*_piperobot_command(tmp_path), "design", "--omega-num", "500", "--out", str(out)]
+    child, report = _hooked_child(command, tmp_path, sigint_at=module)
+    try:
+        _, err = child.communicate(timeout=120)
+    finally:
+        child.kill()
+    with report:
+        assert report.read() == f"sigint at {module}\n".encode()
+    assert _frames_before_the_handler(err), err
+    if STARTUP_POINTS[module]:
+        assert (child.returncode, err) == (130, b"")
+    assert not out.exists()
