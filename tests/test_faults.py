@@ -622,11 +622,15 @@ def test_stdout_full_or_closed_is_one_line_and_a_failure(command):
 @pytest.mark.parametrize(
     "value", ["-1e0", "-1e-3", "-1E3", "-5.", "-.5", "-2"], ids=lambda v: f"x0={v}"
 )
-def test_negative_numbers_in_every_spelling_are_values(tmp_path, value):
+def test_negative_numbers_in_every_spelling_are_values(tmp_path, value, capsys):
+    # in-process: argparse's reading of "-.5" is the same in a child, which
+    # only cost a Python start-up per spelling
     out = tmp_path / "out.parquet"
     assert main([*SIMULATE, "--x0", value, "--out", str(out)]) == 0
     assert main([*SIMULATE, f"--x0={value}", "--out", str(out)]) == 0
-    assert_one_line_refusal(run_cli("compare-metrics", "a", "b", "--rtol", value), "--rtol")
+    capsys.readouterr()
+    status = main(["compare-metrics", "a", "b", "--rtol", value])
+    assert_one_line_refusal(_Ran(status, capsys.readouterr().err), "--rtol")
 
 
 @pytest.mark.parametrize("number", ["1e100", "1e+100", "1E-3", "5e-324", "2.5e1"])
