@@ -38,7 +38,6 @@ from piperobot.jobs import FINAL_LOG_MARK
 from piperobot.outputs import figure_numbers, study_figure_names
 from piperobot.plan import builds_pdf
 
-pytestmark = pytest.mark.pipeline
 #: The study figures of the default config, which follow the paper's twelve.
 STUDY_NAMES = study_figure_names([40, 80], True)
 
@@ -52,6 +51,7 @@ def test_committed_schema_matches_the_models():
     assert committed == config_schema()
 
 
+@pytest.mark.pipeline
 def test_bad_config_stops_the_dry_run_before_anything_is_written(tmp_path):
     root = checkout(tmp_path / "piperobot")
     (root / "bad.yaml").write_text("cases:\n  grid: {steps_per_period: [40, -80]}\n")
@@ -89,6 +89,7 @@ JOB_CONFIGS = {
 }
 
 
+@pytest.mark.pipeline
 def test_the_plans_job_table_is_what_snakemake_plans(tmp_path):
     root = checkout(tmp_path / "piperobot")
     totals = {}
@@ -108,6 +109,7 @@ def test_the_plans_job_table_is_what_snakemake_plans(tmp_path):
     assert totals["nomethod.yaml"] == totals["nogrid.yaml"] - 1
 
 
+@pytest.mark.pipeline
 def test_rebuilds_are_identical_to_the_byte(two_builds):
     first, second = (result_files(root) for root in two_builds)
     assert "paper/main.pdf" in first
@@ -137,6 +139,7 @@ def test_rebuilds_are_identical_to_the_byte(two_builds):
     assert not (two_builds[0] / "results" / "paper" / ".build").exists()
 
 
+@pytest.mark.pipeline
 def test_the_build_prints_a_few_lines_a_job(two_builds):
     output = (two_builds[0] / "build-output.txt").read_text()
     jobs = sum(planned_jobs_from(output).values())
@@ -151,6 +154,7 @@ def planned_jobs_from(output: str) -> dict[str, int]:
     return {r[0]: int(r[1]) for r in rows if len(r) == 2 and r[0] != "total"}
 
 
+@pytest.mark.pipeline
 def test_the_pdf_has_no_bitmap_fonts(two_builds):
     fonts = subprocess.run(
         ["pdffonts", str(two_builds[0] / "results" / "paper" / "main.pdf")],
@@ -162,6 +166,7 @@ def test_the_pdf_has_no_bitmap_fonts(two_builds):
     assert "Type 3" not in fonts, fonts
 
 
+@pytest.mark.pipeline
 def test_the_last_latex_pass_has_no_overfull_box_and_no_undefined_reference(two_builds):
     log = (two_builds[1] / "results" / "logs" / "build_paper.log").read_text()
     final = log.split(FINAL_LOG_MARK, 1)[1]
@@ -172,6 +177,7 @@ def test_the_last_latex_pass_has_no_overfull_box_and_no_undefined_reference(two_
     assert "There were undefined references" not in final
 
 
+@pytest.mark.pipeline
 def test_the_sensitivity_summary_gives_the_reference_medians(two_builds):
     # spec section 10 and issue 14: commensurate set, to two digits
     summary = pd.read_csv(two_builds[0] / "results" / "studies" / "sensitivity" / "summary.csv")
@@ -186,6 +192,7 @@ def test_the_sensitivity_summary_gives_the_reference_medians(two_builds):
         assert f"{medians[metric]:.2g}" == f"{value:.2g}", metric
 
 
+@pytest.mark.pipeline
 def test_event_located_solvers_reach_1e_8_and_every_series_has_six_settings(two_builds):
     cost = pd.read_csv(two_builds[0] / "results" / "studies" / "workprecision" / "cost.csv")
     assert cost.groupby("label").size().min() >= 6
@@ -193,6 +200,7 @@ def test_event_located_solvers_reach_1e_8_and_every_series_has_six_settings(two_
     assert (located.groupby("method")["max_abs_x_error"].min() <= 1e-8).all()
 
 
+@pytest.mark.pipeline
 def test_metrics_match_the_committed_baseline(two_builds):
     results = two_builds[0] / "results"
     new = read_metrics_table(results / "metrics.csv")
@@ -204,10 +212,12 @@ def test_metrics_match_the_committed_baseline(two_builds):
     assert compare_metrics(errors, committed).empty
 
 
+@pytest.mark.pipeline
 def test_second_run_has_nothing_to_do(two_builds):
     assert planned_jobs(two_builds[0], "--configfile", "always.yaml") == {}
 
 
+@pytest.mark.pipeline
 def test_every_documented_output_is_a_target(two_builds, tmp_path):
     root = checkout(tmp_path / "piperobot")
     shutil.copytree(two_builds[0] / "results", root / "results")
@@ -220,6 +230,7 @@ def test_every_documented_output_is_a_target(two_builds, tmp_path):
     assert jobs["compute_metrics"] == 1 and "simulate_case" not in jobs
 
 
+@pytest.mark.pipeline
 def test_the_latex_build_of_a_killed_run_is_cleaned(tmp_path, two_builds):
     root = checkout(tmp_path / "piperobot")
     shutil.copytree(two_builds[0] / "results", root / "results")
@@ -234,6 +245,7 @@ def test_the_latex_build_of_a_killed_run_is_cleaned(tmp_path, two_builds):
     assert (root / "results" / "paper" / "main.pdf").read_bytes() == pdf
 
 
+@pytest.mark.pipeline
 def test_a_new_case_is_a_config_edit(two_builds):
     root = two_builds[0]
     (root / "extra.yaml").write_text(NO_PDF + EXTRA_CASE)
@@ -263,6 +275,7 @@ def test_a_new_case_is_a_config_edit(two_builds):
     assert r"\casefigures{n160-improved}" in (results / "tables" / "appendix.tex").read_text()
 
 
+@pytest.mark.pipeline
 def test_editing_one_case_reruns_only_that_case(two_builds):
     root = two_builds[0]
     edited = EXTRA_CASE.replace("improved}", "improved, model: {h2: 0.2}}")
@@ -288,6 +301,7 @@ cases:
 """
 
 
+@pytest.mark.pipeline
 def test_cases_without_figures_run_in_chunks_that_write_the_same_files(tmp_path, two_builds):
     root = built_copy(two_builds, tmp_path / "piperobot")
     (root / "chunked.yaml").write_text(NO_PDF + CHUNKED)
@@ -319,6 +333,7 @@ def test_cases_without_figures_run_in_chunks_that_write_the_same_files(tmp_path,
     }
 
 
+@pytest.mark.pipeline
 def test_a_case_in_front_of_the_grid_redraws_no_other_figure(tmp_path, two_builds):
     root = built_copy(two_builds, tmp_path / "piperobot")
     figures = root / "results" / "figures"
@@ -340,6 +355,7 @@ def test_a_case_in_front_of_the_grid_redraws_no_other_figure(tmp_path, two_build
     assert block.split("\n")[1].startswith(rf"\setcounter{{figure}}{{{first - 1}}}")
 
 
+@pytest.mark.pipeline
 def test_killed_run_leaves_nothing_trusted_and_resumes(tmp_path, two_builds):
     root = checkout(tmp_path / "piperobot")
     (root / "nopdf.yaml").write_text(NO_PDF)
@@ -369,6 +385,7 @@ def test_killed_run_leaves_nothing_trusted_and_resumes(tmp_path, two_builds):
     assert [name for name in resumed if resumed[name] != reference[name]] == []
 
 
+@pytest.mark.pipeline
 def test_a_failing_job_logs_its_traceback_and_says_where(tmp_path):
     root = checkout(tmp_path / "piperobot")
     (root / "nopdf.yaml").write_text(NO_PDF)
@@ -390,6 +407,7 @@ def test_a_failing_job_logs_its_traceback_and_says_where(tmp_path):
     assert len(plot_log.splitlines()) == 4 and "done in" in plot_log, plot_log
 
 
+@pytest.mark.pipeline
 def test_another_grid_is_refused_before_any_job_unless_the_pdf_is_off(tmp_path, two_builds):
     root = checkout(tmp_path / "piperobot")
     (root / "grid.yaml").write_text("cases: {grid: {steps_per_period: [20, 40]}}\n")
@@ -405,6 +423,7 @@ def test_another_grid_is_refused_before_any_job_unless_the_pdf_is_off(tmp_path, 
     assert (root / "results" / "figures" / "studies" / "errors-n20.png").is_file()
 
 
+@pytest.mark.pipeline
 def test_thirty_extra_cases_build_the_pdf(tmp_path, two_builds):
     root = built_copy(two_builds, tmp_path / "piperobot")
     extra = [
@@ -432,6 +451,7 @@ TIMED = (
 )
 
 
+@pytest.mark.pipeline
 def test_timing_adds_the_timed_figure_and_the_paper_names_the_cpu(tmp_path, two_builds):
     from piperobot.studies.workprecision import cpu_name
 
@@ -459,6 +479,7 @@ def test_timing_adds_the_timed_figure_and_the_paper_names_the_cpu(tmp_path, two_
     assert f"Figure {timed}" in text
 
 
+@pytest.mark.pipeline
 def test_check_config_merges_over_config_yaml_as_snakemake_does(tmp_path, capsys):
     root = checkout(tmp_path / "piperobot")
     config = (root / "config.yaml").read_text()
@@ -480,6 +501,7 @@ def test_check_config_merges_over_config_yaml_as_snakemake_does(tmp_path, capsys
     assert jobs["simulate_case"] == 4
 
 
+@pytest.mark.pipeline
 @pytest.mark.parametrize(
     "text, expected, by_snakemake",
     [
@@ -533,6 +555,7 @@ def test_check_config_and_snakemake_refuse_alike(tmp_path, capsys, text, expecte
     assert expected in err and len(err.strip().splitlines()) == 1
 
 
+@pytest.mark.pipeline
 @pytest.mark.parametrize(
     "target, expected",
     [
@@ -563,6 +586,7 @@ def test_a_target_outside_the_plan_is_refused_before_any_job(tmp_path, target, e
     assert not (root / "results").exists()
 
 
+@pytest.mark.pipeline
 def test_lint_leaves_only_the_documented_warnings(two_builds):
     out = snakemake(two_builds[0], "--lint", check=False)
     warnings = {
@@ -577,6 +601,7 @@ def test_lint_leaves_only_the_documented_warnings(two_builds):
     }
 
 
+@pytest.mark.pipeline
 def test_html_report_holds_every_figure_with_its_label(two_builds):
     root = two_builds[1]
     snakemake(root, "--configfile", "always.yaml", "--report", "results/report.html")
@@ -617,6 +642,7 @@ def _without_tex(root: Path, *args: str) -> subprocess.CompletedProcess:
     )
 
 
+@pytest.mark.pipeline
 def test_pdf_modes_without_tex(tmp_path):
     root = checkout(tmp_path / "piperobot")
     auto = _without_tex(root)
@@ -630,6 +656,7 @@ def test_pdf_modes_without_tex(tmp_path):
     assert "paper.pdf is 'always' but latexmk is not installed" in always.stderr
 
 
+@pytest.mark.pipeline
 def test_numbers_in_exponent_form_are_numbers_for_snakemake_too(tmp_path):
     # YAML 1.1, which Snakemake's own loader follows, reads 5e-2 as a string;
     # the strict re-read takes the files' values as YAML 1.2 numbers
