@@ -6,13 +6,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from piperobot.config import Case, ExactRun, ModelParams, PipelineConfig
+from piperobot.config import Case, ExactRun, ModelParams
 from piperobot.metrics import (
     METRIC_NAMES,
     compute_metrics,
     crossing_times,
     last_switch_offsets,
     metrics_frame,
+    step_offset,
 )
 from piperobot.numerics.exact import exact_samples, solve_exact
 from piperobot.numerics.methods import simulate
@@ -72,31 +73,72 @@ def test_short_runs_have_no_drift():
     assert math.isnan(m["drift_per_period"]) and math.isnan(m["drift_per_period_exact"])
 
 
-@pytest.fixture(scope="module")
-def paper_metrics():
-    cases = PipelineConfig().case_list()
-    rows = {i: compute_metrics(simulate(c), c) for i, c in cases.items()}
-    return cases, metrics_frame(rows)
+def test_metrics_frame_is_one_row_a_case_in_the_given_order():
+    # no simulation needed: the mistakes caught are rows sorted by name (the
+    # paper's tables follow the config's order), a metric in the wrong row or
+    # column, a column lost, or a metric that is not a table column let in
+    rows = {
+        "zeta": {**dict.fromkeys(METRIC_NAMES, 1.0), "n_steps": 40, "bogus": 9.0},
+        "alpha": {**dict.fromkeys(METRIC_NAMES, 2.0), "n_steps": 80},
+    }
+    frame = metrics_frame(rows)
+    assert list(frame.columns) == ["case", *METRIC_NAMES]
+    assert list(frame.case) == ["zeta", "alpha"]
+    assert list(frame.n_steps) == [40, 80]
+    assert list(frame.x_end) == [1.0, 2.0]
 
 
-def test_metrics_frame_keeps_the_order_of_the_cases(paper_metrics):
-    cases, metrics = paper_metrics
-    assert list(metrics.case) == list(cases)
-    assert isinstance(metrics, pd.DataFrame)
+@pytest.mark.parametrize(
+    "t, T, offset",
+    [
+        (0.0, 0.5, 0.0),
+        (0.25, 1.0, 0.25),
+        (1.25, 0.5, 0.5),  # 2.5 steps in
+        (0.6875, 0.25, 0.75),  # 2.75 steps in
+        (4.0, 1.0, 0.0),  # on a step's end: the start of the next, never 1
+        (3.0, 2.0, 0.5),
+    ],
+)
+def test_step_offset_is_the_fraction_of_its_step(t, T, offset):
+    # hand-computed, in binary fractions that are exact: the mistakes caught
+    # are an offset in time units instead of steps, one counted from the
+    # step's end, or 1 for a time on a step's end
+    assert step_offset(t, T) == offset
 
 
-def test_last_switch_offsets_are_the_last_switches_positions_in_their_steps():
+def test_step_offset_of_no_time_is_nan():
+    assert math.isnan(step_offset(math.nan, 0.5))
+
+
+class _Switches:
+    """An exact solution reduced to its last switches (backward, forward)."""
+
+    def __init__(self, backward, forward):
+        self.switches = backward, forward
+
+    def last_switches(self):
+        return self.switches
+
+
+def test_last_switch_offsets_are_backward_then_forward():
+    # hand-computed: 2.3 is 4.6 steps of 0.5 in, 3.05 is 6.1; the mistake
+    # caught is the two directions swapped
+    backward, forward = last_switch_offsets(_Switches(2.3, 3.05), 0.5)
+    assert backward == pytest.approx(0.6, abs=1e-12)
+    assert forward == pytest.approx(0.1, abs=1e-12)
+
+
+def test_last_switches_of_the_paper_model_are_its_last_two_of_each_direction():
+    # the direction by the velocity, not by the code's own coefficient table:
+    # just after the backward switch v < 0, just after the forward one v > 0
     p = ModelParams()
     exact = solve_exact(p, 10 * p.period)
-    T = p.period / 40
-    backward, forward = last_switch_offsets(exact, T)
-    # the phase that starts at a switch tells its direction
-    switches, coefs = exact.switch_times, exact.coefs[1:]
-    last_back = switches[coefs == 2 * p.h1][-1]
-    last_fwd = switches[coefs == 2 * p.h2][-1]
-    assert backward == pytest.approx(last_back / T - np.floor(last_back / T), abs=1e-12)
-    assert forward == pytest.approx(last_fwd / T - np.floor(last_fwd / T), abs=1e-12)
-    assert 0 <= backward < 1 and 0 <= forward < 1
+    backward, forward = exact.last_switches()
+    assert {backward, forward} == set(exact.switch_times[-2:])
+    _, v, _ = exact(np.array([backward, forward]) + 1e-6 * p.period)
+    assert v[0] < 0 < v[1]
+    offsets = last_switch_offsets(exact, p.period / 40)
+    assert all(0 <= offset < 1 for offset in offsets)
     # a run too short for any switch has none
     early = solve_exact(p, 1.0)
-    assert all(math.isnan(v) for v in last_switch_offsets(early, T))
+    assert all(math.isnan(v) for v in last_switch_offsets(early, p.period / 40))
