@@ -2,8 +2,10 @@
 
 The operating system's python3 carries an EXTERNALLY-MANAGED marker; the
 setup must work with it first on PATH by making and using the project's
-virtual environment. About a minute: it installs the package and its
-dependencies into a new environment.
+virtual environment. The two tests that install the package and its
+dependencies into a new environment take about a minute each and are marked
+``pipeline``; the refusals, which stop before anything is installed, take
+milliseconds and run in the quick loop.
 """
 
 import json
@@ -14,8 +16,6 @@ from pathlib import Path
 
 import pytest
 from checkout import REPO, checkout
-
-pytestmark = pytest.mark.pipeline
 
 OS_PYTHON = Path("/usr/bin/python3")
 STOCK_PATH = "/usr/sbin:/usr/bin:/sbin:/bin"
@@ -35,6 +35,7 @@ def _marker(python: Path) -> Path:
     return Path(stdlib) / "EXTERNALLY-MANAGED"
 
 
+@pytest.mark.pipeline
 def test_setup_makes_a_venv_where_the_os_python_refuses_pip(tmp_path):
     assert OS_PYTHON.exists() and _marker(OS_PYTHON).exists(), (
         "this test needs the OS python3 of Debian 12 / Ubuntu 24.04, marked EXTERNALLY-MANAGED"
@@ -159,6 +160,7 @@ def _probe(root):
     return json.loads(done.stdout)
 
 
+@pytest.mark.pipeline
 def test_two_runs_take_turns_and_the_environment_is_named_by_what_is_installed(tmp_path):
     root = checkout(tmp_path / "piperobot")
     # the test holds setup.sh's lock; both runs must say they wait, then both succeed
