@@ -9,11 +9,11 @@ the environment that runs the tests, and need TeX for the PDF, as
 import json
 import os
 import re
+import select
 import shutil
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pandas as pd
@@ -30,6 +30,7 @@ from builds import (
 )
 from checkout import REPO, checkout
 
+from piperobot.atomic import _temporary_prefix
 from piperobot.baseline import compare_metrics, read_metrics_table
 from piperobot.cli import main
 from piperobot.config import PAPER_CASES, PipelineConfig, config_schema
@@ -357,24 +358,47 @@ def test_a_case_in_front_of_the_grid_redraws_no_other_figure(tmp_path, two_build
 
 @pytest.mark.pipeline
 def test_killed_run_leaves_nothing_trusted_and_resumes(tmp_path, two_builds):
+    # the jobs load tests/hooks from the copy's src (the Snakefile puts it on
+    # their PYTHONPATH): the one that writes n40-improved.parquet stops as it
+    # is about to rename its finished temporary, and says so; the run is
+    # killed then, with a write in progress and the metrics table unmade
+    # (a poll and two sleeps guessed this moment, and a slow machine could
+    # pass it: "killed too late to test anything")
     root = checkout(tmp_path / "piperobot")
     (root / "nopdf.yaml").write_text(NO_PDF)
+    hook = root / "src" / "sitecustomize.py"
+    shutil.copy(REPO / "tests" / "hooks" / "sitecustomize.py", hook)
+    report = tmp_path / "report"
+    os.mkfifo(report)
+    reader = os.open(report, os.O_RDWR)  # never blocks, and never at its end
+    env = dict(
+        os.environ,
+        PIPEROBOT_TEST_HOLD_REPLACE="n40-improved.parquet",
+        PIPEROBOT_TEST_REPORT=str(report),
+    )
     run = subprocess.Popen(
         [*SNAKEMAKE, "-c2", "--configfile", "nopdf.yaml"],
         cwd=root,
+        env=env,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         start_new_session=True,
     )
-    simulations = root / "results" / "simulations"
-    deadline = time.monotonic() + 120
-    while not any(simulations.glob("*.parquet")) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(0.5)
-    os.killpg(run.pid, signal.SIGKILL)  # as hard as a power loss: no clean-up at all
-    run.wait()
-    partial = result_files(root)
-    assert "metrics.csv" not in partial, "killed too late to test anything"
+    try:
+        ready, _, _ = select.select([reader], [], [], 600)  # a hang guard, not the test
+        assert ready and os.read(reader, 100) == b"ready to replace n40-improved.parquet\n"
+    finally:
+        os.killpg(run.pid, signal.SIGKILL)  # as hard as a power loss: no clean-up at all
+        run.wait()
+        os.close(reader)
+    hook.unlink()
+    samples = root / "results" / "simulations" / "n40-improved.parquet"
+    # the mistakes caught: a half-written file under its final name, a table
+    # made from a case that was never finished, or a resumed run that trusts
+    # what the killed one left (the temporary is still there)
+    assert not samples.exists()
+    assert len(list(samples.parent.glob(f"{_temporary_prefix(samples)}*.tmp"))) == 1
+    assert "metrics.csv" not in result_files(root)
     # the lock of the killed run must be lifted by hand; then one run finishes
     snakemake(root, "--unlock")
     snakemake(root, "--configfile", "nopdf.yaml")
