@@ -3,7 +3,10 @@
 These tests run real pipelines (a few minutes in all) with the snakemake of
 the environment that runs the tests, and need TeX for the PDF, as
 `scripts/setup.sh` installs it: without latexmk the rebuilds with
-``paper.pdf: always`` fail, and so do they.
+``paper.pdf: always`` fail, and so do they. Each test that runs Snakemake
+is marked ``pipeline``; the two that compare committed files with the models
+take milliseconds and run in the quick loop, where a stale
+``config.schema.json`` shows at once.
 """
 
 import json
