@@ -3,17 +3,20 @@
 These tests run real pipelines (a few minutes in all) with the snakemake of
 the environment that runs the tests, and need TeX for the PDF, as
 `scripts/setup.sh` installs it: without latexmk the rebuilds with
-``paper.pdf: always`` fail, and so do they.
+``paper.pdf: always`` fail, and so do they. Each test that runs Snakemake
+is marked ``pipeline``; the two that compare committed files with the models
+take milliseconds and run in the quick loop, where a stale
+``config.schema.json`` shows at once.
 """
 
 import json
 import os
 import re
+import select
 import shutil
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pandas as pd
@@ -30,6 +33,7 @@ from builds import (
 )
 from checkout import REPO, checkout
 
+from piperobot.atomic import _temporary_prefix
 from piperobot.baseline import compare_metrics, read_metrics_table
 from piperobot.cli import main
 from piperobot.config import PAPER_CASES, PipelineConfig, config_schema
@@ -38,7 +42,6 @@ from piperobot.latex.pdf import FINAL_LOG_MARK
 from piperobot.outputs import figure_numbers, study_figure_names
 from piperobot.plan import builds_pdf
 
-pytestmark = pytest.mark.pipeline
 #: The study figures of the default config, which follow the paper's twelve.
 STUDY_NAMES = study_figure_names([40, 80], True)
 
@@ -52,6 +55,7 @@ def test_committed_schema_matches_the_models():
     assert committed == config_schema()
 
 
+@pytest.mark.pipeline
 def test_bad_config_stops_the_dry_run_before_anything_is_written(tmp_path):
     root = checkout(tmp_path / "piperobot")
     (root / "bad.yaml").write_text("cases:\n  grid: {steps_per_period: [40, -80]}\n")
@@ -89,6 +93,7 @@ JOB_CONFIGS = {
 }
 
 
+@pytest.mark.pipeline
 def test_the_plans_job_table_is_what_snakemake_plans(tmp_path):
     root = checkout(tmp_path / "piperobot")
     totals = {}
@@ -108,6 +113,7 @@ def test_the_plans_job_table_is_what_snakemake_plans(tmp_path):
     assert totals["nomethod.yaml"] == totals["nogrid.yaml"] - 1
 
 
+@pytest.mark.pipeline
 def test_rebuilds_are_identical_to_the_byte(two_builds):
     first, second = (result_files(root) for root in two_builds)
     assert "paper/main.pdf" in first
@@ -137,6 +143,7 @@ def test_rebuilds_are_identical_to_the_byte(two_builds):
     assert not (two_builds[0] / "results" / "paper" / ".build").exists()
 
 
+@pytest.mark.pipeline
 def test_the_build_prints_a_few_lines_a_job(two_builds):
     output = (two_builds[0] / "build-output.txt").read_text()
     jobs = sum(planned_jobs_from(output).values())
@@ -151,6 +158,7 @@ def planned_jobs_from(output: str) -> dict[str, int]:
     return {r[0]: int(r[1]) for r in rows if len(r) == 2 and r[0] != "total"}
 
 
+@pytest.mark.pipeline
 def test_the_pdf_has_no_bitmap_fonts(two_builds):
     fonts = subprocess.run(
         ["pdffonts", str(two_builds[0] / "results" / "paper" / "main.pdf")],
@@ -162,6 +170,7 @@ def test_the_pdf_has_no_bitmap_fonts(two_builds):
     assert "Type 3" not in fonts, fonts
 
 
+@pytest.mark.pipeline
 def test_the_last_latex_pass_has_no_overfull_box_and_no_undefined_reference(two_builds):
     log = (two_builds[1] / "results" / "logs" / "build_paper.log").read_text()
     final = log.split(FINAL_LOG_MARK, 1)[1]
@@ -172,6 +181,7 @@ def test_the_last_latex_pass_has_no_overfull_box_and_no_undefined_reference(two_
     assert "There were undefined references" not in final
 
 
+@pytest.mark.pipeline
 def test_the_sensitivity_summary_gives_the_reference_medians(two_builds):
     # spec section 10 and issue 14: commensurate set, to two digits
     summary = pd.read_csv(two_builds[0] / "results" / "studies" / "sensitivity" / "summary.csv")
@@ -186,6 +196,7 @@ def test_the_sensitivity_summary_gives_the_reference_medians(two_builds):
         assert f"{medians[metric]:.2g}" == f"{value:.2g}", metric
 
 
+@pytest.mark.pipeline
 def test_event_located_solvers_reach_1e_8_and_every_series_has_six_settings(two_builds):
     cost = pd.read_csv(two_builds[0] / "results" / "studies" / "workprecision" / "cost.csv")
     assert cost.groupby("label").size().min() >= 6
@@ -193,6 +204,7 @@ def test_event_located_solvers_reach_1e_8_and_every_series_has_six_settings(two_
     assert (located.groupby("method")["max_abs_x_error"].min() <= 1e-8).all()
 
 
+@pytest.mark.pipeline
 def test_metrics_match_the_committed_baseline(two_builds):
     results = two_builds[0] / "results"
     new = read_metrics_table(results / "metrics.csv")
@@ -204,10 +216,12 @@ def test_metrics_match_the_committed_baseline(two_builds):
     assert compare_metrics(errors, committed).empty
 
 
+@pytest.mark.pipeline
 def test_second_run_has_nothing_to_do(two_builds):
     assert planned_jobs(two_builds[0], "--configfile", "always.yaml") == {}
 
 
+@pytest.mark.pipeline
 def test_every_documented_output_is_a_target(two_builds, tmp_path):
     root = checkout(tmp_path / "piperobot")
     shutil.copytree(two_builds[0] / "results", root / "results")
@@ -220,6 +234,7 @@ def test_every_documented_output_is_a_target(two_builds, tmp_path):
     assert jobs["compute_metrics"] == 1 and "simulate_case" not in jobs
 
 
+@pytest.mark.pipeline
 def test_the_latex_build_of_a_killed_run_is_cleaned(tmp_path, two_builds):
     root = checkout(tmp_path / "piperobot")
     shutil.copytree(two_builds[0] / "results", root / "results")
@@ -234,6 +249,7 @@ def test_the_latex_build_of_a_killed_run_is_cleaned(tmp_path, two_builds):
     assert (root / "results" / "paper" / "main.pdf").read_bytes() == pdf
 
 
+@pytest.mark.pipeline
 def test_a_new_case_is_a_config_edit(two_builds):
     root = two_builds[0]
     (root / "extra.yaml").write_text(NO_PDF + EXTRA_CASE)
@@ -263,6 +279,7 @@ def test_a_new_case_is_a_config_edit(two_builds):
     assert r"\casefigures{n160-improved}" in (results / "tables" / "appendix.tex").read_text()
 
 
+@pytest.mark.pipeline
 def test_editing_one_case_reruns_only_that_case(two_builds):
     root = two_builds[0]
     edited = EXTRA_CASE.replace("improved}", "improved, model: {h2: 0.2}}")
@@ -288,6 +305,7 @@ cases:
 """
 
 
+@pytest.mark.pipeline
 def test_cases_without_figures_run_in_chunks_that_write_the_same_files(tmp_path, two_builds):
     root = built_copy(two_builds, tmp_path / "piperobot")
     (root / "chunked.yaml").write_text(NO_PDF + CHUNKED)
@@ -319,6 +337,7 @@ def test_cases_without_figures_run_in_chunks_that_write_the_same_files(tmp_path,
     }
 
 
+@pytest.mark.pipeline
 def test_a_case_in_front_of_the_grid_redraws_no_other_figure(tmp_path, two_builds):
     root = built_copy(two_builds, tmp_path / "piperobot")
     figures = root / "results" / "figures"
@@ -340,25 +359,49 @@ def test_a_case_in_front_of_the_grid_redraws_no_other_figure(tmp_path, two_build
     assert block.split("\n")[1].startswith(rf"\setcounter{{figure}}{{{first - 1}}}")
 
 
+@pytest.mark.pipeline
 def test_killed_run_leaves_nothing_trusted_and_resumes(tmp_path, two_builds):
+    # the jobs load tests/hooks from the copy's src (the Snakefile puts it on
+    # their PYTHONPATH): the one that writes n40-improved.parquet stops as it
+    # is about to rename its finished temporary, and says so; the run is
+    # killed then, with a write in progress and the metrics table unmade
+    # (a poll and two sleeps guessed this moment, and a slow machine could
+    # pass it: "killed too late to test anything")
     root = checkout(tmp_path / "piperobot")
     (root / "nopdf.yaml").write_text(NO_PDF)
+    hook = root / "src" / "sitecustomize.py"
+    shutil.copy(REPO / "tests" / "hooks" / "sitecustomize.py", hook)
+    report = tmp_path / "report"
+    os.mkfifo(report)
+    reader = os.open(report, os.O_RDWR)  # never blocks, and never at its end
+    env = dict(
+        os.environ,
+        PIPEROBOT_TEST_HOLD_REPLACE="n40-improved.parquet",
+        PIPEROBOT_TEST_REPORT=str(report),
+    )
     run = subprocess.Popen(
         [*SNAKEMAKE, "-c2", "--configfile", "nopdf.yaml"],
         cwd=root,
+        env=env,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         start_new_session=True,
     )
-    simulations = root / "results" / "simulations"
-    deadline = time.monotonic() + 120
-    while not any(simulations.glob("*.parquet")) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(0.5)
-    os.killpg(run.pid, signal.SIGKILL)  # as hard as a power loss: no clean-up at all
-    run.wait()
-    partial = result_files(root)
-    assert "metrics.csv" not in partial, "killed too late to test anything"
+    try:
+        ready, _, _ = select.select([reader], [], [], 600)  # a hang guard, not the test
+        assert ready and os.read(reader, 100) == b"ready to replace n40-improved.parquet\n"
+    finally:
+        os.killpg(run.pid, signal.SIGKILL)  # as hard as a power loss: no clean-up at all
+        run.wait()
+        os.close(reader)
+    hook.unlink()
+    samples = root / "results" / "simulations" / "n40-improved.parquet"
+    # the mistakes caught: a half-written file under its final name, a table
+    # made from a case that was never finished, or a resumed run that trusts
+    # what the killed one left (the temporary is still there)
+    assert not samples.exists()
+    assert len(list(samples.parent.glob(f"{_temporary_prefix(samples)}*.tmp"))) == 1
+    assert "metrics.csv" not in result_files(root)
     # the lock of the killed run must be lifted by hand; then one run finishes
     snakemake(root, "--unlock")
     snakemake(root, "--configfile", "nopdf.yaml")
@@ -369,6 +412,7 @@ def test_killed_run_leaves_nothing_trusted_and_resumes(tmp_path, two_builds):
     assert [name for name in resumed if resumed[name] != reference[name]] == []
 
 
+@pytest.mark.pipeline
 def test_a_failing_job_logs_its_traceback_and_says_where(tmp_path):
     root = checkout(tmp_path / "piperobot")
     (root / "nopdf.yaml").write_text(NO_PDF)
@@ -390,6 +434,7 @@ def test_a_failing_job_logs_its_traceback_and_says_where(tmp_path):
     assert len(plot_log.splitlines()) == 4 and "done in" in plot_log, plot_log
 
 
+@pytest.mark.pipeline
 def test_another_grid_is_refused_before_any_job_unless_the_pdf_is_off(tmp_path, two_builds):
     root = checkout(tmp_path / "piperobot")
     (root / "grid.yaml").write_text("cases: {grid: {steps_per_period: [20, 40]}}\n")
@@ -405,6 +450,7 @@ def test_another_grid_is_refused_before_any_job_unless_the_pdf_is_off(tmp_path, 
     assert (root / "results" / "figures" / "studies" / "errors-n20.png").is_file()
 
 
+@pytest.mark.pipeline
 def test_thirty_extra_cases_build_the_pdf(tmp_path, two_builds):
     root = built_copy(two_builds, tmp_path / "piperobot")
     extra = [
@@ -432,6 +478,7 @@ TIMED = (
 )
 
 
+@pytest.mark.pipeline
 def test_timing_adds_the_timed_figure_and_the_paper_names_the_cpu(tmp_path, two_builds):
     from piperobot.studies.workprecision import cpu_name
 
@@ -459,6 +506,7 @@ def test_timing_adds_the_timed_figure_and_the_paper_names_the_cpu(tmp_path, two_
     assert f"Figure {timed}" in text
 
 
+@pytest.mark.pipeline
 def test_check_config_merges_over_config_yaml_as_snakemake_does(tmp_path, capsys):
     root = checkout(tmp_path / "piperobot")
     config = (root / "config.yaml").read_text()
@@ -480,6 +528,7 @@ def test_check_config_merges_over_config_yaml_as_snakemake_does(tmp_path, capsys
     assert jobs["simulate_case"] == 4
 
 
+@pytest.mark.pipeline
 @pytest.mark.parametrize(
     "text, expected, by_snakemake",
     [
@@ -533,6 +582,7 @@ def test_check_config_and_snakemake_refuse_alike(tmp_path, capsys, text, expecte
     assert expected in err and len(err.strip().splitlines()) == 1
 
 
+@pytest.mark.pipeline
 @pytest.mark.parametrize(
     "target, expected",
     [
@@ -563,6 +613,7 @@ def test_a_target_outside_the_plan_is_refused_before_any_job(tmp_path, target, e
     assert not (root / "results").exists()
 
 
+@pytest.mark.pipeline
 def test_lint_leaves_only_the_documented_warnings(two_builds):
     out = snakemake(two_builds[0], "--lint", check=False)
     warnings = {
@@ -577,6 +628,7 @@ def test_lint_leaves_only_the_documented_warnings(two_builds):
     }
 
 
+@pytest.mark.pipeline
 def test_html_report_holds_every_figure_with_its_label(two_builds):
     root = two_builds[1]
     snakemake(root, "--configfile", "always.yaml", "--report", "results/report.html")
@@ -617,6 +669,7 @@ def _without_tex(root: Path, *args: str) -> subprocess.CompletedProcess:
     )
 
 
+@pytest.mark.pipeline
 def test_pdf_modes_without_tex(tmp_path):
     root = checkout(tmp_path / "piperobot")
     auto = _without_tex(root)
@@ -630,6 +683,7 @@ def test_pdf_modes_without_tex(tmp_path):
     assert "paper.pdf is 'always' but latexmk is not installed" in always.stderr
 
 
+@pytest.mark.pipeline
 def test_numbers_in_exponent_form_are_numbers_for_snakemake_too(tmp_path):
     # YAML 1.1, which Snakemake's own loader follows, reads 5e-2 as a string;
     # the strict re-read takes the files' values as YAML 1.2 numbers
