@@ -12,10 +12,10 @@ from piperobot.metrics import (
     compute_metrics,
     crossing_times,
     metrics_frame,
-    step_offset,
 )
 from piperobot.numerics.exact import exact_samples, solve_exact
 from piperobot.numerics.methods import simulate
+from piperobot.numerics.stepping import step_offset
 from piperobot.studies.sensitivity import last_switch_offsets
 
 
