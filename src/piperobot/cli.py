@@ -389,7 +389,7 @@ def _run_check_config(args: argparse.Namespace) -> None:
 
     from piperobot.config import ConfigError
     from piperobot.configfile import plan_config_files
-    from piperobot.plan import builds_pdf
+    from piperobot.plan import builds_pdf, listed
 
     if not args.path:
         raise UsageError("FILE: empty path")
@@ -408,7 +408,7 @@ def _run_check_config(args: argparse.Namespace) -> None:
     except ConfigError as error:
         raise UsageError(str(error).splitlines()[0]) from None
     ids = list(plan.cases)
-    shown = ", ".join(ids[:12]) + (f", ... ({len(ids) - 12} more)" if len(ids) > 12 else "")
+    shown = listed(ids, limit=12)
     merged = f" (merged over {base})" if len(paths) == 2 else ""
     print(f"{args.path}: valid{merged}; {len(ids)} cases: {shown}")
 

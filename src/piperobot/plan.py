@@ -99,7 +99,8 @@ class PaperFigures:
         return outputs.figure_numbers(self.drawn, self.study_names)
 
 
-def _listed(values: list, limit: int = 8) -> str:
+def listed(values: list, limit: int = 8) -> str:
+    """Join the first ``limit`` values with commas, then say how many more there are."""
     shown = ", ".join(str(v) for v in values[:limit])
     return shown + (f", ... ({len(values) - limit} more)" if len(values) > limit else "")
 
@@ -238,17 +239,17 @@ class Plan:
         """
         cases = list(self.cases)
         if kind == "case" and value not in self.cases:
-            return f"no case {value} in this config (its cases: {_listed(cases)})"
+            return f"no case {value} in this config (its cases: {listed(cases)})"
         if kind == "drawn" and value not in self.drawn:
             if value in self.cases:
                 return f"case {value} draws no figures (figures: false)"
             return (
-                f"no case {value} with figures in this config (those with: {_listed(self.drawn)})"
+                f"no case {value} with figures in this config (those with: {listed(self.drawn)})"
             )
         # a number with leading zeros would name another file than the plan's
         number = int(value) if value.isdigit() and str(int(value)) == value else -1
         if kind == "step" and number not in self.grid_steps:
-            steps = _listed(self.grid_steps) if self.grid_steps else "none"
+            steps = listed(self.grid_steps) if self.grid_steps else "none"
             return f"no step {value} in cases.grid (its steps_per_period: {steps})"
         for name, count, what in (
             ("chunk", len(self.chunks), "simulate chunks"),
