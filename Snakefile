@@ -5,6 +5,11 @@
 #   snakemake -c2                       the whole paper (config.yaml)
 #   snakemake -c2 --configfile my.yaml  your cases, merged over config.yaml
 
+from snakemake.utils import min_version
+
+# the floor of pyproject.toml's pipeline extra: an older Snakemake stops here, in one line
+min_version("9.0")
+
 
 configfile: "config.yaml"
 

@@ -5,7 +5,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-from checkout import checkout
+import yaml
+from checkout import REPO, checkout
+
+from piperobot.configfile import read_config_files
 
 NO_PDF = "paper: {pdf: never}\n"
 ALWAYS = "paper: {pdf: always}\n"
@@ -43,9 +46,22 @@ def planned_jobs(cwd: Path, *args: str) -> dict[str, int]:
     return jobs
 
 
-def built_copy(two_builds, dest: Path) -> Path:
-    """A fresh checkout with the results of a finished build: only what a change touches reruns."""
+def small_checkout(dest: Path) -> Path:
+    """A checkout whose config.yaml is the paper's with tests/small.yaml merged over it.
+
+    The small study has the paper's four cases and every study, so a build
+    makes every kind of output, PDF included, in a fraction of the time.
+    """
     root = checkout(dest)
-    shutil.copytree(two_builds[1] / "results", root / "results")
-    shutil.copytree(two_builds[1] / ".snakemake", root / ".snakemake")
+    small = read_config_files([REPO / "config.yaml", REPO / "tests" / "small.yaml"])
+    (root / "config.yaml").write_text(yaml.safe_dump(small, sort_keys=False))
+    return root
+
+
+def built_copy(small_builds, dest: Path) -> Path:
+    """A fresh small checkout with the results of a finished small build (only what a change
+    touches reruns)."""
+    root = small_checkout(dest)
+    shutil.copytree(small_builds[1] / "results", root / "results")
+    shutil.copytree(small_builds[1] / ".snakemake", root / ".snakemake")
     return root

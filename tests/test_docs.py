@@ -5,7 +5,8 @@ benchmarks/README.md (``#`` starts a comment line, a trailing ``\\``
 continues a line). Each is held to exactly one of:
 
 - :data:`RUN`: run here, in a scratch copy of the checkout whose ``.venv``
-  is the tests' environment, with the exit status given;
+  is the tests' environment, with the exit status given (a plain call of
+  ``piperobot`` runs its ``main()`` in this process);
 - :data:`SNAKEMAKE`: the same for a Snakemake command, as its dry run
   (``-n`` added) where it would build; these tests are marked ``pipeline``;
 - :data:`CI`: its words appear, in order, in a command of ``.ci/run``;
@@ -19,12 +20,14 @@ from __future__ import annotations
 
 import os
 import re
+import shlex
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 from checkout import REPO, checkout
+from clirun import run_cli
 
 PAGES = [
     REPO / "README.md",
@@ -246,13 +249,25 @@ def _run(root: Path, command: str) -> subprocess.CompletedProcess:
     )
 
 
+def _in_process(command: str) -> bool:
+    """Whether ``command`` is one call of the command line, which main() runs alike here.
+
+    Each child would pay a second of imports; what a child adds (the console
+    script, the environment) is tested by tests/test_faults.py and test_setup.py.
+    """
+    return command.startswith(".venv/bin/piperobot ") and not set(command) & set("|;&<>$`")
+
+
 def _check(page: Path, tmp_path: Path, plan: dict[str, tuple[str, int]]) -> None:
     todo = [command for command in DOCUMENTED[page] if command in plan]
     root = _scratch(page, tmp_path / "piperobot")
     failures = []
     for command in todo:
         how, status = plan[command]
-        result = _run(root, f"{command} -n" if how == "dry" else command)
+        if _in_process(command):
+            result = run_cli(*shlex.split(command)[1:], cwd=root)
+        else:
+            result = _run(root, f"{command} -n" if how == "dry" else command)
         if result.returncode != status:
             failures.append(
                 f"{command!r} ({how}) exited {result.returncode}, not {status}:\n"

@@ -36,11 +36,7 @@ params_strategy = st.builds(
 )
 
 
-@settings(
-    max_examples=150, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
-)
-@given(p=params_strategy)
-def test_exact_matches_solve_ivp(p):
+def _matches_solve_ivp(p):
     t_end = 4 * p.period
     t_eval = np.linspace(0.0, t_end, 97)
     switches_ref, x_ref, v_ref = solve_ivp_reference(p, t_end, t_eval)
@@ -54,6 +50,21 @@ def test_exact_matches_solve_ivp(p):
     assert np.max(np.abs(v - v_ref)) <= 1e-8 * scale
     assert len(solution.switch_times) == len(switches_ref)
     assert np.allclose(solution.switch_times, switches_ref, rtol=0, atol=1e-8 * scale)
+
+
+@settings(max_examples=20, deadline=None, derandomize=True)
+@given(p=params_strategy)
+def test_exact_matches_solve_ivp(p):
+    _matches_solve_ivp(p)
+
+
+@pytest.mark.sweep
+@settings(
+    max_examples=150, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
+@given(p=params_strategy)
+def test_exact_matches_solve_ivp_on_150_models(p):
+    _matches_solve_ivp(p)
 
 
 @pytest.mark.parametrize(

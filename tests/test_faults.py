@@ -19,6 +19,7 @@ from pathlib import Path
 import pytest
 from builds import NO_PDF, SNAKEMAKE, built_copy, result_files, snakemake
 from checkout import REPO
+from clirun import Ran, run_cli
 
 from piperobot.cli import main
 from piperobot.config import Case
@@ -33,15 +34,38 @@ def _limited():
     resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
 
 
-def run_cli(*args, timeout=30, **kwargs):
-    return subprocess.run(
-        [sys.executable, "-m", "piperobot.cli", *args],
+#: Run each command of the JSON list on stdin with ``main`` and print what it did.
+_BATCH = """
+import contextlib, io, json, sys
+from piperobot.cli import main
+ran = []
+for args in json.load(sys.stdin):
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        status = main(args)
+    ran.append([status, out.getvalue(), err.getvalue()])
+json.dump(ran, sys.stdout)
+"""
+
+
+def run_limited(commands: list[list[str]], cwd: Path | None = None) -> list[Ran]:
+    """Run ``commands`` one after the other in one child with a memory limit and a timeout.
+
+    For work that must be refused before it starts: a regression that starts
+    it fails here at the limit, instead of exhausting the machine running the
+    tests.
+    """
+    child = subprocess.run(
+        [sys.executable, "-c", _BATCH],
+        input=json.dumps(commands),
         capture_output=True,
         text=True,
-        timeout=timeout,
+        timeout=120,  # a hang guard for a runaway, not a bound the test asserts
         preexec_fn=_limited,
-        **kwargs,
+        cwd=cwd,
     )
+    assert child.returncode == 0, child.stderr[-3000:]
+    return [Ran(*ran) for ran in json.loads(child.stdout)]
 
 
 def assert_one_line_refusal(result, *expected):
@@ -56,6 +80,7 @@ def assert_one_line_refusal(result, *expected):
 
 # --- bounded work: refused before any work, in a fixed limit -------------------------
 
+PAST_TWO_MILLION = ["--steps-per-period", "200001", "--periods", "10"]
 UNBOUNDED = [
     ([*SIMULATE[:1], "--time-step", "1e-300", "--method", "improved"], "--steps-per-period"),
     ([*SIMULATE[:1], "--time-step", "5e-324", "--method", "improved"], "--steps-per-period"),
@@ -70,13 +95,45 @@ UNBOUNDED = [
     ([*SIMULATE, "--f", "1e308"], "--f"),
     ([*SIMULATE, "--v0", "1e308"], "--v0"),
     ([*SIMULATE, "--h1", "1e308"], "--h1"),
+    # one step past the limit of 2,000,000 (exactly 2,000,000 runs)
+    (
+        ["simulate", *PAST_TWO_MILLION, "--method", "conventional"],
+        "2,000,010 time steps exceed the limit of 2,000,000",
+    ),
+    (["design", *PAST_TWO_MILLION, "--omega-num", "1", "--h-ratio", "0.1"], "limit of 2,000,000"),
 ]
 
 
-@pytest.mark.parametrize("args, expected", UNBOUNDED)
-def test_unbounded_work_is_refused_before_it_starts(tmp_path, args, expected):
-    out = tmp_path / "out.parquet"
-    assert_one_line_refusal(run_cli(*args, "--out", str(out)), expected)
+#: Friction too strong for the exact solution's arithmetic (the limit is 1e12).
+PAST_THE_LIMIT = [
+    ["exact", "--h1", "1e50"],
+    ["exact", "--h2", "1e100"],
+    ["exact", "--omega", "1e-50"],
+    ["simulate", "--steps-per-period", "40", "--method", "improved", "--h1", "1e100"],
+    ["exact", "--h1", "1.0001e12"],
+    ["design", "--h1", "1e100", "--omega-num", "2"],
+    ["design", "--h1", "2e11", "--omega-num", "2"],  # h1 over the lowest omega, 0.1
+]
+
+
+@pytest.fixture(scope="module")
+def refused_up_front(tmp_path_factory):
+    """What each command of UNBOUNDED and PAST_THE_LIMIT did, all in one limited child.
+
+    Keyed by the command's words without ``--out``; also the ``--out`` they
+    were all given, which must not exist after.
+    """
+    out = tmp_path_factory.mktemp("refused") / "out.parquet"
+    commands = [args for args, _ in UNBOUNDED] + PAST_THE_LIMIT
+    ran = run_limited([[*args, "--out", str(out)] for args in commands])
+    return {tuple(args): r for args, r in zip(commands, ran, strict=True)}, out
+
+
+@pytest.mark.parametrize("k", range(len(UNBOUNDED)), ids=[e for _, e in UNBOUNDED])
+def test_unbounded_work_is_refused_before_it_starts(refused_up_front, k):
+    ran, out = refused_up_front
+    args, expected = UNBOUNDED[k]
+    assert_one_line_refusal(ran[tuple(args)], expected)
     assert not out.exists()
 
 
@@ -158,11 +215,19 @@ CONFIGS = {
 }
 
 
+@pytest.fixture(scope="module")
+def bad_config_refusals(tmp_path_factory):
+    """What check-config did with each of CONFIGS, all in one limited child (a bomb may blow)."""
+    folder = tmp_path_factory.mktemp("configs")
+    for k, text in enumerate(CONFIGS.values()):
+        (folder / f"bad{k}.yaml").write_bytes(text)
+    commands = [["check-config", f"bad{k}.yaml"] for k in range(len(CONFIGS))]
+    return dict(zip(CONFIGS, run_limited(commands, cwd=folder), strict=True))
+
+
 @pytest.mark.parametrize("name", CONFIGS)
-def test_bad_config_files_give_one_short_line(tmp_path, name):
-    path = tmp_path / "bad.yaml"
-    path.write_bytes(CONFIGS[name])
-    line = assert_one_line_refusal(run_cli("check-config", str(path), cwd=tmp_path))
+def test_bad_config_files_give_one_short_line(bad_config_refusals, name):
+    line = assert_one_line_refusal(bad_config_refusals[name])
     assert len(line) < 400
 
 
@@ -318,64 +383,29 @@ def _refused(root, *targets):
     return failed
 
 
-def _rewrite(path, change):
-    """Rewrite a Parquet file with plain pyarrow, as another tool would (no page checksums)."""
-    import pyarrow.parquet as pq
-
-    table = pq.read_table(path)
-    pq.write_table(change(table), path)
-
-
-def _scaled(table):
-    import pyarrow as pa
-    import pyarrow.compute as pc
-
-    x = table.column("x")
-    return table.set_column(table.schema.get_field_index("x"), "x", pc.multiply(x, pa.scalar(1.5)))
-
-
-def _doubled(table):
-    import pyarrow as pa
-
-    return pa.concat_tables([table, table])
-
-
-def _without_metadata(table):
-    return table.replace_schema_metadata(None)
-
-
 @pytest.mark.pipeline
-def test_swapped_foreign_or_rewritten_samples_are_refused_and_the_advice_restores(
-    tmp_path, two_builds
-):
-    root = built_copy(two_builds, tmp_path / "piperobot")
+def test_swapped_samples_are_refused_by_the_job_and_the_advice_restores(tmp_path, small_builds):
+    # each way a samples file can be wrong is refused by read_input_samples
+    # (tests/test_jobs.py); here the job that reads one says so in one line
+    # naming it, and its advice (delete it, run again) restores the build
+    root = built_copy(small_builds, tmp_path / "piperobot")
     (root / "nopdf.yaml").write_text(NO_PDF)
     samples = root / "results" / "simulations"
     target = samples / "n40-improved.parquet"
-    metrics = "results/metrics/n40-improved.json"
-    faults = {
-        "another case": lambda: shutil.copy(samples / "n80-improved.parquet", target),
-        "the exact solution": lambda: main(["exact", "--out", str(target)]),
-        "values scaled": lambda: _rewrite(target, _scaled),
-        "rows doubled": lambda: _rewrite(target, _doubled),
-        "no metadata": lambda: _rewrite(target, _without_metadata),
-    }
-    for name, damage in faults.items():
-        damage()
-        failed = _refused(root, metrics)
-        assert any(f"{target.relative_to(root)} cannot be used" in line for line in failed), name
-        assert any("delete it and run again" in line for line in failed), name
-        target.unlink()  # the advice, which makes it anew
-        snakemake(root, str(target.relative_to(root)), "--configfile", "nopdf.yaml")
+    shutil.copy(samples / "n80-improved.parquet", target)
+    failed = _refused(root, "results/metrics/n40-improved.json")
+    assert any(f"{target.relative_to(root)} cannot be used" in line for line in failed)
+    assert any("delete it and run again" in line for line in failed)
+    target.unlink()  # the advice, which makes it anew
     snakemake(root, "--configfile", "nopdf.yaml")
-    rebuilt, reference = result_files(root), result_files(two_builds[1])
+    rebuilt, reference = result_files(root), result_files(small_builds[1])
     assert rebuilt.pop("paper/main.pdf") == reference.pop("paper/main.pdf")  # not rebuilt
     assert rebuilt == reference
 
 
 @pytest.mark.pipeline
-def test_a_chunk_of_another_design_study_is_refused(tmp_path, two_builds):
-    root = built_copy(two_builds, tmp_path / "piperobot")
+def test_a_chunk_of_another_design_study_is_refused(tmp_path, small_builds):
+    root = built_copy(small_builds, tmp_path / "piperobot")
     (root / "nopdf.yaml").write_text(NO_PDF)
     chunk = root / "results" / "studies" / "design" / "chunks" / "0.parquet"
     before = chunk.read_bytes()
@@ -387,42 +417,31 @@ def test_a_chunk_of_another_design_study_is_refused(tmp_path, two_builds):
     assert chunk.read_bytes() == before
 
 
-METRICS_EDITS = {
-    "a metric deleted": (lambda d: d.pop("v_end"), "v_end: Field required"),
-    "an unknown key": (lambda d: d.update(bogus=1), "bogus: unknown key"),
-    "a negative size": (lambda d: d.update(max_abs_x_error=-3), "max_abs_x_error"),
-    "a count made null": (lambda d: d.update(n_crossings=None), "n_crossings"),
-    "a bool for a count": (lambda d: d.update(n_steps=True), "n_steps"),
-}
-
-
 @pytest.mark.pipeline
-def test_hand_edited_or_broken_metrics_files_are_refused(tmp_path, two_builds):
-    root = built_copy(two_builds, tmp_path / "piperobot")
+def test_a_hand_edited_metrics_file_is_refused_by_the_tables_job(tmp_path, small_builds):
+    # each way a metrics file can be wrong is refused by read_input_metrics
+    # (tests/test_jobs.py); here the job that reads them says so in one line
+    # naming the file, and the good file makes the same table again
+    root = built_copy(small_builds, tmp_path / "piperobot")
     (root / "nopdf.yaml").write_text(NO_PDF)
     path = root / "results" / "metrics" / "n40-improved.json"
     good = path.read_text()
-    for name, (edit, expected) in METRICS_EDITS.items():
-        values = json.loads(good)
-        edit(values)
-        path.write_text(json.dumps(values))
-        (failed,) = _refused(root, "results/metrics.csv")
-        assert "make_tables failed:" in failed and str(path.relative_to(root)) in failed, name
-        assert expected in failed, (name, failed)
-    for text in ("{\n\n", "[1, 2]", '{"n_steps": 1, "n_steps": 2}'):
-        path.write_text(text)
-        (failed,) = _refused(root, "results/metrics.csv")
-        assert str(path.relative_to(root)) in failed, text
+    values = json.loads(good)
+    values.pop("v_end")
+    path.write_text(json.dumps(values))
+    (failed,) = _refused(root, "results/metrics.csv")
+    assert "make_tables failed:" in failed and str(path.relative_to(root)) in failed
+    assert "v_end: Field required" in failed
     path.write_text(good)
     snakemake(root, "results/metrics.csv", "--configfile", "nopdf.yaml")
     assert (root / "results" / "metrics.csv").read_bytes() == (
-        two_builds[1] / "results" / "metrics.csv"
+        small_builds[1] / "results" / "metrics.csv"
     ).read_bytes()
 
 
 @pytest.mark.pipeline
-def test_a_results_folder_that_cannot_be_written_stops_the_run_in_one_line(tmp_path, two_builds):
-    root = built_copy(two_builds, tmp_path / "piperobot")
+def test_a_results_folder_that_cannot_be_written_stops_the_run_in_one_line(tmp_path, small_builds):
+    root = built_copy(small_builds, tmp_path / "piperobot")
     (root / "nopdf.yaml").write_text(NO_PDF)
     simulations = root / "results" / "simulations"
     command = [*SNAKEMAKE, "-c2", "--forcerun", "simulate_case", "--configfile", "nopdf.yaml"]
@@ -451,7 +470,8 @@ def test_a_planted_fifo_with_a_temporary_name_does_not_hang_the_writer(tmp_path)
     out = tmp_path / "n40.parquet"
     os.mkfifo(tmp_path / f"{_temporary_prefix(out)}planted.tmp")
     os.symlink("/dev/zero", tmp_path / f"{_temporary_prefix(out)}link.tmp")
-    result = run_cli(*SIMULATE, "--out", str(out), timeout=60)
+    # in a child: a writer that opens the fifo hangs, and the guard ends it
+    (result,) = run_limited([[*SIMULATE, "--out", str(out)]])
     assert result.returncode == 0 and out.is_file()
     # neither was ours: both stay
     assert len(list(tmp_path.glob(".piperobot-*.tmp"))) == 2
@@ -476,15 +496,8 @@ def test_a_config_that_makes_too_many_jobs_is_refused_at_once(tmp_path, monkeypa
         peak = tracemalloc.get_traced_memory()[1]
     finally:
         tracemalloc.stop()
-    assert_one_line_refusal(_Ran(status, capsys.readouterr().err), "limit of 40,000")
+    assert_one_line_refusal(Ran(status, stderr=capsys.readouterr().err), "limit of 40,000")
     assert peak < 10 * 2**20, peak  # measured: 0.4 MB
-
-
-class _Ran:
-    """What ``main`` did in-process, as :func:`assert_one_line_refusal` reads a child's."""
-
-    def __init__(self, returncode, stderr):
-        self.returncode, self.stderr = returncode, stderr
 
 
 def _no_work(*args, **kwargs):
@@ -501,26 +514,15 @@ def test_a_bad_out_is_refused_before_the_work(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(piperobot.studies.design, "design_table", _no_work)
     monkeypatch.setattr(piperobot.numerics.methods, "simulate", _no_work)
     status = main(["design", "--omega-num", "5000", "--out", str(tmp_path)])
-    assert_one_line_refusal(_Ran(status, capsys.readouterr().err), "--out", "is a folder")
+    assert_one_line_refusal(Ran(status, stderr=capsys.readouterr().err), "--out", "is a folder")
     args = ["simulate", "--steps-per-period", "200000", "--method", "improved", "--out", "."]
-    assert_one_line_refusal(_Ran(main(args), capsys.readouterr().err), "--out")
+    assert_one_line_refusal(Ran(main(args), stderr=capsys.readouterr().err), "--out")
 
 
-@pytest.mark.parametrize(
-    "args",
-    [
-        ["exact", "--h1", "1e50"],
-        ["exact", "--h2", "1e100"],
-        ["exact", "--omega", "1e-50"],
-        ["simulate", "--steps-per-period", "40", "--method", "improved", "--h1", "1e100"],
-        ["exact", "--h1", "1.0001e12"],
-        ["design", "--h1", "1e100", "--omega-num", "2"],
-        ["design", "--h1", "2e11", "--omega-num", "2"],  # h1 over the lowest omega, 0.1
-    ],
-)
-def test_friction_past_the_limit_is_refused(tmp_path, args):
-    out = tmp_path / "out.parquet"
-    assert_one_line_refusal(run_cli(*args, "--out", str(out)), "1e+12")
+@pytest.mark.parametrize("k", range(len(PAST_THE_LIMIT)))
+def test_friction_past_the_limit_is_refused(refused_up_front, k):
+    ran, out = refused_up_front
+    assert_one_line_refusal(ran[tuple(PAST_THE_LIMIT[k])], "1e+12")
     assert not out.exists()
 
 
@@ -537,35 +539,24 @@ def test_friction_past_the_limit_is_refused(tmp_path, args):
 def test_friction_at_the_limit_is_solved_and_scored(tmp_path, model):
     out = tmp_path / "out.parquet"
     for command in (["exact"], ["simulate", "--steps-per-period", "40", "--method", "improved"]):
-        result = run_cli(*command, *model, "--periods", "3", "--out", str(out), timeout=120)
+        result = run_cli(*command, *model, "--periods", "3", "--out", str(out))
         assert result.returncode == 0, result.stderr
-        scored = run_cli("metrics", str(out), timeout=120)
+        scored = run_cli("metrics", str(out))
         assert scored.returncode == 0 and json.loads(scored.stdout)["n_steps"] >= 1
 
 
-def test_exactly_two_million_steps_are_allowed_everywhere(tmp_path):
+@pytest.mark.sweep
+def test_exactly_two_million_steps_are_run_and_scored(tmp_path):
+    # in-process: this one does the work (0.5 GB), above run_limited's bound
     out = tmp_path / "out.parquet"
     at_limit = ["--steps-per-period", "200000", "--periods", "10"]
-    # the memory bound of run_cli is for refusals: this one does the work (0.5 GB)
-    command = [sys.executable, "-m", "piperobot.cli", "simulate", *at_limit, "--method"]
-    result = subprocess.run(
-        [*command, "conventional", "--out", str(out)], capture_output=True, text=True
-    )
+    result = run_cli("simulate", *at_limit, "--method", "conventional", "--out", str(out))
     assert result.returncode == 0, result.stderr
-    scored = subprocess.run(
-        [sys.executable, "-m", "piperobot.cli", "metrics", str(out)], capture_output=True
-    )
-    scored = json.loads(scored.stdout)
-    assert scored["n_steps"] == 2_000_000
-    past = ["--steps-per-period", "200001", "--periods", "10"]
-    assert_one_line_refusal(
-        run_cli("simulate", *past, "--method", "conventional", "--out", str(out)),
-        "2,000,010 time steps exceed the limit of 2,000,000",
-    )
-    assert_one_line_refusal(
-        run_cli("design", *past, "--omega-num", "1", "--h-ratio", "0.1", "--out", str(out)),
-        "limit of 2,000,000",
-    )
+    assert json.loads(run_cli("metrics", str(out)).stdout)["n_steps"] == 2_000_000
+
+
+def test_one_step_past_two_million_is_refused_in_a_config_too(tmp_path):
+    # the commands' refusals one step past the limit are in UNBOUNDED
     config = tmp_path / "c.yaml"
     config.write_text("cases: {extra: [{steps_per_period: 200000, method: improved}]}\n")
     assert run_cli("check-config", str(config), cwd=tmp_path).returncode == 0
@@ -630,7 +621,7 @@ def test_negative_numbers_in_every_spelling_are_values(tmp_path, value, capsys):
     assert main([*SIMULATE, f"--x0={value}", "--out", str(out)]) == 0
     capsys.readouterr()
     status = main(["compare-metrics", "a", "b", "--rtol", value])
-    assert_one_line_refusal(_Ran(status, capsys.readouterr().err), "--rtol")
+    assert_one_line_refusal(Ran(status, stderr=capsys.readouterr().err), "--rtol")
 
 
 @pytest.mark.parametrize("number", ["1e100", "1e+100", "1E-3", "5e-324", "2.5e1"])

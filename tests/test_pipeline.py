@@ -3,10 +3,12 @@
 These tests run real pipelines (a few minutes in all) with the snakemake of
 the environment that runs the tests, and need TeX for the PDF, as
 `scripts/setup.sh` installs it: without latexmk the rebuilds with
-``paper.pdf: always`` fail, and so do they. Each test that runs Snakemake
-is marked ``pipeline``; the two that compare committed files with the models
-take milliseconds and run in the quick loop, where a stale
-``config.schema.json`` shows at once.
+``paper.pdf: always`` fail, and so do they. Most build the small study of
+``tests/small.yaml`` (``small_builds``, ``small_checkout``); those that read
+the paper itself share one full build (``paper_build``, tests/conftest.py).
+Each test that runs Snakemake is marked ``pipeline``; those that compare
+committed files with the models take milliseconds and run in the quick
+loop, where a stale ``config.schema.json`` shows at once.
 """
 
 import json
@@ -29,6 +31,7 @@ from builds import (
     built_copy,
     planned_jobs,
     result_files,
+    small_checkout,
     snakemake,
 )
 from checkout import REPO, checkout
@@ -114,8 +117,8 @@ def test_the_plans_job_table_is_what_snakemake_plans(tmp_path):
 
 
 @pytest.mark.pipeline
-def test_rebuilds_are_identical_to_the_byte(two_builds):
-    first, second = (result_files(root) for root in two_builds)
+def test_rebuilds_are_identical_to_the_byte(small_builds):
+    first, second = (result_files(root) for root in small_builds)
     assert "paper/main.pdf" in first
     expected = {
         f"figures/{case}/{kind}.{ext}"
@@ -140,12 +143,12 @@ def test_rebuilds_are_identical_to_the_byte(two_builds):
     assert first.keys() == second.keys()
     assert [name for name in first if first[name] != second[name]] == []
     # nothing of the LaTeX build is left behind
-    assert not (two_builds[0] / "results" / "paper" / ".build").exists()
+    assert not (small_builds[0] / "results" / "paper" / ".build").exists()
 
 
 @pytest.mark.pipeline
-def test_the_build_prints_a_few_lines_a_job(two_builds):
-    output = (two_builds[0] / "build-output.txt").read_text()
+def test_the_build_prints_a_few_lines_a_job(small_builds):
+    output = (small_builds[0] / "build-output.txt").read_text()
     jobs = sum(planned_jobs_from(output).values())
     lines = output.splitlines()
     assert len(lines) <= 6 * jobs + 25, output
@@ -159,9 +162,9 @@ def planned_jobs_from(output: str) -> dict[str, int]:
 
 
 @pytest.mark.pipeline
-def test_the_pdf_has_no_bitmap_fonts(two_builds):
+def test_the_pdf_has_no_bitmap_fonts(paper_build):
     fonts = subprocess.run(
-        ["pdffonts", str(two_builds[0] / "results" / "paper" / "main.pdf")],
+        ["pdffonts", str(paper_build / "results" / "paper" / "main.pdf")],
         capture_output=True,
         text=True,
         check=True,
@@ -171,8 +174,8 @@ def test_the_pdf_has_no_bitmap_fonts(two_builds):
 
 
 @pytest.mark.pipeline
-def test_the_last_latex_pass_has_no_overfull_box_and_no_undefined_reference(two_builds):
-    log = (two_builds[1] / "results" / "logs" / "build_paper.log").read_text()
+def test_the_last_latex_pass_has_no_overfull_box_and_no_undefined_reference(paper_build):
+    log = (paper_build / "results" / "logs" / "build_paper.log").read_text()
     final = log.split(FINAL_LOG_MARK, 1)[1]
     assert "Output written on main.pdf" in final  # the last pass's own log
     overfull = [float(pt) for pt in re.findall(r"Overfull \\[hv]box \(([\d.]+)pt too", final)]
@@ -182,9 +185,9 @@ def test_the_last_latex_pass_has_no_overfull_box_and_no_undefined_reference(two_
 
 
 @pytest.mark.pipeline
-def test_the_sensitivity_summary_gives_the_reference_medians(two_builds):
+def test_the_sensitivity_summary_gives_the_reference_medians(paper_build):
     # spec section 10 and issue 14: commensurate set, to two digits
-    summary = pd.read_csv(two_builds[0] / "results" / "studies" / "sensitivity" / "summary.csv")
+    summary = pd.read_csv(paper_build / "results" / "studies" / "sensitivity" / "summary.csv")
     medians = summary[summary["set"] == "commensurate"].set_index("metric")["median"]
     reference = {
         "force_error_origin": 151.5,
@@ -197,16 +200,16 @@ def test_the_sensitivity_summary_gives_the_reference_medians(two_builds):
 
 
 @pytest.mark.pipeline
-def test_event_located_solvers_reach_1e_8_and_every_series_has_six_settings(two_builds):
-    cost = pd.read_csv(two_builds[0] / "results" / "studies" / "workprecision" / "cost.csv")
+def test_event_located_solvers_reach_1e_8_and_every_series_has_six_settings(paper_build):
+    cost = pd.read_csv(paper_build / "results" / "studies" / "workprecision" / "cost.csv")
     assert cost.groupby("label").size().min() >= 6
     located = cost[(cost["integrator"] == "solve_ivp") & cost["events"]]
     assert (located.groupby("method")["max_abs_x_error"].min() <= 1e-8).all()
 
 
 @pytest.mark.pipeline
-def test_metrics_match_the_committed_baseline(two_builds):
-    results = two_builds[0] / "results"
+def test_metrics_match_the_committed_baseline(paper_build):
+    results = paper_build / "results"
     new = read_metrics_table(results / "metrics.csv")
     baseline = read_metrics_table(REPO / "tests" / "baseline" / "metrics.csv")
     assert list(new) == list(PAPER_CASES)
@@ -217,15 +220,15 @@ def test_metrics_match_the_committed_baseline(two_builds):
 
 
 @pytest.mark.pipeline
-def test_second_run_has_nothing_to_do(two_builds):
-    assert planned_jobs(two_builds[0], "--configfile", "always.yaml") == {}
+def test_second_run_has_nothing_to_do(small_builds):
+    assert planned_jobs(small_builds[0], "--configfile", "always.yaml") == {}
 
 
 @pytest.mark.pipeline
-def test_every_documented_output_is_a_target(two_builds, tmp_path):
-    root = checkout(tmp_path / "piperobot")
-    shutil.copytree(two_builds[0] / "results", root / "results")
-    shutil.copytree(two_builds[0] / ".snakemake", root / ".snakemake")
+def test_every_documented_output_is_a_target(small_builds, tmp_path):
+    root = small_checkout(tmp_path / "piperobot")
+    shutil.copytree(small_builds[0] / "results", root / "results")
+    shutil.copytree(small_builds[0] / ".snakemake", root / ".snakemake")
     (root / "always.yaml").write_text(ALWAYS)
     # a finished checkout copied elsewhere is up to date there
     assert planned_jobs(root, "--configfile", "always.yaml") == {}
@@ -235,10 +238,10 @@ def test_every_documented_output_is_a_target(two_builds, tmp_path):
 
 
 @pytest.mark.pipeline
-def test_the_latex_build_of_a_killed_run_is_cleaned(tmp_path, two_builds):
-    root = checkout(tmp_path / "piperobot")
-    shutil.copytree(two_builds[0] / "results", root / "results")
-    shutil.copytree(two_builds[0] / ".snakemake", root / ".snakemake")
+def test_the_latex_build_of_a_killed_run_is_cleaned(tmp_path, small_builds):
+    root = small_checkout(tmp_path / "piperobot")
+    shutil.copytree(small_builds[0] / "results", root / "results")
+    shutil.copytree(small_builds[0] / ".snakemake", root / ".snakemake")
     (root / "always.yaml").write_text(ALWAYS)
     stale = root / "results" / "paper" / ".build"
     stale.mkdir()
@@ -250,8 +253,8 @@ def test_the_latex_build_of_a_killed_run_is_cleaned(tmp_path, two_builds):
 
 
 @pytest.mark.pipeline
-def test_a_new_case_is_a_config_edit(two_builds):
-    root = two_builds[0]
+def test_a_new_case_is_a_config_edit(small_builds):
+    root = small_builds[0]
     (root / "extra.yaml").write_text(NO_PDF + EXTRA_CASE)
     # only the new case's jobs and the aggregates run
     assert planned_jobs(root, "--configfile", "extra.yaml") == {
@@ -280,8 +283,8 @@ def test_a_new_case_is_a_config_edit(two_builds):
 
 
 @pytest.mark.pipeline
-def test_editing_one_case_reruns_only_that_case(two_builds):
-    root = two_builds[0]
+def test_editing_one_case_reruns_only_that_case(small_builds):
+    root = small_builds[0]
     edited = EXTRA_CASE.replace("improved}", "improved, model: {h2: 0.2}}")
     (root / "edited.yaml").write_text(NO_PDF + edited)
     jobs = planned_jobs(root, "--configfile", "edited.yaml")
@@ -306,8 +309,8 @@ cases:
 
 
 @pytest.mark.pipeline
-def test_cases_without_figures_run_in_chunks_that_write_the_same_files(tmp_path, two_builds):
-    root = built_copy(two_builds, tmp_path / "piperobot")
+def test_cases_without_figures_run_in_chunks_that_write_the_same_files(tmp_path, small_builds):
+    root = built_copy(small_builds, tmp_path / "piperobot")
     (root / "chunked.yaml").write_text(NO_PDF + CHUNKED)
     assert planned_jobs(root, "--configfile", "chunked.yaml") == {
         "all": 1,
@@ -338,8 +341,8 @@ def test_cases_without_figures_run_in_chunks_that_write_the_same_files(tmp_path,
 
 
 @pytest.mark.pipeline
-def test_a_case_in_front_of_the_grid_redraws_no_other_figure(tmp_path, two_builds):
-    root = built_copy(two_builds, tmp_path / "piperobot")
+def test_a_case_in_front_of_the_grid_redraws_no_other_figure(tmp_path, small_builds):
+    root = built_copy(small_builds, tmp_path / "piperobot")
     figures = root / "results" / "figures"
     before = {p: p.stat().st_mtime_ns for p in figures.glob("n*/*")}
     (root / "front.yaml").write_text(NO_PDF + "cases: {grid: {steps_per_period: [20, 40, 80]}}\n")
@@ -360,14 +363,18 @@ def test_a_case_in_front_of_the_grid_redraws_no_other_figure(tmp_path, two_build
 
 
 @pytest.mark.pipeline
-def test_killed_run_leaves_nothing_trusted_and_resumes(tmp_path, two_builds):
+def test_killed_run_leaves_nothing_trusted_and_resumes(tmp_path, small_builds):
     # the jobs load tests/hooks from the copy's src (the Snakefile puts it on
     # their PYTHONPATH): the one that writes n40-improved.parquet stops as it
     # is about to rename its finished temporary, and says so; the run is
     # killed then, with a write in progress and the metrics table unmade
     # (a poll and two sleeps guessed this moment, and a slow machine could
     # pass it: "killed too late to test anything")
-    root = checkout(tmp_path / "piperobot")
+    # a finished build with one case and the table to make again: only
+    # their jobs run, and the PDF the run leaves alone
+    root = built_copy(small_builds, tmp_path / "piperobot")
+    for made in ("simulations/n40-improved.parquet", "metrics/n40-improved.json", "metrics.csv"):
+        (root / "results" / made).unlink()
     (root / "nopdf.yaml").write_text(NO_PDF)
     hook = root / "src" / "sitecustomize.py"
     shutil.copy(REPO / "tests" / "hooks" / "sitecustomize.py", hook)
@@ -406,8 +413,7 @@ def test_killed_run_leaves_nothing_trusted_and_resumes(tmp_path, two_builds):
     snakemake(root, "--unlock")
     snakemake(root, "--configfile", "nopdf.yaml")
     resumed = result_files(root)
-    reference = result_files(two_builds[1])
-    reference.pop("paper/main.pdf")
+    reference = result_files(small_builds[1])
     assert resumed.keys() == reference.keys()
     assert [name for name in resumed if resumed[name] != reference[name]] == []
 
@@ -435,7 +441,7 @@ def test_a_failing_job_logs_its_traceback_and_says_where(tmp_path):
 
 
 @pytest.mark.pipeline
-def test_another_grid_is_refused_before_any_job_unless_the_pdf_is_off(tmp_path, two_builds):
+def test_another_grid_is_refused_before_any_job_unless_the_pdf_is_off(tmp_path, small_builds):
     root = checkout(tmp_path / "piperobot")
     (root / "grid.yaml").write_text("cases: {grid: {steps_per_period: [20, 40]}}\n")
     refused = snakemake(root, "-n", "--configfile", "grid.yaml", check=False)
@@ -444,15 +450,15 @@ def test_another_grid_is_refused_before_any_job_unless_the_pdf_is_off(tmp_path, 
     assert "needs case n80-conventional" in line and "pdf: never" in line
     assert not (root / "results").exists()
     assert main(["check-config", str(root / "grid.yaml")]) == 2
-    root = built_copy(two_builds, tmp_path / "built")
+    root = built_copy(small_builds, tmp_path / "built")
     (root / "grid.yaml").write_text("cases: {grid: {steps_per_period: [20, 40]}}\n" + NO_PDF)
     snakemake(root, "--configfile", "grid.yaml")
     assert (root / "results" / "figures" / "studies" / "errors-n20.png").is_file()
 
 
 @pytest.mark.pipeline
-def test_thirty_extra_cases_build_the_pdf(tmp_path, two_builds):
-    root = built_copy(two_builds, tmp_path / "piperobot")
+def test_thirty_extra_cases_build_the_pdf(tmp_path, small_builds):
+    root = built_copy(small_builds, tmp_path / "piperobot")
     extra = [
         f"    - {{name: extra_{k:02d}, steps_per_period: {20 + 4 * k}, method: "
         f"{'improved' if k % 2 else 'conventional'}, figures: {str(k < 3).lower()}}}"
@@ -479,10 +485,10 @@ TIMED = (
 
 
 @pytest.mark.pipeline
-def test_timing_adds_the_timed_figure_and_the_paper_names_the_cpu(tmp_path, two_builds):
+def test_timing_adds_the_timed_figure_and_the_paper_names_the_cpu(tmp_path, small_builds):
     from piperobot.studies.workprecision import cpu_name
 
-    root = built_copy(two_builds, tmp_path / "piperobot")
+    root = built_copy(small_builds, tmp_path / "piperobot")
     (root / "timed.yaml").write_text(ALWAYS + TIMED)
     # only the study, its figure, the figure list and the paper run again
     assert planned_jobs(root, "--configfile", "timed.yaml") == {
@@ -614,8 +620,8 @@ def test_a_target_outside_the_plan_is_refused_before_any_job(tmp_path, target, e
 
 
 @pytest.mark.pipeline
-def test_lint_leaves_only_the_documented_warnings(two_builds):
-    out = snakemake(two_builds[0], "--lint", check=False)
+def test_lint_leaves_only_the_documented_warnings(small_builds):
+    out = snakemake(small_builds[0], "--lint", check=False)
     warnings = {
         line.strip().split(" in line ")[0]
         for line in (out.stdout + out.stderr).splitlines()
@@ -629,8 +635,8 @@ def test_lint_leaves_only_the_documented_warnings(two_builds):
 
 
 @pytest.mark.pipeline
-def test_html_report_holds_every_figure_with_its_label(two_builds):
-    root = two_builds[1]
+def test_html_report_holds_every_figure_with_its_label(small_builds):
+    root = small_builds[1]
     snakemake(root, "--configfile", "always.yaml", "--report", "results/report.html")
     html = (root / "results" / "report.html").read_text()
     for n in range(1, 13 + len(STUDY_NAMES)):  # the cases' and the studies' figures
@@ -691,3 +697,15 @@ def test_numbers_in_exponent_form_are_numbers_for_snakemake_too(tmp_path):
     (root / "mine.yaml").write_text(NO_PDF + "model: {h2: 5e-2, f: 1E0}\n")
     assert planned_jobs(root, "--configfile", "mine.yaml")["simulate_case"] == 4
     assert main(["check-config", str(root / "mine.yaml")]) == 0
+
+
+def test_the_snakefile_asks_for_the_snakemake_pyproject_asks_for():
+    # the mistake caught: raising the floor in one place only, so that an
+    # older Snakemake either fails deep in a build or is refused needlessly
+    import tomllib
+
+    floor = re.search(r'^min_version\("([\d.]+)"\)$', (REPO / "Snakefile").read_text(), re.M)
+    pyproject = tomllib.loads((REPO / "pyproject.toml").read_text())
+    pipeline = pyproject["project"]["optional-dependencies"]["pipeline"]
+    (spec,) = [s for s in pipeline if s.startswith("snakemake")]
+    assert floor and f">={floor[1].removesuffix('.0')}," in spec.replace(" ", "") + ",", spec

@@ -16,6 +16,7 @@ from figure_checks import figure_defects
 
 from piperobot.casedata import case_figure_data, residuals, time_errors
 from piperobot.config import (
+    PAPER_CASES,
     PAPER_STEPS,
     ConvergenceStudy,
     DesignStudy,
@@ -78,7 +79,18 @@ def _case_figures(case):
     return case_figures(case_figure_data(simulate(case), case), case)
 
 
-@pytest.mark.parametrize("case_id", list(CASES))
+#: The cases the quick loop draws: the paper's four and three edges (a tiny
+#: force, a start far from rest, no forward friction); the rest are a sweep.
+QUICK_CASES = [*PAPER_CASES, "tiny", "far", "free"]
+
+
+@pytest.mark.parametrize(
+    "case_id",
+    [
+        pytest.param(case_id, marks=[] if case_id in QUICK_CASES else pytest.mark.sweep)
+        for case_id in CASES
+    ],
+)
 def test_case_figures_print_cleanly(case_id):
     for kind, fig in _case_figures(CASES[case_id]).items():
         assert figure_defects(fig) == [], (case_id, kind)

@@ -2,8 +2,8 @@
 
 The operating system's python3 carries an EXTERNALLY-MANAGED marker; the
 setup must work with it first on PATH by making and using the project's
-virtual environment. The two tests that install the package and its
-dependencies into a new environment take about a minute each and are marked
+virtual environment. The test that installs the package and its
+dependencies into a new environment takes about a minute and is marked
 ``pipeline``; the refusals, which stop before anything is installed, take
 milliseconds and run in the quick loop.
 """
@@ -35,66 +35,12 @@ def _marker(python: Path) -> Path:
     return Path(stdlib) / "EXTERNALLY-MANAGED"
 
 
-@pytest.mark.pipeline
-def test_setup_makes_a_venv_where_the_os_python_refuses_pip(tmp_path):
-    assert OS_PYTHON.exists() and _marker(OS_PYTHON).exists(), (
-        "this test needs the OS python3 of Debian 12 / Ubuntu 24.04, marked EXTERNALLY-MANAGED"
-    )
-    env = {"PATH": STOCK_PATH, "HOME": os.environ.get("HOME", "/root"), "LANG": "C.UTF-8"}
-    refused = subprocess.run(
-        ["python3", "-m", "pip", "install", "--dry-run", "piperobot"],
-        env=env,
-        capture_output=True,
-        text=True,
-    )
-    assert refused.returncode != 0 and "externally-managed-environment" in refused.stderr
-    root = checkout(tmp_path / "piperobot")
-    setup = subprocess.run(
-        ["bash", "scripts/setup.sh"],
-        cwd=root,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
-    assert setup.returncode == 0, setup.stderr
-    venv_python = root / ".venv" / "bin" / "python"
-    probe = subprocess.run(
-        [
-            str(venv_python),
-            "-c",
-            "import sys, piperobot, snakemake, matplotlib, pytest; print(sys.prefix)",
-        ],
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    assert Path(probe.stdout.strip()) == root / ".venv"
-    assert (root / ".venv" / "bin" / "snakemake").exists()
-    # the venv was made from the OS python, and nothing went into the OS python
-    config = (root / ".venv" / "pyvenv.cfg").read_text()
-    assert "home = /usr/bin" in config
-    outside = subprocess.run(
-        [str(OS_PYTHON), "-c", "import piperobot.config"], env=env, capture_output=True, cwd="/"
-    )
-    assert outside.returncode != 0
-    # running it again is quick and changes nothing
-    again = subprocess.run(
-        ["bash", "scripts/setup.sh"],
-        cwd=root,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
-    assert again.returncode == 0 and "creating the virtual environment" not in again.stderr
-
-
-def _setup(root, **env):
+def _setup(root, base=None, **env):
+    """Run setup.sh in ``root`` with ``base`` (default: this process's environment) and ``env``."""
     return subprocess.run(
         ["bash", "scripts/setup.sh"],
         cwd=root,
-        env={**os.environ, **env},
+        env={**(os.environ if base is None else base), **env},
         capture_output=True,
         text=True,
         timeout=900,
@@ -161,8 +107,26 @@ def _probe(root):
 
 
 @pytest.mark.pipeline
-def test_two_runs_take_turns_and_the_environment_is_named_by_what_is_installed(tmp_path):
+def test_setup_on_the_os_python_makes_one_venv_two_runs_share_named_by_what_is_installed(
+    tmp_path,
+):
+    # one environment installed (a minute) serves every check: the OS python
+    # refuses pip; two runs at once take turns; the venv is the OS python's
+    # and nothing goes outside it; a rerun changes nothing; the environment is
+    # named by what is installed, and another numpy is put back
+    assert OS_PYTHON.exists() and _marker(OS_PYTHON).exists(), (
+        "this test needs the OS python3 of Debian 12 / Ubuntu 24.04, marked EXTERNALLY-MANAGED"
+    )
+    env = {"PATH": STOCK_PATH, "HOME": os.environ.get("HOME", "/root"), "LANG": "C.UTF-8"}
+    refused = subprocess.run(
+        ["python3", "-m", "pip", "install", "--dry-run", "piperobot"],
+        env=env,
+        capture_output=True,
+        text=True,
+    )
+    assert refused.returncode != 0 and "externally-managed-environment" in refused.stderr
     root = checkout(tmp_path / "piperobot")
+
     # the test holds setup.sh's lock; both runs must say they wait, then both succeed
     holder = subprocess.Popen(
         ["flock", str(root / ".setup.lock"), "-c", "echo held; read line"],
@@ -172,7 +136,9 @@ def test_two_runs_take_turns_and_the_environment_is_named_by_what_is_installed(t
     )
     assert holder.stdout.readline() == "held\n"
     runs = [
-        subprocess.Popen(["bash", "scripts/setup.sh"], cwd=root, stderr=subprocess.PIPE, text=True)
+        subprocess.Popen(
+            ["bash", "scripts/setup.sh"], cwd=root, env=env, stderr=subprocess.PIPE, text=True
+        )
         for _ in range(2)
     ]
     for run in runs:
@@ -181,14 +147,40 @@ def test_two_runs_take_turns_and_the_environment_is_named_by_what_is_installed(t
     outputs = [run.communicate(timeout=900)[1] for run in runs]
     assert [run.returncode for run in runs] == [0, 0], outputs
     assert sum("installing the locked versions" in text for text in outputs) == 1
+    assert sum("creating the virtual environment" in text for text in outputs) == 1
+
+    venv_python = root / ".venv" / "bin" / "python"
+    probe = subprocess.run(
+        [
+            str(venv_python),
+            "-c",
+            "import sys, piperobot, snakemake, matplotlib, pytest; print(sys.prefix)",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert Path(probe.stdout.strip()) == root / ".venv"
+    assert (root / ".venv" / "bin" / "snakemake").exists()
+    # the venv was made from the OS python, and nothing went into the OS python
+    config = (root / ".venv" / "pyvenv.cfg").read_text()
+    assert "home = /usr/bin" in config
+    outside = subprocess.run(
+        [str(OS_PYTHON), "-c", "import piperobot.config"], env=env, capture_output=True, cwd="/"
+    )
+    assert outside.returncode != 0
+    # running it again is quick and changes nothing
+    again = _setup(root, env)
+    assert again.returncode == 0 and "creating the virtual environment" not in again.stderr
+    assert "installing the locked versions" not in again.stderr
     lock_id, differ = _probe(root)
     assert lock_id.startswith("lock sha256:") and differ == {}
 
     # another numpy: the environment is unlocked, and setup.sh puts the lock's back
-    pip = [str(root / ".venv" / "bin" / "python"), "-m", "pip", "install", "--quiet"]
+    pip = [str(venv_python), "-m", "pip", "install", "--quiet"]
     subprocess.run([*pip, "--no-deps", "numpy==2.3.5"], check=True)
     assert _probe(root) == ["unlocked", {"numpy": "2.3.5 (lock 2.4.6)"}]
-    again = _setup(root)
+    again = _setup(root, env)
     assert again.returncode == 0 and "numpy 2.3.5 (lock 2.4.6)" in again.stderr
     assert "installing the locked versions" in again.stderr
     assert _probe(root) == [lock_id, {}]
@@ -196,6 +188,6 @@ def test_two_runs_take_turns_and_the_environment_is_named_by_what_is_installed(t
     # a comment in pyproject.toml changes neither the packages nor the name
     with (root / "pyproject.toml").open("a") as file:
         file.write("# a comment\n")
-    again = _setup(root)
+    again = _setup(root, env)
     assert again.returncode == 0 and "installing the locked versions" not in again.stderr
     assert _probe(root) == [lock_id, {}]

@@ -351,13 +351,11 @@ def test_batch_period_map_at_the_corner_cases(p, v):
         assert dx[0] == pytest.approx(2 * math.pi * p.f / p.omega**2, rel=1e-12)
 
 
-@pytest.mark.parametrize("spacing", ["linear", "log"])
+@pytest.mark.parametrize("spacing", [pytest.param("linear", marks=pytest.mark.sweep), "log"])
 def test_batch_on_the_design_maps_points(spacing, monkeypatch):
-    study, model = DesignStudy(), ModelParams()
+    # the paper's map (log spacing), and the same frequencies spaced evenly
+    study, model = DesignStudy(omega={"spacing": spacing}), ModelParams()
     points = design_points(study)
-    if spacing == "log":
-        omegas = np.geomspace(study.omega.start, study.omega.stop, study.omega.num)
-        points = [(float(w), r) for w in omegas for r in study.h_ratio]
     models = [point_model(model, w, r) for w, r in points]
     single = []
     monkeypatch.setattr(steady, "exact_drifts", lambda p, n: single.append(p) or (0.0, 0.0))

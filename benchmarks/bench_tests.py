@@ -1,0 +1,119 @@
+"""Time the tests and CI beside another commit's: the quick loop, the whole suite, ``.ci/run``.
+
+Each side is a clone of its commit in a scratch folder (this checkout's
+``HEAD``, and ``--base``), set up by its own ``scripts/setup.sh``. Then, in
+each round, one after the other and base first:
+
+- the quick loop, as each side's ``docs/development.md`` writes it: CPU time
+  (user + system, the children it waited for included) and wall time;
+- the whole suite (``python -m pytest``), wall time;
+- ``bash .ci/run`` in a fresh clone, as CI runs it, wall time (``--ci``
+  only: about 15 minutes a side).
+
+Every command runs with a stock environment (``PATH=/usr/bin:/bin``, ``HOME``,
+``CI=true`` for ``.ci/run``), so nothing of the caller's shell changes the
+figures. Reported are each figure's median over ``--rounds`` with its range,
+and the ratio now/base of the medians. Run it on an otherwise idle machine:
+
+    python benchmarks/bench_tests.py [--base cdc276b] [--rounds 1] [--ci]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shlex
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parents[1]
+STOCK = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/root"), "LANG": "C.UTF-8"}
+
+
+def clone(rev: str, dest: Path, setup: bool = True) -> Path:
+    """A clone of this repository at ``rev`` in ``dest``, with its .venv set up if ``setup``."""
+    subprocess.run(["git", "clone", "--quiet", str(HERE), str(dest)], check=True)
+    subprocess.run(["git", "-C", str(dest), "checkout", "--quiet", rev], check=True)
+    if setup:
+        subprocess.run(["bash", "scripts/setup.sh"], cwd=dest, env=STOCK, check=True)
+    return dest
+
+
+def quick_loop(root: Path) -> list[str]:
+    """The quick loop's command, as the side's docs/development.md writes it."""
+    text = (root / "docs" / "development.md").read_text()
+    section = text.split("## The quick loop", 1)[1]
+    line = re.search(r"^\.venv/bin/python -m pytest .*$", section, re.MULTILINE)
+    assert line, f"{root}: no quick loop in docs/development.md"
+    return shlex.split(line[0])
+
+
+def run(root: Path, command: list[str], env: dict[str, str]) -> tuple[float, float]:
+    """Run ``command`` in ``root``; its (wall, CPU) seconds, children included."""
+    start = time.perf_counter()
+    child = subprocess.Popen(
+        command, cwd=root, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
+    )
+    _, status, usage = os.wait4(child.pid, 0)
+    wall = time.perf_counter() - start
+    child.returncode = os.waitstatus_to_exitcode(status)
+    if child.returncode != 0:
+        sys.exit(f"{shlex.join(command)} in {root} exited {child.returncode}")
+    return wall, usage.ru_utime + usage.ru_stime
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--base", default="cdc276b", help="the commit to compare with")
+    parser.add_argument("--rounds", type=int, default=1, help="rounds of every measurement")
+    parser.add_argument("--ci", action="store_true", help="time .ci/run too (minutes)")
+    args = parser.parse_args()
+    head = subprocess.run(
+        ["git", "-C", str(HERE), "rev-parse", "--short", "HEAD"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.strip()
+    names = ["quick loop CPU (s)", "quick loop wall (s)", "suite wall (s)"]
+    names += ["ci wall (s)"] if args.ci else []
+    figures: dict[str, dict[str, list[float]]] = {name: {"base": [], "now": []} for name in names}
+    with tempfile.TemporaryDirectory() as scratch:
+        sides = {
+            "base": clone(args.base, Path(scratch) / "base"),
+            "now": clone(head, Path(scratch) / "now"),
+        }
+        for k in range(args.rounds):
+            for side, root in sides.items():
+                wall, cpu = run(root, quick_loop(root), STOCK)
+                figures["quick loop CPU (s)"][side].append(cpu)
+                figures["quick loop wall (s)"][side].append(wall)
+                print(f"round {k + 1}, {side}: quick loop {cpu:.1f} s CPU, {wall:.1f} s wall")
+            for side, root in sides.items():
+                wall, _ = run(root, [".venv/bin/python", "-m", "pytest", "-q"], STOCK)
+                figures["suite wall (s)"][side].append(wall)
+                print(f"round {k + 1}, {side}: suite {wall:.1f} s wall")
+            for side in sides if args.ci else ():
+                # a fresh clone, as CI's: .ci/run makes its environments itself
+                rev = args.base if side == "base" else head
+                fresh = clone(rev, Path(scratch) / f"ci-{side}-{k}", setup=False)
+                wall, _ = run(fresh, ["bash", ".ci/run"], {**STOCK, "CI": "true"})
+                figures["ci wall (s)"][side].append(wall)
+                print(f"round {k + 1}, {side}: .ci/run {wall:.1f} s wall")
+    print(f"\nbase {args.base}, now {head}; {args.rounds} round(s); median [range]")
+    print("| figure | base | now | now/base |")
+    print("|---|---|---|---|")
+    for name, by_side in figures.items():
+        cells = [
+            f"{statistics.median(v):.1f} [{min(v):.1f}-{max(v):.1f}]" for v in by_side.values()
+        ]
+        ratio = statistics.median(by_side["now"]) / statistics.median(by_side["base"])
+        print(f"| {name} | {cells[0]} | {cells[1]} | {ratio:.2f}x |")
+
+
+if __name__ == "__main__":
+    main()
