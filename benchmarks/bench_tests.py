@@ -6,7 +6,8 @@ each round, one after the other and base first:
 
 - the quick loop, as each side's ``docs/development.md`` writes it: CPU time
   (user + system, the children it waited for included) and wall time;
-- the whole suite (``python -m pytest``), wall time;
+- the whole suite (``python -m pytest``), wall time (``--suite`` only: about
+  ten minutes a side);
 - ``bash .ci/run`` in a fresh clone, as CI runs it, wall time (``--ci``
   only: about 15 minutes a side).
 
@@ -15,7 +16,7 @@ Every command runs with a stock environment (``PATH=/usr/bin:/bin``, ``HOME``,
 figures. Reported are each figure's median over ``--rounds`` with its range,
 and the ratio now/base of the medians. Run it on an otherwise idle machine:
 
-    python benchmarks/bench_tests.py [--base cdc276b] [--rounds 1] [--ci]
+    python benchmarks/bench_tests.py [--base cdc276b] [--rounds 3] [--suite] [--ci]
 """
 
 from __future__ import annotations
@@ -70,8 +71,9 @@ def run(root: Path, command: list[str], env: dict[str, str]) -> tuple[float, flo
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--base", default="cdc276b", help="the commit to compare with")
-    parser.add_argument("--rounds", type=int, default=1, help="rounds of every measurement")
-    parser.add_argument("--ci", action="store_true", help="time .ci/run too (minutes)")
+    parser.add_argument("--rounds", type=int, default=3, help="rounds of every measurement")
+    parser.add_argument("--suite", action="store_true", help="time the whole suite too")
+    parser.add_argument("--ci", action="store_true", help="time .ci/run too")
     args = parser.parse_args()
     head = subprocess.run(
         ["git", "-C", str(HERE), "rev-parse", "--short", "HEAD"],
@@ -79,7 +81,8 @@ def main() -> None:
         text=True,
         check=True,
     ).stdout.strip()
-    names = ["quick loop CPU (s)", "quick loop wall (s)", "suite wall (s)"]
+    names = ["quick loop CPU (s)", "quick loop wall (s)"]
+    names += ["suite wall (s)"] if args.suite else []
     names += ["ci wall (s)"] if args.ci else []
     figures: dict[str, dict[str, list[float]]] = {name: {"base": [], "now": []} for name in names}
     with tempfile.TemporaryDirectory() as scratch:
@@ -93,7 +96,7 @@ def main() -> None:
                 figures["quick loop CPU (s)"][side].append(cpu)
                 figures["quick loop wall (s)"][side].append(wall)
                 print(f"round {k + 1}, {side}: quick loop {cpu:.1f} s CPU, {wall:.1f} s wall")
-            for side, root in sides.items():
+            for side, root in sides.items() if args.suite else ():
                 wall, _ = run(root, [".venv/bin/python", "-m", "pytest", "-q"], STOCK)
                 figures["suite wall (s)"][side].append(wall)
                 print(f"round {k + 1}, {side}: suite {wall:.1f} s wall")

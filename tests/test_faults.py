@@ -9,7 +9,6 @@ fails fast instead of exhausting the machine.
 import json
 import os
 import re
-import resource
 import shutil
 import signal
 import subprocess
@@ -30,12 +29,10 @@ SIMULATE = ["simulate", "--steps-per-period", "40", "--method", "improved"]
 MEMORY_LIMIT = 1 << 30  # 1 GiB: far above a refusal's needs, far below a runaway's
 
 
-def _limited():
-    resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
-
-
 #: Run each command of the JSON list on stdin with ``main`` and print what it did.
-_BATCH = """
+_BATCH = f"""
+import resource
+resource.setrlimit(resource.RLIMIT_AS, ({MEMORY_LIMIT}, {MEMORY_LIMIT}))
 import contextlib, io, json, sys
 from piperobot.cli import main
 ran = []
@@ -61,7 +58,6 @@ def run_limited(commands: list[list[str]], cwd: Path | None = None) -> list[Ran]
         capture_output=True,
         text=True,
         timeout=120,  # a hang guard for a runaway, not a bound the test asserts
-        preexec_fn=_limited,
         cwd=cwd,
     )
     assert child.returncode == 0, child.stderr[-3000:]
