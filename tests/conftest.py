@@ -2,10 +2,16 @@ import os
 from pathlib import Path
 
 import pytest
+import quickloop
 from builds import ALWAYS, small_checkout, snakemake
 from checkout import REPO, checkout
 
 from piperobot.config import ModelParams
+
+
+def pytest_configure(config):
+    # the quick loop leaves out the sweeps, and draws fewer examples (tests/quickloop.py)
+    quickloop.quick = "not sweep" in (config.option.markexpr or "")
 
 
 @pytest.fixture

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
+from quickloop import examples
 
 from piperobot.config import Case, ModelParams
 from piperobot.numerics.batch import drift_last_period_batch, simulate_batch
@@ -63,7 +64,7 @@ def cases(draw):
     )
 
 
-@settings(derandomize=True, max_examples=60, deadline=None)
+@settings(derandomize=True, max_examples=examples(60), deadline=None)
 @given(st.lists(cases(), min_size=1, max_size=6))
 def test_batch_gives_the_single_case_samples(batch):
     singles = [simulate(case) for case in batch]
@@ -74,7 +75,7 @@ def test_batch_gives_the_single_case_samples(batch):
     event(f"{len({len(single) for single in singles})} lengths in the batch")
 
 
-@settings(derandomize=True, max_examples=60, deadline=None)
+@settings(derandomize=True, max_examples=examples(60), deadline=None)
 @given(st.lists(cases(), min_size=1, max_size=6))
 def test_drift_only_mode_equals_hermite_on_the_single_case_samples(batch):
     drifts = drift_last_period_batch(batch)

@@ -10,6 +10,7 @@ from typing import get_args
 
 import pandas as pd
 import pytest
+from clirun import run_cli
 
 from piperobot.cli import REPEAT_ADDS, REPEAT_REFUSED, build_parser, main
 from piperobot.config import (
@@ -128,10 +129,9 @@ def test_console_script_reports_without_traceback(tmp_path):
     )
 
 
-def _design_cli(tmp_path, *args, **kwargs):
+def _design_cli(tmp_path, *args):
     out = tmp_path / "design.parquet"
-    command = [sys.executable, "-m", "piperobot.cli", "design", *args, "--out", str(out)]
-    return out, subprocess.run(command, capture_output=True, text=True, timeout=300, **kwargs)
+    return out, run_cli("design", *args, "--out", str(out))
 
 
 def test_design_command_writes_the_pipelines_table(tmp_path):

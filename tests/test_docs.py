@@ -18,6 +18,7 @@ in the page's scratch copy before the page's commands run, in page order.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import shlex
@@ -306,13 +307,8 @@ def _python(page: Path) -> str:
     "page", [pytest.param(page, id=str(page.relative_to(REPO))) for page in PAGES if _python(page)]
 )
 def test_the_python_of_a_page_runs(page, tmp_path):
-    code = _python(page)
-    result = subprocess.run(
-        [sys.executable, "-c", code],
-        cwd=tmp_path,
-        env={**os.environ, "PYTHONPATH": str(REPO / "src")},
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert result.returncode == 0, f"{page.relative_to(REPO)}:\n{result.stderr[-3000:]}"
+    # in this process, in a namespace of its own: a child would only add a
+    # second of imports (the package is this checkout's in both)
+    code = compile(_python(page), f"{page.relative_to(REPO)} (python blocks)", "exec")
+    with contextlib.chdir(tmp_path):
+        exec(code, {"__name__": "__main__"})

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from quickloop import examples
 from reference_ivp import solve_ivp_reference
 
 from piperobot.config import ModelParams
@@ -52,18 +53,14 @@ def _matches_solve_ivp(p):
     assert np.allclose(solution.switch_times, switches_ref, rtol=0, atol=1e-8 * scale)
 
 
-@settings(max_examples=20, deadline=None, derandomize=True)
-@given(p=params_strategy)
-def test_exact_matches_solve_ivp(p):
-    _matches_solve_ivp(p)
-
-
-@pytest.mark.sweep
 @settings(
-    max_examples=150, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+    max_examples=examples(150),
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow],
 )
 @given(p=params_strategy)
-def test_exact_matches_solve_ivp_on_150_models(p):
+def test_exact_matches_solve_ivp(p):
     _matches_solve_ivp(p)
 
 

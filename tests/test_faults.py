@@ -181,7 +181,9 @@ def test_schema_out_gives_one_line(tmp_path):
 CONFIGS = {
     "binary": b"\x00\x01\x02\xff\xfe",
     "latin-1": "model: {f: 1.0}  # caf\xe9\n".encode("latin-1"),
-    "nested lists": b"model: " + b"[" * 5000 + b"]" * 5000 + b"\n",
+    # deeper than the composer's recursion goes (about 500 levels); PyYAML's
+    # scanner takes time quadratic in the depth (2 s at 5,000 levels, 0.3 s here)
+    "nested lists": b"model: " + b"[" * 800 + b"]" * 800 + b"\n",
     "nested maps": b"model: " + b"{a: " * 400 + b"1" + b"}" * 400 + b"\n",
     "alias bomb": (
         b"a: &a [x, x, x, x, x, x, x, x, x]\n"
@@ -197,7 +199,7 @@ CONFIGS = {
     "not a mapping": b"- 1\n- 2\n",
     "bad yaml": b"model: {f: [1, 2}\n",
     "python tag": b"model: !!python/object/apply:os.system ['true']\n",
-    "huge list": b"cases: {grid: {steps_per_period: [" + b"40, " * 20000 + b"40]}}\n",
+    "huge list": b"cases: {grid: {steps_per_period: [" + b"40, " * 5000 + b"40]}}\n",
     "bool number": b"cases: {grid: {steps_per_period: [true]}}\n",
     "string number": b"model: {h1: '1.0'}\n",
     "huge periods": b"simulation: {periods: 1e9}\n",

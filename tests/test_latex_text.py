@@ -7,6 +7,7 @@ from decimal import Decimal
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from quickloop import examples
 
 from piperobot.latex.text import format_number
 
@@ -20,7 +21,7 @@ def test_numbers_in_tables_have_three_significant_digits():
 
 
 @pytest.mark.parametrize("kind", ["num", "num3", "sig", "sci"])
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(value=st.floats(allow_nan=False, allow_infinity=False))
 def test_every_finite_number_formats_to_its_digits(kind, value):
     text = format_number(value, kind)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from quickloop import examples
 
 from piperobot.config import Case, ModelParams
 from piperobot.metrics import compute_metrics
@@ -191,7 +192,7 @@ def test_same_input_same_numbers():
     assert simulate(case).equals(simulate(case))
 
 
-@settings(max_examples=60, deadline=None, derandomize=True)
+@settings(max_examples=examples(60), deadline=None, derandomize=True)
 @given(
     steps=st.one_of(st.integers(1, 2000), st.floats(0.5, 2000.0)),
     periods=st.one_of(st.integers(1, 50).map(float), st.floats(0.01, 50.0)),

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
+from quickloop import examples
 
 from piperobot.config import ModelParams
 from piperobot.numerics.exact import solve_exact
@@ -46,7 +47,7 @@ phases = st.tuples(
 )
 
 
-@settings(derandomize=True, max_examples=300, deadline=None)
+@settings(derandomize=True, max_examples=examples(300), deadline=None)
 @given(st.lists(phases, min_size=1, max_size=8))
 def test_the_engine_on_floats_and_on_arrays_finds_the_same_ends(rows):
     # one code, two arithmetics (math for floats, numpy for arrays): the same
@@ -98,7 +99,7 @@ def test_bracket_end_is_one_rule_on_floats_and_arrays():
             assert (lo, hi) == (0.0, math.pi) == (lo_a[0], hi_a[0])
 
 
-@settings(derandomize=True, max_examples=40, deadline=None)
+@settings(derandomize=True, max_examples=examples(40), deadline=None)
 @given(
     omega=st.floats(0.05, 5.0),
     f=st.floats(-3.0, 3.0).filter(lambda f: abs(f) > 0.01),

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
+from quickloop import examples
 
 from piperobot.config import DesignStudy, ModelParams
 from piperobot.numerics import steady
@@ -183,7 +184,7 @@ def is_weak(p):
     return min(p.h1, p.h2) * p.period < WEAK_DAMPING
 
 
-@settings(derandomize=True, max_examples=60, deadline=None)
+@settings(derandomize=True, max_examples=examples(60), deadline=None)
 @given(st.lists(batch_models, min_size=1, max_size=8), durations)
 def test_batch_gives_the_single_point_drifts(models, periods):
     last, steady_drift = exact_drifts_batch(models, periods)
@@ -196,7 +197,7 @@ def test_batch_gives_the_single_point_drifts(models, periods):
     event("under one period" if periods < 1 else f"whole periods: {periods == int(periods)}")
 
 
-@settings(derandomize=True, max_examples=100, deadline=None)
+@settings(derandomize=True, max_examples=examples(100), deadline=None)
 @given(st.lists(st.tuples(batch_models, st.one_of(st.floats(-3.0, 3.0, **finite), st.just(0.0)))))
 def test_batch_period_map_and_its_switches_equal_the_single_point_ones(starts):
     # the batch period map serves every model, weakly damped ones included
@@ -222,7 +223,7 @@ def test_batch_period_map_and_its_switches_equal_the_single_point_ones(starts):
         event(f"{sum(not math.isnan(t) for t in times)} switches")
 
 
-@settings(derandomize=True, max_examples=60, deadline=None)
+@settings(derandomize=True, max_examples=examples(60), deadline=None)
 @given(st.lists(batch_models, min_size=1, max_size=6), st.integers(1, 40))
 def test_batch_last_switches_are_those_of_the_whole_solution(models, periods):
     for expected in assert_last_switches_of_whole_solutions(models, periods):
@@ -273,7 +274,7 @@ weak_models = st.builds(
 )
 
 
-@settings(derandomize=True, max_examples=40, deadline=None)
+@settings(derandomize=True, max_examples=examples(40), deadline=None)
 @given(st.lists(weak_models, min_size=1, max_size=6), st.integers(1, 40))
 def test_batch_last_switches_of_weakly_damped_runs(models, periods):
     # read off the last period like the others (no run solved whole for its
@@ -294,7 +295,7 @@ swamped_models = st.builds(
 )
 
 
-@settings(derandomize=True, max_examples=40, deadline=None)
+@settings(derandomize=True, max_examples=examples(40), deadline=None)
 @given(st.lists(swamped_models, min_size=1, max_size=6), st.integers(1, 40))
 def test_batch_last_switches_of_runs_whose_force_is_far_below_v0(models, periods):
     # the forced velocity down to 1e-250 of v0: the whole solution switches
