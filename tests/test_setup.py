@@ -3,7 +3,7 @@
 The operating system's python3 carries an EXTERNALLY-MANAGED marker; the
 setup must work with it first on PATH by making and using the project's
 virtual environment. The test that installs the package and its
-dependencies into a new environment takes about a minute and is marked
+dependencies into a new environment takes half a minute and is marked
 ``pipeline``; the refusals, which stop before anything is installed, take
 milliseconds and run in the quick loop.
 """
@@ -118,6 +118,9 @@ def test_setup_on_the_os_python_makes_one_venv_two_runs_share_named_by_what_is_i
         "this test needs the OS python3 of Debian 12 / Ubuntu 24.04, marked EXTERNALLY-MANAGED"
     )
     env = {"PATH": STOCK_PATH, "HOME": os.environ.get("HOME", "/root"), "LANG": "C.UTF-8"}
+    # pip's byte-compiling of every installed module is half of the install's
+    # time and none of setup.sh's logic; this venv is thrown away
+    env["PIP_NO_COMPILE"] = "1"
     refused = subprocess.run(
         ["python3", "-m", "pip", "install", "--dry-run", "piperobot"],
         env=env,
