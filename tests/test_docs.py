@@ -24,6 +24,7 @@ import re
 import shlex
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
@@ -259,21 +260,30 @@ def _in_process(command: str) -> bool:
     return command.startswith(".venv/bin/piperobot ") and not set(command) & set("|;&<>$`")
 
 
-def _check(page: Path, tmp_path: Path, plan: dict[str, tuple[str, int]]) -> None:
+def _check(page: Path, tmp_path: Path, plan: dict[str, tuple[str, int]], at_once: int = 1) -> None:
+    """Run the commands of ``page`` that ``plan`` names, in order or ``at_once`` at a time."""
     todo = [command for command in DOCUMENTED[page] if command in plan]
     root = _scratch(page, tmp_path / "piperobot")
-    failures = []
-    for command in todo:
+
+    def failure(command: str) -> str | None:
         how, status = plan[command]
         if _in_process(command):
             result = run_cli(*shlex.split(command)[1:], cwd=root)
         else:
             result = _run(root, f"{command} -n" if how == "dry" else command)
-        if result.returncode != status:
-            failures.append(
-                f"{command!r} ({how}) exited {result.returncode}, not {status}:\n"
-                f"{result.stdout[-2000:]}{result.stderr[-2000:]}"
-            )
+        if result.returncode == status:
+            return None
+        return (
+            f"{command!r} ({how}) exited {result.returncode}, not {status}:\n"
+            f"{result.stdout[-2000:]}{result.stderr[-2000:]}"
+        )
+
+    if at_once == 1:  # in this thread: main() in-process sets signal handlers
+        failures = [text for text in map(failure, todo) if text]
+    else:
+        assert not any(map(_in_process, todo)), "in-process commands run one at a time"
+        with ThreadPoolExecutor(at_once) as pool:
+            failures = [text for text in pool.map(failure, todo) if text]
     assert not failures, f"{page.relative_to(REPO)}:\n" + "\n".join(failures)
 
 
@@ -294,7 +304,8 @@ def test_the_commands_of_a_page_run(page, tmp_path):
 @pytest.mark.pipeline
 @pytest.mark.parametrize("page", _pages(SNAKEMAKE))
 def test_the_snakemake_commands_of_a_page_run(page, tmp_path):
-    _check(page, tmp_path, SNAKEMAKE)
+    # dry runs, --unlock and --lint change nothing the others read: two at a time
+    _check(page, tmp_path, SNAKEMAKE, at_once=2)
 
 
 def _python(page: Path) -> str:

@@ -19,6 +19,7 @@ import shutil
 import signal
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pandas as pd
@@ -99,11 +100,14 @@ JOB_CONFIGS = {
 @pytest.mark.pipeline
 def test_the_plans_job_table_is_what_snakemake_plans(tmp_path):
     root = checkout(tmp_path / "piperobot")
-    totals = {}
     for name, text in JOB_CONFIGS.items():
         if text:
             (root / name).write_text(text)
-        planned = planned_jobs(root, "--configfile", name)
+    # two dry runs at a time (a dry run takes no lock): each is a process of imports
+    with ThreadPoolExecutor(2) as pool:
+        dry_runs = pool.map(lambda name: planned_jobs(root, "--configfile", name), JOB_CONFIGS)
+    totals = {}
+    for name, planned in zip(JOB_CONFIGS, dry_runs, strict=True):
         plan = plan_config_files([root / "config.yaml", root / name])
         assert planned == plan.jobs(pdf=builds_pdf(plan.config.paper.pdf)), name
         totals[name] = sum(planned.values())
