@@ -129,6 +129,34 @@ def test_console_script_reports_without_traceback(tmp_path):
     )
 
 
+#: Run as a child: a command, then the libraries it loaded, one a line.
+LOADED = (
+    "import sys; from piperobot.cli import main; status = main(sys.argv[1:]); "
+    "print(*sorted(name for name in sys.modules if '.' not in name), sep='\\n'); "
+    "sys.exit(status)"
+)
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        [*SIMULATE, "--out", "s.parquet"],
+        ["exact", "--periods", "1", "--points-per-period", "10", "--out", "e.parquet"],
+    ],
+    ids=["simulate", "exact"],
+)
+def test_the_commands_that_write_samples_start_without_pandas(tmp_path, command):
+    # pandas is a third of such a command's start; a module-level import of it
+    # anywhere on the way (pyarrow's pa.array asks for it too) brings it back
+    done = subprocess.run(
+        [sys.executable, "-c", LOADED, *command], cwd=tmp_path, capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    loaded = set(done.stdout.split())
+    assert {"numpy", "pyarrow", "pydantic"} <= loaded and "pandas" not in loaded
+    assert len(read_samples(tmp_path / command[-1])[0]) > 1
+
+
 def _design_cli(tmp_path, *args):
     out = tmp_path / "design.parquet"
     return out, run_cli("design", *args, "--out", str(out))

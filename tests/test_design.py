@@ -264,3 +264,18 @@ def test_a_map_without_force_has_undefined_errors_not_a_crash():
     # nothing to refine either
     refined = refine_largest_errors(table, study, ModelParams(f=0.0))
     assert len(refined) == 8 and refined["drift_rel_error"].isna().all()
+
+
+@pytest.mark.parametrize("model", [ModelParams(), ModelParams(x0=0.5)], ids=["scaled", "computed"])
+def test_progress_counts_the_steps_of_one_unsplit_run_and_changes_no_row(model):
+    # mistakes caught: a table that differs with progress (the runs split or
+    # reordered), a count that goes back, passes its total or never ends on it
+    study = SMALL.model_copy(update={"forcing": ["constant", "unbalance"], "periods": 30})
+    calls = []
+    table = design_table(study, model, design_points(study), lambda *call: calls.append(call))
+    pd.testing.assert_frame_equal(table, design_table(study, model, design_points(study)))
+    runs = 1 if scales_from_constant(model) else 2  # unbalance rows scaled, or run again
+    total = runs * max(study.steps_per_period) * study.periods
+    assert {t for _, t in calls} == {total} and calls[-1] == (total, total)
+    done = [d for d, _ in calls]
+    assert done == sorted(done) and len(done) >= runs * (total // runs // 256)

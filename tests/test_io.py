@@ -5,19 +5,25 @@ import os
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
+from piperobot.atomic import write_output
 from piperobot.config import Case, ExactRun
 from piperobot.environment import environment_id, lock_differences
 from piperobot.io import (
+    _KIND,
+    SCHEMA,
     ParquetError,
+    _parquet_writer,
+    content_digest,
     library_versions,
     read_samples,
     write_samples,
 )
-from piperobot.numerics.exact import exact_samples, solve_exact
-from piperobot.numerics.methods import simulate
+from piperobot.numerics.exact import exact_columns, exact_samples, solve_exact
+from piperobot.numerics.methods import simulate, simulate_columns
 
 CASE = Case(steps_per_period=40, method="improved")
 
@@ -61,6 +67,44 @@ def test_same_input_gives_same_bytes(tmp_path):
     write_samples(simulate(case), case, tmp_path / "a.parquet")
     write_samples(simulate(case), case, tmp_path / "b.parquet")
     assert (tmp_path / "a.parquet").read_bytes() == (tmp_path / "b.parquet").read_bytes()
+
+
+@pytest.mark.parametrize(
+    "run",
+    [
+        Case(steps_per_period=39, method="improved", model={"v0": 0.3}, periods=13),
+        Case(steps_per_period=40, method="conventional"),
+        ExactRun(periods=3, points_per_period=21),
+    ],
+    ids=["improved", "conventional", "exact"],
+)
+def test_columns_frames_and_pyarrows_own_conversion_give_the_same_file(tmp_path, run):
+    # the writer builds Arrow columns from the arrays' buffers (pa.array would
+    # import pandas): a flag packed in the wrong bit, or a column read with the
+    # wrong stride, would make another file than pyarrow's conversion of the frame
+    if isinstance(run, Case):
+        columns, frame = simulate_columns(run), simulate(run)
+    else:
+        solution = solve_exact(run.model, run.t_end)
+        columns = exact_columns(solution, run.points_per_period)
+        frame = exact_samples(solution, run.points_per_period)
+    assert len(frame) % 8  # a partial last byte of flags
+    assert frame["crossing"].any() == (getattr(run, "method", "") != "conventional")
+    write_samples(columns, run, tmp_path / "columns.parquet")
+    write_samples(frame, run, tmp_path / "frame.parquet")
+    # a frame of every other row: its columns are strided views
+    strided = pd.DataFrame({name: frame[name].to_numpy()[::2] for name in frame}, copy=False)
+    write_samples(strided, run, tmp_path / "strided.parquet")
+    table = pa.Table.from_pandas(frame, schema=SCHEMA, preserve_index=False)
+    write_output(
+        _parquet_writer(table, content_digest(frame), _KIND[type(run)], run.model_dump_json()),
+        tmp_path / "pyarrow.parquet",
+    )
+    same = (tmp_path / "columns.parquet").read_bytes()
+    assert same == (tmp_path / "frame.parquet").read_bytes()
+    assert same == (tmp_path / "pyarrow.parquet").read_bytes()
+    back = pq.read_table(tmp_path / "strided.parquet").to_pandas()
+    assert back.equals(frame.iloc[::2].reset_index(drop=True))
 
 
 def test_computed_columns_are_stored_plain(tmp_path, samples):

@@ -339,7 +339,7 @@ def _write(write: Callable[[], None]) -> None:
 def _run_simulate(args: argparse.Namespace) -> None:
     from piperobot.config import Case
     from piperobot.io import write_samples
-    from piperobot.numerics.methods import SimulationError, simulate
+    from piperobot.numerics.methods import SimulationError, simulate_columns
 
     values = {
         "model": _model_values(args),
@@ -351,7 +351,7 @@ def _run_simulate(args: argparse.Namespace) -> None:
     case = _validate(Case, values, "simulate")
     out = _checked_out(args.out)
     try:
-        samples = simulate(case)
+        samples = simulate_columns(case)
     except SimulationError as error:
         raise UsageError(str(error)) from None
     _write(lambda: write_samples(samples, case, out))
@@ -360,7 +360,7 @@ def _run_simulate(args: argparse.Namespace) -> None:
 def _run_exact(args: argparse.Namespace) -> None:
     from piperobot.config import ExactRun
     from piperobot.io import write_samples
-    from piperobot.numerics.exact import exact_samples, solve_exact
+    from piperobot.numerics.exact import exact_columns, solve_exact
 
     values = {
         "model": _model_values(args),
@@ -369,7 +369,7 @@ def _run_exact(args: argparse.Namespace) -> None:
     }
     run = _validate(ExactRun, values, "exact")
     out = _checked_out(args.out)
-    samples = exact_samples(solve_exact(run.model, run.t_end), run.points_per_period)
+    samples = exact_columns(solve_exact(run.model, run.t_end), run.points_per_period)
     _write(lambda: write_samples(samples, run, out))
 
 
@@ -465,7 +465,7 @@ def _run_design(args: argparse.Namespace) -> None:
     if problem := study.damping_problem(model):
         raise UsageError(f"--h1/--omega-start: {problem}")
     out = _checked_out(args.out)
-    progress = ProgressBar("design", "points")
+    progress = ProgressBar("design", "steps")
     try:
         table = design_table(study, model, design_points(study), progress)
     finally:

@@ -17,19 +17,25 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from importlib.metadata import version
 from pathlib import Path
-from typing import BinaryIO
+from typing import TYPE_CHECKING, BinaryIO
 
 import numpy as np
-import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
 from piperobot.atomic import write_output
 from piperobot.config import Case, ExactRun
 from piperobot.environment import environment_id, lock_differences
+
+if TYPE_CHECKING:
+    # imported by the readers, which return frames: a writer of arrays starts without it
+    import pandas as pd
+
+#: Named columns of equal length, as :func:`piperobot.numerics.methods.simulate_columns` gives.
+Columns = Mapping[str, np.ndarray]
 
 SCHEMA = pa.schema(
     [(name, pa.float64()) for name in ("t", "x", "v", "a", "va", "P", "coef")]
@@ -48,18 +54,20 @@ def library_versions() -> dict[str, str]:
     return {name: version(name) for name in ("piperobot", *_LIBRARIES)}
 
 
-def content_digest(frame: pd.DataFrame) -> str:
-    """SHA-256 of a frame's content: its column names, kinds, length and values.
+def content_digest(frame: pd.DataFrame | Columns) -> str:
+    """SHA-256 of a table's content: its column names, kinds, length and values.
 
     Written by this module into every file and recomputed by the readers, so
     that a file is trusted only with the content our writer gave it: a file
     rewritten by other means (rescaled, with rows added, without page
     checksums) has another digest or none. Numbers are hashed as their
-    bytes, one pass over each column without a copy; text as UTF-8.
+    bytes, one pass over each column without a copy; text as UTF-8. A frame
+    and the mapping of its columns to arrays have the same digest.
     """
-    digest = hashlib.sha256(f"{len(frame)} rows".encode())
-    for name in frame.columns:
-        values = frame[name].to_numpy()
+    columns = _columns(frame)
+    rows = len(next(iter(columns.values()))) if columns else len(frame)
+    digest = hashlib.sha256(f"{rows} rows".encode())
+    for name, values in columns.items():
         if values.dtype.kind in "biuf":
             digest.update(f"\0{name}:{values.dtype.str}\0".encode())
             digest.update(np.ascontiguousarray(values).data.cast("B"))
@@ -69,9 +77,32 @@ def content_digest(frame: pd.DataFrame) -> str:
     return digest.hexdigest()
 
 
-def _samples_writer(samples: pd.DataFrame, run: Case | ExactRun) -> Callable[[BinaryIO], None]:
-    table = pa.Table.from_pandas(samples, schema=SCHEMA, preserve_index=False)
-    return _parquet_writer(table, content_digest(samples), _KIND[type(run)], run.model_dump_json())
+def _columns(frame: pd.DataFrame | Columns) -> Columns:
+    if isinstance(frame, Mapping):
+        return frame
+    return {name: frame[name].to_numpy() for name in frame.columns}
+
+
+def _arrow_array(values: np.ndarray, kind: pa.DataType) -> pa.Array:
+    """Return an Arrow column (float64 or bool) over a numpy one's buffer.
+
+    Built from the buffer because ``pa.array`` imports pandas to ask whether
+    its input is a pandas object: a third of a short command's start.
+    """
+    if kind == pa.bool_():  # Arrow packs booleans into bits, the first in the lowest
+        data = np.packbits(np.asarray(values, dtype=bool), bitorder="little")
+    else:
+        data = np.ascontiguousarray(values, dtype=np.float64)
+    return pa.Array.from_buffers(kind, len(values), [None, pa.py_buffer(data)])
+
+
+def _samples_writer(
+    samples: pd.DataFrame | Columns, run: Case | ExactRun
+) -> Callable[[BinaryIO], None]:
+    columns = _columns(samples)
+    arrays = [_arrow_array(columns[field.name], field.type) for field in SCHEMA]
+    table = pa.Table.from_arrays(arrays, schema=SCHEMA)
+    return _parquet_writer(table, content_digest(columns), _KIND[type(run)], run.model_dump_json())
 
 
 def _parquet_writer(
@@ -108,13 +139,13 @@ def _parquet_writer(
     return write
 
 
-def write_samples(samples: pd.DataFrame, run: Case | ExactRun, path: str | Path) -> None:
+def write_samples(samples: pd.DataFrame | Columns, run: Case | ExactRun, path: str | Path) -> None:
     """Write samples and their run description to a Parquet file.
 
     Parameters
     ----------
-    samples : pandas.DataFrame
-        Columns of :data:`SCHEMA`, in that order.
+    samples : pandas.DataFrame or mapping of str to ndarray
+        The columns of :data:`SCHEMA`, in that order, as a frame or as arrays.
     run : Case or ExactRun
         What produced the samples; stored as JSON in the metadata.
     path : str or Path

@@ -11,8 +11,7 @@ with job_log(snakemake.log[0], f"simulate_chunk {snakemake.params.chunk}") as lo
     cases = [Case.model_validate_json(text) for text in snakemake.params.cases]
     out = snakemake.output
     ids = snakemake.params.ids
-    results = zip(ids, cases, simulate_and_score(cases, ids=ids), strict=True)
-    for k, (case_id, case, (samples, metrics)) in enumerate(results):
-        write_samples(samples, case, out.samples[k])
+    for k, samples, metrics in simulate_and_score(cases, ids=ids):
+        write_samples(samples, cases[k], out.samples[k])
         write_text(metrics_json(metrics), out.metrics[k])
-        log.info("%s: %d samples, %s", case_id, len(samples), metrics)
+        log.info("%s: %d samples, %s", ids[k], len(samples), metrics)

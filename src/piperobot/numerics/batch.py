@@ -16,7 +16,7 @@ is :func:`piperobot.numerics.integrators.newmark_stepper`, so the samples agree 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -86,13 +86,19 @@ def simulate_batch(
     return frames
 
 
-def drift_last_period_batch(cases: Sequence[Case]) -> np.ndarray:
+def drift_last_period_batch(
+    cases: Sequence[Case], progress: Callable[[int], None] | None = None
+) -> np.ndarray:
     """Drift over the last excitation period of many cases, keeping no history.
 
     Parameters
     ----------
     cases : sequence of Case
         Any mix of models, time steps, durations and methods.
+    progress : callable, optional
+        Called as ``progress(steps)`` with the steps taken so far, every
+        :data:`PROGRESS_EVERY` steps: a call costs nothing beside a step of
+        the whole batch, and the batch is not split for it.
 
     Returns
     -------
@@ -103,7 +109,7 @@ def drift_last_period_batch(cases: Sequence[Case]) -> np.ndarray:
         :mod:`piperobot.metrics` gives on the case's samples. NaN where the
         run is shorter than one period.
     """
-    x_end, x_back = _run_drift(cases)
+    x_end, x_back = _run_drift(cases, progress)
     return x_end - x_back
 
 
@@ -220,6 +226,8 @@ def _start(cases: Sequence[Case]) -> _Running:
 
 #: No rows: the last steps of an iteration in which none can come.
 _NONE = np.zeros(0, dtype=np.intp)
+#: Steps of a batch run between two calls of its progress callback.
+PROGRESS_EVERY = 256
 
 
 class _Stepper:
@@ -379,7 +387,9 @@ def _run_history(cases: Sequence[Case]) -> list[tuple[np.ndarray, ...]]:
     return history
 
 
-def _run_drift(cases: Sequence[Case]) -> tuple[np.ndarray, np.ndarray]:
+def _run_drift(
+    cases: Sequence[Case], progress: Callable[[int], None] | None
+) -> tuple[np.ndarray, np.ndarray]:
     """Advance every case to its end, keeping no samples: x(t_end) and x(t_end - period)."""
     stepper = _Stepper(cases)
     x_end = np.full(len(cases), math.nan)
@@ -393,6 +403,8 @@ def _run_drift(cases: Sequence[Case]) -> tuple[np.ndarray, np.ndarray]:
         n = stepper.run.case.size
         step = stepper.advance(*(buffer[:n] for buffer in turns[iteration % 2]))
         iteration += 1
+        if progress is not None and iteration % PROGRESS_EVERY == 0:
+            progress(iteration)
         run = stepper.run
         if step.watch and (passed := np.flatnonzero(step.t1 > run.t_query)).size:
             # the step that contains t_end - period, picked as hermite_displacement does

@@ -10,15 +10,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-import pandas as pd
 
 from piperobot.config import ModelParams
 from piperobot.numerics.model import forcing
 from piperobot.numerics.phases import iter_phases, state_of_phase
-from piperobot.numerics.samples import samples_frame
+from piperobot.numerics.samples import as_frame, sample_columns
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 @dataclass(frozen=True)
@@ -142,6 +144,11 @@ def exact_samples(solution: ExactSolution, points_per_period: int) -> pd.DataFra
         v = 0 and ``crossing`` set, and ``coef`` is the coefficient of the
         phase that ends at each sample.
     """
+    return as_frame(exact_columns(solution, points_per_period))
+
+
+def exact_columns(solution: ExactSolution, points_per_period: int) -> dict[str, np.ndarray]:
+    """Return the samples of :func:`exact_samples` as arrays, for a writer needing no frame."""
     p = solution.params
     n = max(1, math.ceil(solution.t_end / p.period * points_per_period))
     switches = solution.switch_times
@@ -151,4 +158,4 @@ def exact_samples(solution: ExactSolution, points_per_period: int) -> pd.DataFra
     v[crossing] = 0.0
     coef = solution.coefs[solution.phase_index(t, side="left")]
     a = forcing(p, t) - coef * v
-    return samples_frame(p, t, x, v, a, coef, crossing)
+    return sample_columns(p, t, x, v, a, coef, crossing)

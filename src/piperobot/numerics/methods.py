@@ -12,15 +12,18 @@ import math
 from array import array
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from piperobot.config import Case, ModelParams
 from piperobot.numerics.integrators import newmark_stepper, reduced_step
 from piperobot.numerics.model import forward_phase, phase_coefficients
-from piperobot.numerics.samples import samples_frame
+from piperobot.numerics.samples import as_frame, sample_columns, samples_frame
 from piperobot.numerics.stepping import last_full_start
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 class SimulationError(ArithmeticError):
@@ -47,6 +50,25 @@ def simulate(case: Case) -> pd.DataFrame:
     SimulationError
         When the state overflows to an infinity or NaN.
     """
+    return as_frame(simulate_columns(case))
+
+
+def simulate_columns(case: Case) -> dict[str, np.ndarray]:
+    """Return the samples of :func:`simulate` as arrays, without building a frame.
+
+    A command that only writes them to Parquet (``piperobot simulate``, the
+    ``simulate_case`` job) so never imports pandas.
+
+    Returns
+    -------
+    dict of str to ndarray
+        The columns :data:`piperobot.numerics.samples.COLUMNS`, in that order.
+
+    Raises
+    ------
+    SimulationError
+        When the state overflows to an infinity or NaN.
+    """
     run = step_loop(case)
     # the arrays share the record's memory: no copy of a million floats
     t, x, v, a = (
@@ -56,7 +78,8 @@ def simulate(case: Case) -> pd.DataFrame:
     crossing[run.crossing_rows] = True
     # the coefficient is constant over each stretch that starts at a row of coef_rows
     coef = np.repeat(run.coefs, np.diff([*run.coef_rows, len(t)]))
-    return loop_samples(case.model, t, x, v, a, coef, crossing)
+    check_finite(t, x, v, a)
+    return sample_columns(case.model, t, x, v, a, coef, crossing)
 
 
 def loop_samples(

@@ -2,17 +2,22 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import pandas as pd
 
 from piperobot.config import ModelParams
 from piperobot.numerics.model import forcing
+
+if TYPE_CHECKING:
+    # imported where a frame is built: a command that only writes samples starts without it
+    import pandas as pd
 
 #: Stored columns, in order (spec section 4).
 COLUMNS = ("t", "x", "v", "a", "va", "P", "coef", "crossing")
 
 
-def samples_frame(p: ModelParams, t, x, v, a, coef, crossing) -> pd.DataFrame:
+def sample_columns(p: ModelParams, t, x, v, a, coef, crossing) -> dict[str, np.ndarray]:
     """Assemble stored samples with the derived columns ``va`` and ``P``.
 
     Parameters
@@ -26,8 +31,9 @@ def samples_frame(p: ModelParams, t, x, v, a, coef, crossing) -> pd.DataFrame:
 
     Returns
     -------
-    pandas.DataFrame
-        Columns :data:`COLUMNS`, float64 except the bool ``crossing``.
+    dict of str to ndarray
+        Columns :data:`COLUMNS`, in that order, float64 except the bool
+        ``crossing``.
     """
     t = np.asarray(t, dtype=np.float64)
     a = np.asarray(a, dtype=np.float64)
@@ -42,9 +48,18 @@ def samples_frame(p: ModelParams, t, x, v, a, coef, crossing) -> pd.DataFrame:
         np.asarray(coef, dtype=np.float64),
         np.asarray(crossing, dtype=bool),
     )
+    return dict(zip(COLUMNS, values, strict=True))
+
+
+def as_frame(columns: dict[str, np.ndarray]) -> pd.DataFrame:
+    """Return sample columns as a frame that shares their arrays."""
+    import pandas as pd
+
     # the dict sets the column order; a columns= argument would make pandas
     # reindex, which doubles the cost of a frame
-    return pd.DataFrame(
-        dict(zip(COLUMNS, values, strict=True)),
-        copy=False,  # no block consolidation: the frame shares the arrays given
-    )
+    return pd.DataFrame(columns, copy=False)  # no block consolidation, no copy
+
+
+def samples_frame(p: ModelParams, t, x, v, a, coef, crossing) -> pd.DataFrame:
+    """:func:`sample_columns` as a frame (:func:`as_frame`)."""
+    return as_frame(sample_columns(p, t, x, v, a, coef, crossing))

@@ -54,8 +54,6 @@ DESIGN_COLUMNS = (
 )
 #: Columns that scale with the force amplitude (the others do not change with it).
 SCALED_COLUMNS = ("f", "drift", "drift_exact", "drift_steady_exact", "mean_velocity_exact")
-#: Points handed to the batch solver at once when progress is reported.
-PROGRESS_BLOCK = 64
 #: The local refinement of a largest error: the grid's largest local maxima
 #: of |error| that are refined (over all friction ratios), the rounds of the
 #: search, and the frequencies evaluated per round between the neighbours of
@@ -156,7 +154,8 @@ def design_table(
     points : list of (omega, h_ratio)
         Where to evaluate, e.g. :func:`chunk_points`.
     progress : callable, optional
-        Called as ``progress(done, total)`` in points after each block.
+        Called as ``progress(done, total)`` in steps of the batch runs, every
+        few hundred steps and once at the end; the runs are not split for it.
 
     Returns
     -------
@@ -167,24 +166,26 @@ def design_table(
         constant ones with :data:`SCALED_COLUMNS` times omega^2 and the same
         relative error; otherwise they are runs of their own.
     """
-    blocks = []
-    step = PROGRESS_BLOCK if progress else max(len(points), 1)
-    for start in range(0, len(points), step):
-        blocks.append(_block(study, model, points[start : start + step]))
-        if progress:
-            progress(min(start + step, len(points)), len(points))
-    if not blocks:
+    if not points:
         return pd.DataFrame({name: [] for name in DESIGN_COLUMNS})
-    return pd.concat(blocks, ignore_index=True)
+    scaled = scales_from_constant(model)
+    computed: list[Forcing] = ["constant"] if scaled else list(study.forcing)
+    # one batch run per computed forcing, each as long as its longest run's full steps
+    steps = max(study.steps_per_period) * study.periods
+    total = len(computed) * steps
 
+    def reporter(k: int) -> Callable[[int], None] | None:
+        if progress is None:
+            return None
+        return lambda done: progress(k * steps + min(done, steps), total)
 
-def _block(study: DesignStudy, model: ModelParams, points: list) -> pd.DataFrame:
-    """Rows of ``points`` for every forcing, in table order."""
-    if scales_from_constant(model):
-        constant = _forcing_rows(study, model, points, "constant")
-        frames = {"constant": constant, "unbalance": scale_to_unbalance(constant)}
-    else:
-        frames = {f: _forcing_rows(study, model, points, f) for f in study.forcing}
+    frames = {
+        f: _forcing_rows(study, model, points, f, reporter(k)) for k, f in enumerate(computed)
+    }
+    if scaled:
+        frames["unbalance"] = scale_to_unbalance(frames["constant"])
+    if progress:
+        progress(total, total)
     per_point = len(study.steps_per_period) * len(study.method)
     parts = [frames[f] for f in study.forcing]
     rows = np.arange(len(points) * per_point)
@@ -200,13 +201,17 @@ def _block(study: DesignStudy, model: ModelParams, points: list) -> pd.DataFrame
 
 
 def _forcing_rows(
-    study: DesignStudy, model: ModelParams, points: list, forcing: Forcing
+    study: DesignStudy,
+    model: ModelParams,
+    points: list,
+    forcing: Forcing,
+    progress: Callable[[int], None] | None = None,
 ) -> pd.DataFrame:
     """Rows of ``points`` for one forcing, computed: point outer, then step size, then method."""
     models = [point_model(model, w, r, forcing) for w, r in points]
     variants = [(n, m) for n in study.steps_per_period for m in study.method]
     runs = [(p, n, m) for p in models for n, m in variants]
-    drift, last, steady = drift_runs(runs, study.periods)
+    drift, last, steady = drift_runs(runs, study.periods, progress)
     k = len(variants)
     omega = np.repeat([w for w, _ in points], k)
     return pd.DataFrame(
@@ -231,7 +236,9 @@ def _forcing_rows(
 
 
 def drift_runs(
-    runs: Sequence[tuple[ModelParams, int, Method]], periods: int
+    runs: Sequence[tuple[ModelParams, int, Method]],
+    periods: int,
+    progress: Callable[[int], None] | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Numerical and exact drifts over the last period of many runs at once.
 
@@ -241,6 +248,8 @@ def drift_runs(
         One numerical run each, all advanced together by the batch solver.
     periods : int
         Length of every run, in periods.
+    progress : callable, optional
+        Handed to :func:`~piperobot.numerics.batch.drift_last_period_batch`.
 
     Returns
     -------
@@ -255,7 +264,7 @@ def drift_runs(
     index = np.array([where[p] for p, _, _ in runs], dtype=np.int64)
     last, settled = exact_drifts_batch(models, periods)
     cases = [Case(model=p, steps_per_period=n, method=m, periods=periods) for p, n, m in runs]
-    drift = drift_last_period_batch(cases)
+    drift = drift_last_period_batch(cases, progress)
     return drift, last[index], settled[index]
 
 
