@@ -37,10 +37,10 @@ import resource
 import statistics
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parents[1]
+from sides import HERE, checked_out
+
 PREAMBLE = (
     "import pickle; from snakemake.logging import logger; "
     "from snakemake.iocontainers import Snakemake; import snakemake.script"
@@ -71,38 +71,25 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=5, help="counted rounds")
     args = parser.parse_args()
     scripts = sorted(p.name for p in (HERE / "workflow" / "scripts").glob("*.py"))
-    with tempfile.TemporaryDirectory() as scratch:
-        base = Path(scratch) / "base"
-        subprocess.run(
-            ["git", "-C", str(HERE), "worktree", "add", "--detach", str(base), args.base],
-            check=True,
-            capture_output=True,
-        )
-        try:
-            roots = {"base": base, "now": HERE}
-            # (side, what) -> code; the start and the preamble are every script's
-            codes = {}
-            for side, root in roots.items():
-                codes[side, "start"] = "pass"
-                codes[side, "preamble"] = PREAMBLE
-                for name in scripts:
-                    path = root / "workflow" / "scripts" / name
-                    imports = f"{PREAMBLE}; {script_imports(path)}" if path.exists() else None
-                    if imports:
-                        codes[side, name] = imports
-                        codes[side, name, "environment"] = f"{imports}; {ENVIRONMENT}"
-            times: dict[tuple, list[float]] = {key: [] for key in codes}
-            for round_ in range(args.rounds + 1):
-                found = {key: run(roots[key[0]] / "src", code) for key, code in codes.items()}
-                if round_:  # the first round warms the caches
-                    for key, seconds in found.items():
-                        times[key].append(seconds)
-        finally:
-            subprocess.run(
-                ["git", "-C", str(HERE), "worktree", "remove", "--force", str(base)],
-                check=False,
-                capture_output=True,
-            )
+    with checked_out(args.base) as base:
+        roots = {"base": base, "now": HERE}
+        # (side, what) -> code; the start and the preamble are every script's
+        codes = {}
+        for side, root in roots.items():
+            codes[side, "start"] = "pass"
+            codes[side, "preamble"] = PREAMBLE
+            for name in scripts:
+                path = root / "workflow" / "scripts" / name
+                imports = f"{PREAMBLE}; {script_imports(path)}" if path.exists() else None
+                if imports:
+                    codes[side, name] = imports
+                    codes[side, name, "environment"] = f"{imports}; {ENVIRONMENT}"
+        times: dict[tuple, list[float]] = {key: [] for key in codes}
+        for round_ in range(args.rounds + 1):
+            found = {key: run(roots[key[0]] / "src", code) for key, code in codes.items()}
+            if round_:  # the first round warms the caches
+                for key, seconds in found.items():
+                    times[key].append(seconds)
 
     def ms(side: str, later: tuple, earlier: tuple | None = None) -> float:
         """Median over the rounds of a process's CPU ms, less that of ``earlier`` in the round."""

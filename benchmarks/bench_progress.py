@@ -22,10 +22,10 @@ import os
 import statistics
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parents[1]
+from sides import HERE, checked_out, spread
+
 # run in each side's process; prints {"seconds": ..., "digest": ...}
 TIMED = """
 import io, json, sys, time
@@ -65,26 +65,13 @@ def main() -> None:
     parser.add_argument("--base", default="3996427", help="the commit to compare with")
     parser.add_argument("--rounds", type=int, default=3, help="rounds of the four runs")
     args = parser.parse_args()
-    with tempfile.TemporaryDirectory() as scratch:
-        base = Path(scratch) / "base"
-        subprocess.run(
-            ["git", "-C", str(HERE), "worktree", "add", "--detach", str(base), args.base],
-            check=True,
-            capture_output=True,
-        )
-        try:
-            sides = {"base": base / "src", "now": HERE / "src"}
-            runs = [(side, how) for side in sides for how in ("with", "without")]
-            results: dict[tuple[str, str], list[dict]] = {run: [] for run in runs}
-            for _ in range(args.rounds):
-                for side, how in runs:
-                    results[side, how].append(timed(sides[side], how))
-        finally:
-            subprocess.run(
-                ["git", "-C", str(HERE), "worktree", "remove", "--force", str(base)],
-                check=False,
-                capture_output=True,
-            )
+    with checked_out(args.base) as base:
+        sides = {"base": base / "src", "now": HERE / "src"}
+        runs = [(side, how) for side in sides for how in ("with", "without")]
+        results: dict[tuple[str, str], list[dict]] = {run: [] for run in runs}
+        for _ in range(args.rounds):
+            for side, how in runs:
+                results[side, how].append(timed(sides[side], how))
     digests = {r["digest"] for found in results.values() for r in found}
     print(f"2,000-point design map, in-process seconds: median [range] of {args.rounds} rounds")
     medians = {}
@@ -92,10 +79,7 @@ def main() -> None:
         seconds = [r["seconds"] for r in found]
         medians[side, how] = statistics.median(seconds)
         label = f"{side} ({args.base})" if side == "base" else side
-        print(
-            f"  {label:<16} {how:<7} progress  {medians[side, how]:6.2f} "
-            f"[{min(seconds):.2f}-{max(seconds):.2f}]"
-        )
+        print(f"  {label:<16} {how:<7} progress  {spread(seconds, 2)}")
     for side in ("base", "now"):
         ratio = medians[side, "with"] / medians[side, "without"]
         print(f"  {side}: with/without progress {ratio:.2f}x")

@@ -35,7 +35,8 @@ import tempfile
 import time
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parents[1]
+from sides import HERE, checked_out, spread
+
 LAUNCH = "import sys; from piperobot.cli import main; sys.exit(main())"
 KINDS = ("wall", "CPU")
 
@@ -82,36 +83,21 @@ def main() -> None:
     parser.add_argument("--base", default="3996427", help="the commit to compare with")
     parser.add_argument("--rounds", type=int, default=15, help="counted rounds")
     args = parser.parse_args()
-    with tempfile.TemporaryDirectory() as scratch:
-        base = Path(scratch) / "base"
-        subprocess.run(
-            ["git", "-C", str(HERE), "worktree", "add", "--detach", str(base), args.base],
-            check=True,
-            capture_output=True,
-        )
-        try:
-            sides = {"base": base / "src", "now": HERE / "src"}
-            todo = commands(Path(scratch))
-            times = {(kind, name): {side: [] for side in sides} for kind in KINDS for name in todo}
-            for round_ in range(args.rounds + 1):
-                for name, arguments in todo.items():
-                    for side, src in sides.items():
-                        measured = run(src, arguments)
-                        if round_:  # the first round warms the caches
-                            for kind, seconds in zip(KINDS, measured, strict=True):
-                                times[kind, name][side].append(seconds)
-        finally:
-            subprocess.run(
-                ["git", "-C", str(HERE), "worktree", "remove", "--force", str(base)],
-                check=False,
-                capture_output=True,
-            )
+    with checked_out(args.base) as base, tempfile.TemporaryDirectory() as scratch:
+        sides = {"base": base / "src", "now": HERE / "src"}
+        todo = commands(Path(scratch))
+        times = {(kind, name): {side: [] for side in sides} for kind in KINDS for name in todo}
+        for round_ in range(args.rounds + 1):
+            for name, arguments in todo.items():
+                for side, src in sides.items():
+                    measured = run(src, arguments)
+                    if round_:  # the first round warms the caches
+                        for kind, seconds in zip(KINDS, measured, strict=True):
+                            times[kind, name][side].append(seconds)
     print(f"whole processes, seconds: median [range] of {args.rounds} rounds")
     print(f"{'command':<20} {'base ' + args.base:>22} {'now':>22}  now/base")
     for (kind, name), sides_times in times.items():
-        cells = [
-            f"{statistics.median(t):.3f} [{min(t):.3f}-{max(t):.3f}]" for t in sides_times.values()
-        ]
+        cells = [spread(t) for t in sides_times.values()]
         ratio = statistics.median(sides_times["now"]) / statistics.median(sides_times["base"])
         print(f"{name + ', ' + kind:<20} {cells[0]:>22} {cells[1]:>22}  {ratio:.2f}x")
 

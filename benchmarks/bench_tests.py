@@ -32,6 +32,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from sides import spread
+
 HERE = Path(__file__).resolve().parents[1]
 STOCK = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/root"), "LANG": "C.UTF-8"}
 
@@ -111,9 +113,7 @@ def main() -> None:
     print("| figure | base | now | now/base |")
     print("|---|---|---|---|")
     for name, by_side in figures.items():
-        cells = [
-            f"{statistics.median(v):.1f} [{min(v):.1f}-{max(v):.1f}]" for v in by_side.values()
-        ]
+        cells = [spread(v, 1) for v in by_side.values()]
         ratio = statistics.median(by_side["now"]) / statistics.median(by_side["base"])
         print(f"| {name} | {cells[0]} | {cells[1]} | {ratio:.2f}x |")
 
