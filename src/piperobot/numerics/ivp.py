@@ -2,7 +2,9 @@
 
 The work-precision study (:mod:`piperobot.studies.workprecision`) runs it at
 each solver and tolerance beside the Newmark integrators. scipy is imported
-here and nowhere else in the package.
+here and nowhere else in the package, and only when :func:`ivp_solve` runs:
+the jobs that import the study for its labels and tables (the LaTeX
+tables, the other studies' macros) do not pay its half second of imports.
 """
 
 from __future__ import annotations
@@ -11,7 +13,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from piperobot.config import ModelParams
 from piperobot.numerics.model import (
@@ -118,6 +119,8 @@ def ivp_solve(
         When a solver fails, or an event makes no progress (a motion that
         never leaves rest, such as f = 0 with v0 = 0).
     """
+    from scipy.integrate import solve_ivp
+
     counts = {"rhs": 0, "event": 0}
 
     def rhs_with(coefficient):
