@@ -61,8 +61,10 @@ studies:
   # adds CPU times (median of `repeats`), which differ from machine to machine
   workprecision:
     periods: 10
-    steps_per_period: [20, 40, 80, 160, 320, 640, 1280, 2560, 5120]
-    rtol: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7, 1.0e-8, 1.0e-9, 1.0e-10]
+    steps_per_period: [20, 40, 80, 160, 320, 640, 1280, 2560, 5120, 10240, 20480, 40960]
+    # half decades: the cost of a target does not hinge on one setting
+    rtol: [1.0e-2, 3.16e-3, 1.0e-3, 3.16e-4, 1.0e-4, 3.16e-5, 1.0e-5, 3.16e-6, 1.0e-6,
+           3.16e-7, 1.0e-7, 3.16e-8, 1.0e-8, 3.16e-9, 1.0e-9, 3.16e-10, 1.0e-10]
     atol_factor: 1.0e-3
     solvers: [RK45, DOP853, LSODA, Radau]
     batch_cases: 10000

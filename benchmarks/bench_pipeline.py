@@ -39,7 +39,7 @@ SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 NO_PDF = "paper: {pdf: never}\n"
 #: Jobs whose time is real solver work (scipy's solvers run many times over),
 #: built before the timed cold builds on both sides and timed on their own.
-SOLVER_WORK = ("compute_workprecision",)
+SOLVER_WORK = ("compute_workprecision", "compute_workprecision_part")
 
 
 def timed(cwd: Path, *args: str) -> float:

@@ -43,7 +43,9 @@ def test_orders_table_says_about_two_for_improved_displacement(convergence):
     text = orders_table_tex(orders)
     row = next(line for line in text.splitlines() if line.startswith("largest displacement"))
     cells = row.removesuffix(r" \\").split("&")[1:]
-    conventional, improved = (float(cell) for cell in cells)
+    conventional, improved = (float(cell.split()[0]) for cell in cells)
+    # each order carries the half-width of its interval, the improved one's small
+    assert r"$\pm$" in cells[0] and float(cells[1].split()[-1]) < 0.1
     assert abs(improved - 2.0) < 0.1
     assert 1.8 < conventional < 2.4  # about 2 by least squares, with irregular ratios
 
@@ -62,6 +64,9 @@ def _ratios() -> pd.DataFrame:
         frame[f"{metric}_ratio"] = frame["steps_per_period"] * (k + 1)
     frame["offset_backward"] = 0.75
     frame["offset_forward"] = 0.5
+    # the conventional residual's largest is at the first switches below N = 60
+    frame["conventional_force_error_origin"] = 1.0
+    frame["conventional_force_error_later"] = np.where(frame["steps_per_period"] < 60, 0.5, 1.0)
     return frame.sort_values("steps_per_period").reset_index(drop=True)
 
 
@@ -81,6 +86,15 @@ def test_sensitivity_macros_quote_the_summary_and_place_the_papers_steps():
     # held for (1 - offset) T
     assert values["sens", "held_backward_n40"] == f"{0.25 * 2 * math.pi / 40:#.3g}"
     assert values["sens", "held_forward_n80"] == f"{0.5 * 2 * math.pi / 80:#.3g}"
+    # integers 38..59 (22) at the first switches, 60..82 (23) at a settled one
+    assert (values["sens", "origin_first_count"], values["sens", "origin_settled_count"]) == (
+        "22",
+        "23",
+    )
+    assert (values["sens", "origin_first_n40"], values["sens", "origin_first_n80"]) == ("1", "0")
+    # the origin ratio is N itself: slope 1, median of ratio / N 1
+    assert values["sens", "origin_comm_slope"] == r"\ensuremath{1.00}"
+    assert values["sens", "origin_comm_per_n"] == "1.00"
 
 
 def _cost() -> pd.DataFrame:
@@ -96,6 +110,8 @@ def _cost() -> pd.DataFrame:
                     "steps_per_period": float(n),
                     "rtol": math.nan,
                     "max_abs_x_error": error,
+                    "max_abs_x_error_points": error / 2,
+                    "n_points": 10 * n + 1,
                     "rhs_calls": 10 * n,
                     "n_event_calls": 0,
                 }
@@ -114,6 +130,8 @@ def _cost() -> pd.DataFrame:
                     "steps_per_period": math.nan,
                     "rtol": rtol,
                     "max_abs_x_error": error,
+                    "max_abs_x_error_points": error / 4,
+                    "n_points": count // 10,
                     "rhs_calls": count,
                     "n_event_calls": count // 4 if events else 0,
                 }
@@ -161,8 +179,16 @@ def test_workprecision_macros_say_who_wins_as_the_rows_show():
     )
     assert values["wp", "x_ratios"] == "2.00, 2.00"
     assert values["wp", "rtol_tightest"] == r"\ensuremath{10^{-5}}"
-    # loosest rtol: 4e-3 with events against 8e-3 without; tightest 1e-5 against 1e-4
-    assert values["wp", "events_better_loosest"] == r"\texttt{RK45}"
+    # at equal cost: 1e-2 takes 150 calls with events, 100 without; 1e-3 takes 300
+    # with events and 500 without
+    assert values["wp", "events_cheaper"] == r"\wpnothing"
+    assert values["wp", "events_dearer"] == r"\texttt{RK45} (at $\ensuremath{10^{-2}}$)"
+    # RK45 without events reaches 1e-2 for 100 calls, not 1e-3 below the improved's 400
+    assert values["wp", "beat_improved_count"] == "1"
+    assert values["wp", "beat_improved"] == r"\texttt{RK45} with events"
+    # the common grid's errors are 2 and 4 times those at the points
+    assert values["wp", "own_points_factor_max"] == "4.00"
+    assert (values["wp", "points_min"], values["wp", "points_max"]) == ("10", "401")
     assert values["wp", "event_share_min"] == "25"
     # a target no series reaches still has its macros
     assert values["wp", "best_t8"] == r"\wpnoseries"
@@ -286,6 +312,20 @@ def test_design_macros_quote_the_refined_maxima_and_the_signs():
     assert values["design", "wraps_backward_n40"] == "1"
     assert values["design", "wraps_forward_n40"] == "0"
     assert values["design", "spacing"] == "0"  # logarithmically
+    # no largest error lies on the map's edge (omega 0.1 or 5)
+    assert values["design", "edge_count"] == "0"
+
+
+def test_a_largest_error_on_the_maps_edge_is_named_with_its_2_h1_t():
+    signs = pd.DataFrame([["constant", "improved", 40, 0.1, 3.5]], columns=SIGN_COLUMNS)
+    summary = _summary(signs, ["falls", "rises"])
+    summary["largest"].loc[summary["largest"]["method"] == "improved", "omega"] = 0.1
+    values = design_macros(summary, np.array([1.0]), DesignStudy(steps_per_period=[40]), h1=1.0)
+    assert values["design", "edge_count"] == "1"
+    # T = 2 pi / (40 * 0.1) = 1.57: 2 h1 T = 3.14, above 2
+    assert values["design", "edge"] == (
+        r"improved, $N = 40$, $\omega = 0.100$, where $2h_1T = 3.14$"
+    )
 
 
 def test_the_design_study_decides_signs_trends_and_wraps():

@@ -14,6 +14,7 @@ LAYERS = (
         "atomic",
         "config_errors",
         "environment",
+        "fit",
         "imports",
         "progress",
         "numerics.stepping",

@@ -121,14 +121,38 @@ def test_design_velocity_figure_has_a_panel_per_forcing_and_limits_only_at_const
     assert [line.get_linestyle() for line in constant.lines].count("--") == 2
 
 
+def _data_lines(ax):
+    return [line for line in ax.lines if len(line.get_xdata()) > 2]
+
+
 def test_design_error_figure_draws_the_constant_forcing_only():
     fig = design_error_figure(_table())
     shown = [ax for ax in fig.axes if ax.get_visible()]
     assert len(shown) == 2  # one panel per friction ratio
     for ax in shown:
-        assert len(ax.lines) == 2 and all(len(line.get_xdata()) == 3 for line in ax.lines)
+        lines = _data_lines(ax)
+        assert len(lines) == 2 and all(len(line.get_xdata()) == 3 for line in lines)
     only_unbalance = design_error_figure(_table(("unbalance",)))
     assert len([ax for ax in only_unbalance.axes if ax.get_visible()]) == 2
+
+
+def test_design_error_figure_keeps_the_sign_follows_the_spacing_and_ticks_the_ends():
+    table = _table()
+    ax = design_error_figure(table, "linear").axes[0]
+    # the error is -0.01 omega: drawn negative, in per cent, on a symmetric-log axis
+    np.testing.assert_allclose(_data_lines(ax)[0].get_ydata(), -1.0 * np.array([0.5, 1.0, 2.0]))
+    assert ax.get_yscale() == "symlog" and ax.get_xscale() == "linear"
+    assert design_error_figure(table).axes[0].get_xscale() == "log"
+    ticks = ax.xaxis.get_majorticklocs()
+    assert ticks.min() == table["omega"].min() and ticks.max() == table["omega"].max()
+
+
+def test_three_ratios_put_the_legend_in_the_fourth_panel():
+    table = pd.concat([_table(), _table().assign(h_ratio=0.7)], ignore_index=True)
+    fig = design_error_figure(table)
+    shown = [ax for ax in fig.axes if ax.get_visible()]
+    assert len(shown) == 4 and not fig.legends
+    assert shown[3].get_legend() is not None and not shown[3].axison
 
 
 def test_sawtooth_figure_has_two_rows_per_step_size():

@@ -7,6 +7,7 @@ import pytest
 from pydantic import ValidationError
 
 from piperobot.config import Case, ModelParams, PipelineConfig, SensitivityStudy
+from piperobot.fit import log_slope
 from piperobot.metrics import compute_metrics
 from piperobot.numerics.exact import solve_exact
 from piperobot.numerics.methods import simulate
@@ -133,9 +134,34 @@ def test_summary_of_an_empty_set_has_count_zero(small_ratios):
     assert (empty["count"] == 0).all() and empty["median"].isna().all()
 
 
+def test_a_power_law_has_its_exponent_for_slope_and_a_noisy_one_an_interval_around_it():
+    steps = np.arange(30.0, 161.0)
+    exact = log_slope(steps, 0.5 * steps**0.9)
+    assert exact["slope"] == pytest.approx(0.9, rel=1e-12)
+    assert exact["slope_high"] - exact["slope_low"] == pytest.approx(0.0, abs=1e-9)
+    # multiplicative noise: the 95 % interval holds the exponent in most draws
+    rng = np.random.default_rng(7)
+    held = [
+        (fit := log_slope(steps, steps**0.9 * np.exp(rng.normal(0, 0.5, steps.size))))["slope_low"]
+        <= 0.9
+        <= fit["slope_high"]
+        for _ in range(200)
+    ]
+    assert 0.9 <= np.mean(held) <= 0.99
+    assert math.isnan(log_slope(steps[:2], steps[:2])["slope"])
+
+
 def test_default_study_gives_the_spec_reference_medians():
     # spec section 10: commensurate set, N = 30..160, the paper's model
     summary = sensitivity_summary(sensitivity_ratios(SensitivityStudy(), ModelParams()))
+    # the factor at the switches grows with N (about N^0.87), the others do not
+    slopes = summary[summary["set"] == "commensurate"].set_index("metric")
+    assert 0.6 < slopes.loc["force_error_origin", "slope_low"] < 0.87
+    assert (
+        slopes.loc["max_abs_x_error", "slope_low"]
+        < 0
+        < slopes.loc["max_abs_x_error", "slope_high"]
+    )
     medians = summary[summary["set"] == "commensurate"].set_index("metric")["median"]
     reference = {
         "force_error_origin": 151,

@@ -3,11 +3,13 @@
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 from pydantic import ValidationError
 from scipy.integrate import solve_ivp
 
 from piperobot.config import Case, ModelParams, PipelineConfig, WorkPrecisionStudy
+from piperobot.metrics import common_grid, grid_x_error
 from piperobot.numerics.batch import drift_last_period_batch
 from piperobot.numerics.exact import solve_exact
 from piperobot.numerics.ivp import ivp_solve, rest_direction
@@ -16,10 +18,16 @@ from piperobot.numerics.model import forcing, friction_coefficient
 from piperobot.studies.workprecision import (
     COST_COLUMNS,
     REACH_COLUMNS,
+    SEARCH_COLUMNS,
     TIMING_COLUMNS,
     cheapest_to_reach,
     cpu_name,
+    events_at_cost,
+    gather_workprecision,
+    newmark_search,
+    part_description,
     workprecision_cost,
+    workprecision_part,
     workprecision_settings,
     workprecision_study,
 )
@@ -184,10 +192,10 @@ def test_timings_only_when_asked():
     quick = WorkPrecisionStudy(
         periods=1, steps_per_period=[20], rtol=[1e-3], solvers=["RK45"], batch_cases=2
     )
-    assert set(workprecision_study(quick, P)) == {"cost", "reach"}
+    assert set(workprecision_study(quick, P)) == {"cost", "search", "reach"}
     timed = WorkPrecisionStudy.model_validate(quick.model_dump() | {"timing": True, "repeats": 2})
     frames = workprecision_study(timed, P)
-    assert set(frames) == {"cost", "reach", "timings", "reach_time"}
+    assert set(frames) == {"cost", "search", "reach", "timings", "reach_time"}
     timings = frames["timings"]
     assert tuple(timings.columns) == TIMING_COLUMNS and len(timings) == len(frames["cost"])
     assert (timings["cpu_seconds"] >= 0).all() and (timings["repeats"] == 2).all()
@@ -217,8 +225,12 @@ def test_cheapest_to_reach_takes_the_fewest_calls_among_the_settings_at_or_below
 def test_config_defaults_and_place():
     study = PipelineConfig().studies.workprecision
     assert study == WorkPrecisionStudy()
-    assert study.steps_per_period == [20 * 2**k for k in range(9)]
-    assert study.rtol == [10.0**-k for k in range(3, 11)]
+    # the ladders reach 1e-6 (Newmark: about 14,000 steps per period) and
+    # step rtol by half decades
+    assert study.steps_per_period == [20 * 2**k for k in range(12)]
+    assert study.rtol[::2] == [10.0**-k for k in range(2, 11)]
+    assert study.rtol[1::2] == pytest.approx([10**-2.5 / 10**k for k in range(8)], rel=1e-3)
+    assert study.grid_points == 20_001
     assert study.solvers == ["RK45", "DOP853", "LSODA", "Radau"]
     assert study.atol(1e-6) == pytest.approx(1e-9, rel=1e-15)
     assert (study.periods, study.batch_cases, study.repeats) == (10, 10_000, 3)
@@ -245,3 +257,108 @@ def test_config_defaults_and_place():
 def test_bad_configs_are_rejected(values):
     with pytest.raises(ValidationError):
         WorkPrecisionStudy.model_validate(values)
+
+
+def test_the_common_grid_holds_even_times_and_every_exact_switch(exact):
+    grid = common_grid(exact, T_END, 1001)
+    switches = exact.switch_times[exact.switch_times <= T_END]
+    assert len(switches) > 5 and np.isin(switches, grid).all()
+    assert np.isin(np.linspace(0.0, T_END, 1001), grid).all()
+    assert grid[0] == 0.0 and grid[-1] == T_END and (np.diff(grid) > 0).all()
+
+
+def test_a_solvers_dense_output_gives_its_own_points_and_a_larger_error_between(exact):
+    run = ivp_solve(P, T_END, "RK45", 1e-3, 1e-6, events=True)
+    np.testing.assert_allclose(run.x_at(run.t), run.x, rtol=0, atol=1e-12)
+    grid = common_grid(exact, T_END)
+    on_grid = float(np.max(np.abs(run.x_at(grid) - exact(grid)[0])))
+    at_points = float(np.max(np.abs(run.x - exact(run.t)[0])))
+    # about 126 steps over 10 periods: the error between the steps is the larger
+    assert len(run.t) < 200 and on_grid > 1.05 * at_points
+
+
+def test_newmarks_grid_error_is_scipys_cubic_hermite_of_the_samples(exact):
+    from scipy.interpolate import CubicHermiteSpline
+
+    samples = simulate(Case(steps_per_period=40, method="conventional", periods=10))
+    t, x, v = (samples[name].to_numpy() for name in ("t", "x", "v"))
+    grid = common_grid(exact, T_END)
+    expected = np.max(np.abs(CubicHermiteSpline(t, x, v)(grid) - exact(grid)[0]))
+    assert grid_x_error(samples, grid, exact(grid)[0]) == pytest.approx(expected, rel=1e-12)
+
+
+def test_the_cost_scores_on_the_common_grid_and_keeps_the_error_at_the_points(small_cost):
+    exact = solve_exact(P, 2 * P.period)
+    grid = common_grid(exact, 2 * P.period, SMALL.grid_points)
+    row = small_cost[small_cost["label"] == "RK45, events"].iloc[0]
+    run = ivp_solve(P, 2 * P.period, "RK45", row["rtol"], row["atol"], events=True)
+    assert row["max_abs_x_error"] == np.max(np.abs(run.x_at(grid) - exact(grid)[0]))
+    assert row["max_abs_x_error_points"] == np.max(np.abs(run.x - exact(run.t)[0]))
+
+
+SEARCHED = WorkPrecisionStudy(
+    periods=2, steps_per_period=[10, 160, 1280], rtol=[1e-3], solvers=["RK45"], batch_cases=0
+)
+
+
+@pytest.fixture(scope="module")
+def searched():
+    return workprecision_study(SEARCHED, P)
+
+
+def test_the_search_finds_the_fewest_steps_that_reach_each_target(searched):
+    exact = solve_exact(P, 2 * P.period)
+    grid = common_grid(exact, 2 * P.period, SEARCHED.grid_points)
+
+    def error(method, n):
+        samples = simulate(Case(steps_per_period=n, method=method, periods=2))
+        return grid_x_error(samples, grid, exact(grid)[0])
+
+    reach = searched["reach"]
+    newmark = reach[(reach["integrator"] == "newmark") & reach["reached"]]
+    assert len(newmark) >= 4
+    for row in newmark.itertuples():
+        method = row.label.split()[0]
+        n = int(row.steps_per_period)
+        # every answer is a run that reaches the target, one step fewer does not
+        assert error(method, n) == row.max_abs_x_error <= row.target < error(method, n - 1)
+        assert row.cost == len(simulate(Case(steps_per_period=n, method=method, periods=2))) - 1
+        assert row.cost <= row.ladder_cost
+    # each probe is recorded once per target, with the error of its own run
+    search = searched["search"]
+    assert tuple(search.columns) == SEARCH_COLUMNS
+    assert not search.duplicated(["method", "target", "steps_per_period"]).any()
+    for probe in search.sample(5, random_state=0).itertuples():
+        assert error(probe.method, int(probe.steps_per_period)) == probe.max_abs_x_error
+
+
+def test_the_parts_joined_are_the_whole_study_in_order(searched):
+    parts = [workprecision_part(SEARCHED, P, part) for part in SEARCHED.parts]
+    assert [part["cost"]["label"].iloc[0] for part in parts] == [
+        "conventional Newmark",
+        "RK45, events",
+    ]
+    joined = gather_workprecision(SEARCHED, P, parts)
+    for name in ("cost", "search", "reach"):
+        pd.testing.assert_frame_equal(joined[name], searched[name])
+    descriptions = {part_description(SEARCHED, P, part) for part in SEARCHED.parts}
+    assert len(descriptions) == 2
+
+
+def test_events_are_compared_at_equal_cost(searched):
+    at_cost = events_at_cost(searched["reach"], searched["cost"])
+    reach = searched["reach"].set_index(["label", "target"])
+    for row in at_cost.itertuples():
+        assert row.with_events == reach.loc[("RK45, events", row.target), "cost"]
+        assert row.without_events == reach.loc[("RK45, no events", row.target), "cost"]
+
+
+def test_below_the_first_rung_the_search_halves_until_a_run_misses(searched):
+    cost = searched["cost"]
+    conventional = cost[cost["label"] == "conventional Newmark"].iloc[0]
+    target = 2 * conventional["max_abs_x_error"]  # the first rung (10) reaches it
+    search = newmark_search(SEARCHED, P, cost, targets=(target,))
+    mine = search[search["method"] == "conventional"]
+    found = int(mine.loc[mine["reaches"], "steps_per_period"].min())
+    assert found < 10 and not mine[mine["steps_per_period"] == found - 1]["reaches"].any()
+    assert (found - 1) in set(mine["steps_per_period"]) or found == 1

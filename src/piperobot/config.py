@@ -509,6 +509,10 @@ class SensitivityStudy(StrictModel):
         return self
 
 
+#: Even times of the common grid on which the studies score every method.
+GRID_POINTS = 20_001
+
+
 class WorkPrecisionStudy(StrictModel):
     """Error against cost: Newmark's two methods and scipy's ``solve_ivp`` (spec section 11).
 
@@ -517,23 +521,20 @@ class WorkPrecisionStudy(StrictModel):
     steps up to ``batch_max_steps_per_period``; 0 cases leaves these rows
     out), and each of ``solvers`` at each ``rtol`` with
     ``atol = rtol * atol_factor``, with and without events at v = 0.
-    ``timing`` adds CPU times, each the median of ``repeats`` runs.
+    Every run is scored on one grid of ``grid_points`` even times (and the
+    exact switch times). ``timing`` adds CPU times, each the median of
+    ``repeats`` runs.
     """
 
     periods: Annotated[float, Field(ge=1, le=MAX_PERIODS, allow_inf_nan=False)] = 10.0
-    steps_per_period: list[StepsPerPeriod] = [20, 40, 80, 160, 320, 640, 1280, 2560, 5120]
-    # scipy raises an rtol below 100 machine epsilons to that value
+    steps_per_period: list[StepsPerPeriod] = [20 * 2**k for k in range(12)]
+    # scipy raises an rtol below 100 machine epsilons to that value; half
+    # decades, so that the cost of a target does not hinge on one setting
     rtol: list[Annotated[float, Field(ge=1e-13, lt=1, allow_inf_nan=False)]] = [
-        1e-3,
-        1e-4,
-        1e-5,
-        1e-6,
-        1e-7,
-        1e-8,
-        1e-9,
-        1e-10,
-    ]
+        value for e in range(2, 10) for value in (float(f"1e-{e}"), float(f"3.16e-{e + 1}"))
+    ] + [1e-10]
     atol_factor: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)] = 1e-3
+    grid_points: Annotated[int, Field(ge=2, le=1_000_001)] = GRID_POINTS
     solvers: list[Literal["RK23", "RK45", "DOP853", "Radau", "BDF", "LSODA"]] = [
         "RK45",
         "DOP853",
@@ -557,6 +558,11 @@ class WorkPrecisionStudy(StrictModel):
     def atol(self, rtol: float) -> float:
         """Absolute tolerance that goes with ``rtol``."""
         return rtol * self.atol_factor
+
+    @property
+    def parts(self) -> list[str]:
+        """Name the study's jobs: ``newmark`` (both methods and the batch), then each solver."""
+        return ["newmark", *self.solvers]
 
 
 class Studies(StrictModel):

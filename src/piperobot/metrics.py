@@ -10,9 +10,9 @@ import numpy as np
 import pandas as pd
 from pydantic import Field
 
-from piperobot.config import Case, ExactRun, ModelParams, StrictModel
+from piperobot.config import GRID_POINTS, Case, ExactRun, ModelParams, StrictModel
 from piperobot.numerics.exact import ExactSolution, solve_exact
-from piperobot.numerics.interpolation import hermite_displacement
+from piperobot.numerics.interpolation import hermite_displacement, hermite_displacements
 from piperobot.numerics.model import friction_coefficient
 
 Count = Annotated[int, Field(ge=0)]
@@ -104,6 +104,30 @@ def compute_metrics(
         "crossing_time_error": _nearest_distance(crossings, switches),
         **force_errors(force_law_residual(p, samples), t, period),
     }
+
+
+def common_grid(exact: ExactSolution, t_end: float, points: int = GRID_POINTS) -> np.ndarray:
+    """Return the times at which every method of a comparison is scored: one grid for all.
+
+    ``points`` evenly spaced times over ``[0, t_end]`` and the exact switch
+    times in it, sorted. Each method is evaluated there through its own
+    interpolant, so a method with few output points is not scored only
+    where it chose to stop.
+    """
+    switches = exact.switch_times[exact.switch_times <= t_end]
+    return np.unique(np.concatenate([np.linspace(0.0, t_end, points), switches]))
+
+
+def grid_x_error(samples: pd.DataFrame, grid: np.ndarray, x_exact: np.ndarray) -> float:
+    """Largest |x - x_exact| over ``grid``, x by cubic Hermite interpolation of the samples.
+
+    The interpolant of the metrics (spec section 6), on (x, v) of the
+    stored samples; ``grid`` must lie within the samples' time span and
+    ``x_exact`` holds the exact displacement there.
+    """
+    t = samples["t"].to_numpy()
+    x = hermite_displacements(t, samples["x"].to_numpy(), samples["v"].to_numpy(), grid)
+    return float(np.max(np.abs(x - x_exact)))
 
 
 def force_errors(residual: np.ndarray, t: np.ndarray, period: float) -> dict[str, float]:

@@ -38,10 +38,15 @@ STUDY_OUTPUTS = {
         "summary": study_file("sensitivity", "summary.csv"),
         "macros": study_file("sensitivity", "macros.tex"),
     },
+    "compute_workprecision_part": {
+        "timings": study_file("workprecision", "parts/{part}-timings.parquet"),
+        "cost": study_file("workprecision", "parts/{part}.parquet"),
+    },
     "compute_workprecision": {
         "timings": study_file("workprecision", "timings.csv"),
         "cost": study_file("workprecision", "cost.csv"),
         "reach": study_file("workprecision", "reach.csv"),
+        "search": study_file("workprecision", "search.csv"),
         "table": study_file("workprecision", "reach.tex"),
         "macros": study_file("workprecision", "macros.tex"),
     },

@@ -201,6 +201,7 @@ class Plan:
             "plot_force_residuals": int(self.figures.has_grid),
             "compute_sensitivity": 1,
             "plot_sensitivity": 1,
+            "compute_workprecision_part": len(self.config.studies.workprecision.parts),
             "compute_workprecision": 1,
             "plot_workprecision": 1,
             "compute_convergence": 1,

@@ -81,6 +81,7 @@ NOT_CHUNKED = (
 )
 GRID_CASES = PLAN.grid_cases
 TIMED = PLAN.figures.timed
+WORKPRECISION_PARTS = SETTINGS.studies.workprecision.parts
 STUDY_FIGURE_FILES = PLAN.figures.study_files
 FIGURE_NUMBERS = PLAN.figures.numbers
 

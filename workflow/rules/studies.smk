@@ -68,8 +68,36 @@ rule plot_sensitivity:
         "../scripts/plot_sensitivity.py"
 
 
+rule compute_workprecision_part:
+    input:
+        code=script_code("compute_workprecision_part"),
+    output:
+        **outputs.study_outputs("compute_workprecision_part", timed=TIMED),
+    log:
+        outputs.log("compute_workprecision_part", "{part}"),
+    wildcard_constraints:
+        part="|".join(WORKPRECISION_PARTS),
+    params:
+        environment=ENVIRONMENT,
+        study=SETTINGS.studies.workprecision.model_dump_json(),
+        model=SETTINGS.model.model_dump_json(),
+    script:
+        "../scripts/compute_workprecision_part.py"
+
+
 rule compute_workprecision:
     input:
+        **(
+            {
+                "timings": expand(
+                    rules.compute_workprecision_part.output.timings,
+                    part=WORKPRECISION_PARTS,
+                )
+            }
+            if TIMED
+            else {}
+        ),
+        cost=expand(rules.compute_workprecision_part.output.cost, part=WORKPRECISION_PARTS),
         code=script_code("compute_workprecision"),
     output:
         **outputs.study_outputs("compute_workprecision", timed=TIMED),

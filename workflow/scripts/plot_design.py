@@ -2,6 +2,7 @@
 
 import pandas as pd
 
+from piperobot.config import DesignStudy
 from piperobot.jobs import job_log, read_input_table
 from piperobot.plotting.studies import (
     design_error_figure,
@@ -15,5 +16,6 @@ with job_log(snakemake.log[0], "plot_design"):
     offsets = pd.read_csv(snakemake.input.offsets)
     out = snakemake.output
     save_figure(design_velocity_figure(table), out.velocity_pdf, out.velocity_png)
-    save_figure(design_error_figure(table), out.errors_pdf, out.errors_png)
+    spacing = DesignStudy.model_validate_json(snakemake.params.study).omega.spacing
+    save_figure(design_error_figure(table, spacing), out.errors_pdf, out.errors_png)
     save_figure(sawtooth_figure(offsets), out.sawtooth_pdf, out.sawtooth_png)

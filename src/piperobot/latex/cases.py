@@ -34,7 +34,11 @@ CASE_CAPTIONS = {
     "any): samples off the law{zero}; the inset spans the origin and every off-law sample",
 }
 #: What the force figure of an improved run shows besides (a conventional run has no such points).
-ZERO_VELOCITY_POINTS = "; circles: the zero-velocity points of the reduced steps"
+ZERO_VELOCITY_POINTS = (
+    "; circles: the zero-velocity points of the reduced steps, where the force is what "
+    "the interpolated acceleration leaves, so that a cross inside a circle is a "
+    "zero-velocity point off the law"
+)
 #: Ratios conventional / improved given for each step size with both methods.
 RATIOS = (
     ("x_ratio", "max_abs_x_error"),

@@ -69,13 +69,14 @@ STUDY_CAPTIONS = {
     "workprecision": (
         r"\textwidth",
         r"Error against cost over \pr{wp}{periods} periods: the largest displacement "
-        r"error (left) and the size of the relative error of the drift over the last "
+        r"error on the common grid of \pr{wp}{grid_points} times (left) and the size "
+        r"of the relative error of the drift over the last "
         r"period (right) against the calls of the right-hand side (for Newmark, one "
         r"force evaluation a step). Orange and blue: conventional and improved Newmark "
         r"over the ladder of steps; each other colour a solver of \texttt{solve\_ivp} "
         r"over the ladder of tolerances, solid with an event at $\dot{x} = 0$, dashed "
-        r"without. The batch runs of the improved method cost the same per case in "
-        r"calls and lie on its curve.",
+        r"without. The batch runs of the improved method (open rings) cost the same "
+        r"per case in calls and lie on its curve.",
     ),
     "workprecision-time": (
         r"\textwidth",
@@ -88,16 +89,19 @@ STUDY_CAPTIONS = {
         r"Exact mean velocity against the excitation frequency, one curve per "
         r"friction ratio $h_2/h_1$: left, at constant force amplitude $f$, with "
         r"the quasi-static limit of each curve dashed; right, under the force "
-        r"$f\omega^2$ of an unbalanced rotor.",
+        r"$f\omega^2$ of an unbalanced rotor, which from rest is the left panel's "
+        r"velocity times $\omega^2$ (Section~\ref{sec:design}).",
     ),
     "design-errors": (
         r"0.86\textwidth",
-        r"Size of the relative error of the drift over the last period, "
-        r"numerical against exact, in per cent, for each method (colour) and number "
+        r"Relative error of the drift over the last period, numerical minus exact "
+        r"over exact, in per cent, with its sign, for each method (colour) and number "
         r"of steps per period $N$ (line style), against the excitation frequency, "
         r"at constant force amplitude (under the unbalance forcing from rest the "
-        r"relative errors are the same); one panel per friction ratio. A sharp dip "
-        r"to small values is a change of sign: \pr{design}{sign_caption}.",
+        r"relative errors are the same); one panel per friction ratio. The vertical "
+        r"axis is logarithmic in the size of the error on either side of a linear "
+        r"band around zero, so a change of sign crosses the zero line: "
+        r"\pr{design}{sign_caption}.",
     ),
     "design-sawtooth": (
         r"0.86\textwidth",
@@ -164,9 +168,12 @@ def error_figures_ref(grid_steps: list[int]) -> str:
 
 
 def orders_table_tex(orders: pd.DataFrame) -> str:
-    """Booktabs table of the observed orders: one row per metric, one column per method."""
+    """Booktabs table of the observed orders: one row per metric, one column per method.
+
+    A cell is the order to two digits and the half-width of its 95 % interval.
+    """
     methods = list(dict.fromkeys(orders["method"]))
-    table = orders.set_index(["metric", "method"])["order"]
+    table = orders.set_index(["metric", "method"])
     lines = [
         r"\begin{tabular}{@{}l" + "r" * len(methods) + "@{}}",
         r"\toprule",
@@ -174,7 +181,10 @@ def orders_table_tex(orders: pd.DataFrame) -> str:
         r"\midrule",
     ]
     for metric, label in ORDER_METRICS:
-        cells = [_order(table.get((metric, m), math.nan)) for m in methods]
+        cells = [
+            _order_interval(table.loc[(metric, m)]) if (metric, m) in table.index else "---"
+            for m in methods
+        ]
         lines.append(" & ".join([label, *cells]) + r" \\")
     lines += [r"\bottomrule", r"\end{tabular}", ""]
     return "\n".join(lines)
@@ -185,7 +195,8 @@ def convergence_macros(
 ) -> dict[tuple[str, str], str]:
     """Numbers of the convergence study for the text: key ``conv``.
 
-    Names: ``<method>_<metric>`` for each order; ``fit_from``, ``coarsest``
+    Names: ``<method>_<metric>`` for each order (two digits) and
+    ``<method>_<metric>_pm``, the half-width of its 95 % interval; ``fit_from``, ``coarsest``
     and ``finest`` (steps per period); ``<method>_<metric>_ratios``, the
     error ratios per halving over the fitted step sizes, as a list.
 
@@ -205,6 +216,10 @@ def convergence_macros(
     }
     for row in orders.itertuples():
         values["conv", f"{row.method}_{row.metric}"] = _order(row.order)
+        half = (row.order_high - row.order_low) / 2
+        values["conv", f"{row.method}_{row.metric}_pm"] = (
+            "---" if math.isnan(half) else f"{half:.2f}"
+        )
     for (method, metric), group in ratios.groupby(["method", "metric"], sort=False):
         values["conv", f"{method}_{metric}_ratios"] = ", ".join(
             format_number(r, "num3") for r in group["ratio"]
@@ -235,7 +250,13 @@ def sensitivity_macros(
     :data:`SENSITIVITY_NAMES`) and set (``comm``, ``incomm``):
     ``<ratio>_<set>_<stat>`` with stat ``min``, ``p10``, ``median``,
     ``p90``, ``max``, ``at_min`` and ``at_max`` (the steps per period
-    there); ``smallest`` (the smallest ratio of all), ``smallest_what``
+    there), ``slope``, ``slope_low`` and ``slope_high`` (the trend of log
+    ratio against log N and its 95 % interval, two decimals) and ``per_n``
+    (the median of ratio / N); ``origin_first_count`` and
+    ``origin_settled_count``, the integer N where the conventional method's
+    largest residual after the first step lies in the first period or at a
+    settled switch, and ``origin_first_n<N>`` (1 or 0) for the original's
+    steps; ``smallest`` (the smallest ratio of all), ``smallest_what``
     (its metric, by its place in :data:`SENSITIVITY_NAMES`: the text's
     ``\ifcase`` names it) and ``smallest_at`` (the steps per period there),
     and ``exceeds_one`` (1 where every ratio is above one, else 0); for each
@@ -269,6 +290,17 @@ def sensitivity_macros(
             values["sens", f"{name}_{stat}"] = _ratio_text(getattr(row, stat))
         for stat in ("at_min", "at_max"):
             values["sens", f"{name}_{stat}"] = _steps(getattr(row, f"steps_per_period_{stat}"))
+        for stat in ("slope", "slope_low", "slope_high"):
+            values["sens", f"{name}_{stat}"] = _signed(getattr(row, stat))
+        values["sens", f"{name}_per_n"] = format_number(row.median_per_n, "num3")
+    # where the conventional method's largest residual after the first step is:
+    # in the first period (the first switches) or at a settled switch
+    first = (
+        commensurate["conventional_force_error_origin"]
+        > (commensurate["conventional_force_error_later"])
+    )
+    values["sens", "origin_first_count"] = str(int(first.sum()))
+    values["sens", "origin_settled_count"] = str(int((~first).sum()))
     if summary["count"].sum():
         lowest = summary.loc[summary["min"].idxmin()]
         values["sens", "smallest"] = _ratio_text(lowest["min"])
@@ -286,6 +318,8 @@ def sensitivity_macros(
             below = (commensurate[f"{metric}_ratio"] < ratio).mean()
             values["sens", name] = format_number(ratio, "num3")
             values["sens", f"{name}_rank"] = f"{100.0 * below:.0f}"
+        held_first = row["conventional_force_error_origin"] > row["conventional_force_error_later"]
+        values["sens", f"origin_first_n{n}"] = "1" if held_first else "0"
         for phase in ("backward", "forward"):
             share = 1.0 - float(row[f"offset_{phase}"])
             values["sens", f"held_{phase}_n{n}"] = format_number(share * float(row["T"]), "num3")
@@ -303,6 +337,7 @@ def workprecision_macros(
     study: WorkPrecisionStudy,
     timings: pd.DataFrame | None = None,
     reach_time: pd.DataFrame | None = None,
+    search: pd.DataFrame | None = None,
 ) -> dict[tuple[str, str], str]:
     r"""Numbers of the work-precision study for the text, and its choices: key ``wp``.
 
@@ -330,16 +365,25 @@ def workprecision_macros(
     and ``event_share_max`` (event-function calls per right-hand-side call,
     in per cent); ``events_smallest`` (each event-located solver's smallest
     displacement error, a list) and ``events_smallest_worst`` (the largest
-    of them); ``events_loosest`` and ``events_tightest``, each solver's
-    error with and without events at the loosest and the tightest rtol,
-    ``events_better_loosest`` and ``events_better_tightest``, the solvers
-    whose error is the smaller with events there, and
-    ``events_better_<rtol>_count``, how many; ``improved_smallest``, the
+    of them); ``improved_smallest``, the
     improved Newmark's smallest error on its ladder; ``verdict``, 1 where a
     Newmark method is the cheapest in calls at some target, then listed in
     ``newmark_targets``, else 0. With ``timings``: ``cpu``, ``repeats``,
     ``time_who_wins`` and ``time_who_wins_count`` (the same in CPU time)
     and the ``time_`` counterparts of the names per target in ``ms``.
+
+    The scoring and the search: ``grid_points``, ``points_min`` and
+    ``points_max`` (the fewest and most output points of a row),
+    ``own_points_factor_max`` (the largest common-grid error over the error
+    at a row's own points); with ``search``, ``search_runs`` (its runs off
+    the ladder) and, per target name ``<t>`` and Newmark method ``<m>``
+    (``conv``, ``impr``), ``<m>_<t>_steps``, ``<m>_<t>_calls`` (the
+    search's) and ``<m>_<t>_ladder`` (the ladder's calls). ``beat_improved``
+    and its ``_count``: the series that reach every target the improved
+    Newmark reaches with fewer calls; ``events_cheaper`` and its ``_count``:
+    the solvers that need fewer calls with events at every target both
+    ways reach; ``events_dearer``, the others, each with the targets where
+    events cost more (``\wpnothing`` if none).
 
     Parameters
     ----------
@@ -350,6 +394,8 @@ def workprecision_macros(
         The study's settings.
     timings, reach_time : pandas.DataFrame, optional
         Its frames ``timings`` and ``reach_time``, when it was timed.
+    search : pandas.DataFrame, optional
+        Its frame ``search``.
     """
     timed = timings is not None and reach_time is not None
     summary = workprecision_summary(cost, reach, study, reach_time if timed else None)
@@ -385,23 +431,27 @@ def workprecision_macros(
             [f"{format_number(e, 'sci')} ({m})" for m, e in smallest.items()]
         )
         values["wp", "events_smallest_worst"] = format_number(float(smallest.max()), "sci")
-    for name, pairs in summary.events.items():
-        values["wp", f"events_{name}"] = _words(
-            [
-                f"{format_number(r.with_events, 'sci')} against "
-                f"{format_number(r.without_events, 'sci')} ({r.method})"
-                for r in pairs.itertuples()
-            ]
-        )
-        better = [
-            rf"\texttt{{{r.method}}}"
-            for r in pairs.itertuples()
-            if r.with_events < r.without_events
-        ]
-        values["wp", f"events_better_{name}"] = _words(better)
-        values["wp", f"events_better_{name}_count"] = str(len(better))
     if summary.improved_smallest is not None:
         values["wp", "improved_smallest"] = format_number(summary.improved_smallest, "sci")
+    values["wp", "grid_points"] = f"{study.grid_points:,}".replace(",", "{,}")
+    values["wp", "points_min"] = f"{int(cost['n_points'].min()):,}".replace(",", "{,}")
+    values["wp", "points_max"] = f"{int(cost['n_points'].max()):,}".replace(",", "{,}")
+    values["wp", "own_points_factor_max"] = format_number(
+        float(np.nanmax(summary.own_points_factor)), "num3"
+    )
+    if search is not None:
+        values |= _search_macros(search, reach, cost)
+    values |= _listed("beat_improved", [_series_tex(label) for label in summary.beat_improved])
+    cheaper, dearer = [], []
+    for method, rows in summary.events_at_cost.groupby("method", sort=False):
+        worse = rows[rows["with_events"] >= rows["without_events"]]
+        if worse.empty:
+            cheaper.append(rf"\texttt{{{method}}}")
+        else:
+            at = _words([f"${_power(t)}$" for t in worse["target"]])
+            dearer.append(rf"\texttt{{{method}}} (at {at})")
+    values |= _listed("events_cheaper", cheaper)
+    values |= _listed("events_dearer", dearer)
     values["wp", "verdict"] = "1" if summary.newmark_targets else "0"
     values["wp", "newmark_targets"] = _words([f"${_power(t)}$" for t in summary.newmark_targets])
     if timings is not None and summary.time_winners is not None:
@@ -409,6 +459,37 @@ def workprecision_macros(
         values["wp", "repeats"] = str(int(timings["repeats"].iloc[0]))
         values |= _who_wins(summary.time_winners, "time_", _milliseconds)
         values |= _best_per_target(summary.time_winners, "time_", "ms", _milliseconds)
+    return values
+
+
+def _listed(name: str, items: list[str]) -> dict[tuple[str, str], str]:
+    r"""Write macros ``name`` (the items in words, or ``\wpnothing``) and ``name_count``."""
+    return {
+        ("wp", name): _words(items) if items else r"\wpnothing",
+        ("wp", f"{name}_count"): str(len(items)),
+    }
+
+
+def _search_macros(
+    search: pd.DataFrame, reach: pd.DataFrame, cost: pd.DataFrame
+) -> dict[tuple[str, str], str]:
+    """Count the search's runs off the ladder; per Newmark method and target, its answer."""
+    ladder = cost[cost["integrator"] == "newmark"]
+    on_ladder = set(zip(ladder["method"], ladder["steps_per_period"].astype(int), strict=True))
+    made = set(zip(search["method"], search["steps_per_period"].astype(int), strict=True))
+    values = {("wp", "search_runs"): str(len(made - on_ladder))}
+    for method, short in (("conventional", "conv"), ("improved", "impr")):
+        rows = reach[reach["label"] == f"{method} Newmark"].set_index("target")
+        for target, name in TARGET_NAMES.items():
+            found = target in rows.index and bool(rows.loc[target, "reached"])
+            row = rows.loc[target] if found else None
+            values["wp", f"{short}_{name}_steps"] = (
+                f"{int(row['steps_per_period']):,}".replace(",", "{,}") if found else r"\wpnothing"  # type: ignore[index]
+            )
+            for key, column in (("calls", "cost"), ("ladder", "ladder_cost")):
+                values["wp", f"{short}_{name}_{key}"] = (
+                    _calls(float(row[column])) if found else r"\wpnothing"  # type: ignore[index]
+                )
     return values
 
 
@@ -544,6 +625,13 @@ def _power(value: float) -> str:
     return format_number(value, "sci")
 
 
+def _signed(value: float) -> str:
+    r"""Write a fitted slope to two decimals, its minus sign in math: ``\ensuremath{-0.17}``."""
+    if not math.isfinite(value):
+        return "---"
+    return rf"\ensuremath{{{value:.2f}}}"
+
+
 def _ratio_text(value: float) -> str:
     """Write a ratio to three digits, one of a thousand or more as a whole number: 2{,}111."""
     if math.isfinite(value) and abs(value) >= 1000:
@@ -572,7 +660,10 @@ def _words(items: list[str]) -> str:
 
 
 def design_macros(
-    summary: dict[str, pd.DataFrame], quasi_static: np.ndarray, study: DesignStudy
+    summary: dict[str, pd.DataFrame],
+    quasi_static: np.ndarray,
+    study: DesignStudy,
+    h1: float = 1.0,
 ) -> dict[tuple[str, str], str]:
     r"""Numbers of the design map for the text, and its choices: key ``design``.
 
@@ -600,7 +691,9 @@ def design_macros(
     ``best_frequency_places``, else 0); for the
     sawtooth, ``sawtooth_h_ratio`` and, per step size,
     ``wraps_backward_n<N>`` and ``wraps_forward_n<N>`` (how often each
-    switch passes a step end across the map); ``qs_lowest`` and
+    switch passes a step end across the map); ``edge_count`` and ``edge``,
+    the largest errors that lie on the map's edge in omega, each with
+    2 h1 T there (``h1``, the model's); ``qs_lowest`` and
     ``qs_highest``, the smallest and largest ratio of the exact mean
     velocity at the lowest omega to its quasi-static limit (constant
     forcing) over the h_ratio values.
@@ -613,6 +706,8 @@ def design_macros(
         :func:`piperobot.studies.design.quasi_static_ratios`.
     study : DesignStudy
         The study's settings.
+    h1 : float
+        The model's backward coefficient h1 (for 2 h1 T at the map's edge).
     """
     values = {
         ("design", "points"): str(study.n_points),
@@ -650,6 +745,22 @@ def design_macros(
         values["design", f"largest{suffix}"] = "; ".join(
             f"{method}: " + ", ".join(items) for method, items in phrases[kind].items()
         )
+    # a largest error on the map's edge: at the lowest omega the step is
+    # longest, and where 2 h1 T > 2 Newmark's damping factor turns negative
+    edge = [
+        row
+        for row in found.shown.itertuples()
+        if math.isclose(row.omega, study.omega.start) or math.isclose(row.omega, study.omega.stop)
+    ]
+    values["design", "edge_count"] = str(len(edge))
+    values["design", "edge"] = _words(
+        [
+            rf"{row.method}, $N = {row.steps_per_period}$, "
+            rf"$\omega = {format_number(row.omega, 'num3')}$, where $2h_1T = "
+            rf"{format_number(2 * h1 * 2 * math.pi / (row.steps_per_period * row.omega), 'num3')}$"
+            for row in edge
+        ]
+    )
     values["design", "half_shift"] = format_number(100.0 * found.half_shift, "num3")
     if found.unbalance_same is not None:
         values["design", "unbalance_same"] = "1" if found.unbalance_same else "0"
@@ -708,4 +819,15 @@ def _signs(found: DesignFindings, short: bool) -> str:
 
 
 def _order(value: float) -> str:
-    return "---" if math.isnan(value) else f"{value:.2f}"
+    """Write an observed order to two significant digits (1.9, 0.91)."""
+    return "---" if math.isnan(value) else f"{value:#.2g}"
+
+
+def _order_interval(row: pd.Series) -> str:
+    r"""Write an order with the half-width of its 95 % interval: ``1.9 $\pm$ 0.53``."""
+    if math.isnan(row["order"]):
+        return "---"
+    if math.isnan(row["order_high"]):
+        return _order(row["order"])
+    half = (row["order_high"] - row["order_low"]) / 2
+    return rf"{_order(row['order'])} $\pm$ {half:.2f}"

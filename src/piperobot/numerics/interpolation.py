@@ -22,6 +22,25 @@ def hermite_displacement(t: np.ndarray, x: np.ndarray, v: np.ndarray, t_query: f
     return float(hermite_interpolate(t[i], x[i], v[i], t[i + 1], x[i + 1], v[i + 1], t_query))
 
 
+def hermite_displacements(
+    t: np.ndarray, x: np.ndarray, v: np.ndarray, t_query: np.ndarray
+) -> np.ndarray:
+    """Displacement at each of ``t_query`` by cubic Hermite interpolation on (x, v).
+
+    :func:`hermite_displacement` for many times at once, on the same
+    intervals; NaN outside ``[t[0], t[-1]]``. A zero-length interval (a
+    sample repeated at a switch) gives its first displacement.
+    """
+    t_query = np.asarray(t_query, dtype=float)
+    i = np.clip(np.searchsorted(t, t_query, side="right") - 1, 0, len(t) - 2)
+    t0, t1 = t[i], t[i + 1]
+    width = t1 - t0
+    safe = np.where(width > 0, t1, t0 + 1.0)
+    values = hermite_interpolate(t0, x[i], v[i], safe, x[i + 1], v[i + 1], t_query)
+    values = np.where(width > 0, values, x[i])
+    return np.where((t_query >= t[0]) & (t_query <= t[-1]), values, np.nan)
+
+
 def hermite_interpolate(t0, x0, v0, t1, x1, v1, t_query):
     """Cubic Hermite interpolation of x on one interval ``[t0, t1]`` (t1 > t0).
 

@@ -1,9 +1,10 @@
 """Eqs (1)-(2) integrated by scipy's ``solve_ivp``, event-located or not: the solver driver.
 
 The work-precision study (:mod:`piperobot.studies.workprecision`) runs it at
-each solver and tolerance beside the Newmark integrators. scipy is imported
-here and nowhere else in the package, and only when :func:`ivp_solve` runs:
-the jobs that import the study for its labels and tables (the LaTeX
+each solver and tolerance beside the Newmark integrators. scipy's
+integrators are imported here and nowhere else in the package (its
+statistics only in :mod:`piperobot.fit`), and only when :func:`ivp_solve`
+runs: the jobs that import the study for its labels and tables (the LaTeX
 tables, the other studies' macros) do not pay its half second of imports.
 """
 
@@ -43,6 +44,8 @@ class IvpRun:
         Sums over the segments of what ``solve_ivp`` reports.
     n_event_calls, rhs_calls : int
         Calls of the event function and of the right-hand side, counted.
+    dense : tuple of scipy.integrate.OdeSolution
+        Each segment's dense output, in time order (:meth:`x_at`).
     """
 
     t: np.ndarray
@@ -56,6 +59,21 @@ class IvpRun:
     nlu: int
     n_event_calls: int
     rhs_calls: int
+    dense: tuple = ()
+
+    def x_at(self, times: np.ndarray) -> np.ndarray:
+        """Displacement at ``times`` (within the run) from the solver's own dense output.
+
+        A time shared by two segments (a restart) takes the later one's, whose
+        start is the earlier one's interpolated state there.
+        """
+        times = np.asarray(times, dtype=float)
+        x = np.full(times.shape, np.nan)
+        for piece in self.dense:
+            inside = (times >= piece.t_min) & (times <= piece.t_max)
+            if inside.any():
+                x[inside] = piece(times[inside])[0]
+        return x
 
 
 def rest_direction(p: ModelParams, t: float) -> float:
@@ -182,6 +200,7 @@ def ivp_solve(
         nlu=int(nlu),
         n_event_calls=counts["event"],
         rhs_calls=counts["rhs"],
+        dense=tuple(sol.sol for sol in pieces),
     )
 
 

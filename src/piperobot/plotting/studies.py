@@ -37,6 +37,7 @@ from piperobot.plotting.style import (
     log_axes,
     margins,
     panels,
+    tick_ends,
     title_above,
 )
 
@@ -369,7 +370,16 @@ def _series_style(integrator: str, method: str, events: bool) -> dict:
             markerfacecolor=METHOD_COLORS[method],
         )
     if integrator == "newmark-batch":
-        return dict(color=METHOD_COLORS[method], linestyle=":", marker="o", markerfacecolor="none")
+        # on the single run's points by construction: large open rings drawn
+        # over them, so that the series shows
+        return dict(
+            color=METHOD_COLORS[method],
+            linestyle=":",
+            marker="o",
+            markerfacecolor="none",
+            markersize=5.0,
+            zorder=3,
+        )
     color = SOLVER_COLORS.get(method, GREY)
     return dict(
         color=color,
@@ -426,17 +436,16 @@ def workprecision_figure(frame: pd.DataFrame, cost: str, cost_label: str) -> Fig
                 ax.plot(
                     order[cost].to_numpy()[keep],
                     y[keep],
-                    markersize=2.4,
                     markeredgewidth=0.5,
                     linewidth=0.7,
                     # 10000 as 10,000, as the text writes it
                     label=re.sub(r"\d{5,}", lambda m: f"{int(m.group()):,}", str(name)),
-                    **style,
+                    **{"markersize": 2.4, **style},
                 )
             ax.set_xlabel(cost_label, labelpad=1)
             title_above(ax, label)
         handles, labels = axes[0].get_legend_handles_labels()
-        legend_above(fig, handles, labels, 4, handlelength=2.4, fontsize=6.0)
+        legend_above(fig, handles, labels, 4, handlelength=2.4, fontsize=7.0)
         finish(fig)
     return fig
 
@@ -496,22 +505,32 @@ def design_velocity_figure(table: pd.DataFrame) -> Figure:
     return fig
 
 
-def design_error_figure(table: pd.DataFrame) -> Figure:
-    """Relative error of the drift over the last period against omega, a panel per h_ratio.
+def design_error_figure(table: pd.DataFrame, spacing: str = "log") -> Figure:
+    """Signed relative error of the drift over the last period against omega, a panel per h_ratio.
 
     The constant-forcing rows are drawn where the table has them (from rest
     the unbalance rows have the same relative errors); markers only on a
-    grid of at most 100 frequencies.
+    grid of at most 100 frequencies. The error keeps its sign on a
+    symmetric-log axis (linear within 1/1000 of the largest size), so a
+    change of sign crosses zero instead of dipping on a log axis. The omega
+    axis follows ``spacing`` (``log`` or ``linear``, the map's) and is
+    ticked at the map's two ends. With an odd number of ratios above one,
+    the legend takes the panel that would be empty.
     """
     forcing = "constant" if (table["forcing"] == "constant").any() else table["forcing"].iloc[0]
     table = table[table["forcing"] == forcing]
     ratios = sorted(table["h_ratio"].unique())
     cols = 2 if len(ratios) > 1 else 1
     rows = -(-len(ratios) // cols)
+    spare = rows * cols > len(ratios)
     styles = ["-", "--", ":", "-."]
     dense = table["omega"].nunique() > 100
     entries = len(table.drop_duplicates(["method", "steps_per_period"]))
     ncols = min(entries, 4)
+    percent = 100.0 * table["drift_rel_error"].to_numpy(dtype=float)
+    largest = float(np.nanmax(np.abs(percent))) if percent.size else 1.0
+    linthresh = 10.0 ** (math.floor(math.log10(largest)) - 3) if largest > 0 else 1.0
+    ends = (float(table["omega"].min()), float(table["omega"].max()))
     with mpl.rc_context(STYLE):
         fig, axes = panels(
             TEXT_WIDTH,
@@ -521,20 +540,22 @@ def design_error_figure(table: pd.DataFrame) -> Figure:
             left=0.6,
             right=0.1,
             bottom=XLABEL_ROOM,
-            top=legend_height(entries, ncols) + TITLE_ROOM,
+            top=(0.0 if spare else legend_height(entries, ncols)) + TITLE_ROOM,
             wspace=0.65,
             hspace=XLABEL_ROOM + TITLE_ROOM + 0.05,
         )
         steps = sorted(table["steps_per_period"].unique())
         for ax, ratio in zip(axes, ratios, strict=False):
             part = table[table["h_ratio"] == ratio]
-            log_axes(ax)
+            log_axes(ax, x=spacing == "log", y=False)
+            ax.set_yscale("symlog", linthresh=linthresh, linscale=0.5)
+            ax.axhline(0.0, color="0.5", linewidth=0.4, zorder=1)
             # colour: the method, as in the other figures; line style: the step
             for (method, n), group in part.groupby(["method", "steps_per_period"], sort=False):
                 group = group.sort_values("omega")
                 ax.plot(
                     group["omega"],
-                    100.0 * group["drift_rel_error"].abs(),
+                    100.0 * group["drift_rel_error"],
                     color=METHOD_COLORS.get(method, "k"),
                     linestyle=styles[steps.index(n) % len(styles)],
                     marker="none" if dense else METHOD_MARKERS.get(method, "o"),
@@ -542,14 +563,26 @@ def design_error_figure(table: pd.DataFrame) -> Figure:
                     linewidth=0.6,
                     label=f"{method}, $N = {n}$",
                 )
+            ax.set_xlim(*ends)
             title_above(ax, rf"$h_2/h_1 = {ratio:g}$")
             ax.set_xlabel(r"$\omega$", labelpad=1)
-            ax.set_ylabel("absolute drift error (%)")
-        for ax in axes[len(ratios) :]:
-            ax.set_visible(False)
+            ax.set_ylabel("drift error (%)")
         handles, labels = axes[0].get_legend_handles_labels()
-        legend_above(fig, handles, labels, ncols, handlelength=2.4)
+        if spare:
+            legend_axis = axes[len(ratios)]
+            legend_axis.set_axis_off()
+            legend_axis.legend(handles, labels, loc="center", frameon=False)
+        else:
+            legend_above(fig, handles, labels, ncols, handlelength=2.4)
+        for ax in axes[len(ratios) + int(spare) :]:
+            ax.set_visible(False)
         finish(fig)
+        for ax in axes[: len(ratios)]:
+            tick_ends(ax.xaxis, ends)
+            # the symmetric-log ticks as plain numbers: 0.1, 1, -0.01
+            locs = ax.yaxis.get_majorticklocs()
+            labels = [f"{v:g}".replace("-", "\N{MINUS SIGN}") for v in locs]
+            ax.yaxis.set_major_formatter(mpl.ticker.FixedFormatter(labels))
     return fig
 
 

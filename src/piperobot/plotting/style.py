@@ -94,12 +94,14 @@ METHOD_MARKERS = {"conventional": "s", "improved": "o"}
 #: Colours of series that are not methods (friction ratios): none of the methods' colours.
 SERIES_COLORS = [GREEN, PURPLE, OCHRE, PINK, GREY]
 #: One colour per solver of scipy's solve_ivp in the work-precision figures.
+#: (Radau in grey: ochre, a friction ratio's colour elsewhere, reads as the
+#: conventional method's orange in print.)
 SOLVER_COLORS = {
     "RK45": GREEN,
     "DOP853": PURPLE,
     "LSODA": PINK,
-    "Radau": OCHRE,
-    "RK23": GREY,
+    "Radau": GREY,
+    "RK23": OCHRE,
     "BDF": OFF_LAW_COLOR,
 }
 #: The zero-velocity points of a case: black, no method's colour.
@@ -392,6 +394,27 @@ def finish(fig: Figure) -> None:
     minor = [axis.get_minorticklocs() for axis in finished]
     for axis, locs in zip(finished, minor, strict=True):
         _freeze_ticks(axis, locs)
+
+
+def tick_ends(axis: Axis, ends: tuple[float, float], room: float = 0.1) -> None:
+    """Label both ends of a range on an axis that :func:`finish` has fixed.
+
+    Major ticks closer to an end than ``room`` of the axis's length (in its
+    scale) give way to the end's, labelled ``%g``.
+    """
+    scale = axis.get_transform()
+    lo, hi = scale.transform(np.array(axis.get_view_interval(), dtype=float))
+    marks = scale.transform(np.array(ends, dtype=float))
+    locs = [float(loc) for loc in axis.get_majorticklocs()]
+    kept = [
+        (loc, label)
+        for loc, label in zip(locs, axis.get_major_formatter().format_ticks(locs), strict=True)
+        if np.min(np.abs(scale.transform(np.array([loc]))[0] - marks)) > room * (hi - lo)
+    ]
+    kept += [(end, f"{end:g}") for end in ends]
+    kept.sort()
+    axis.set_major_locator(mpl.ticker.FixedLocator([loc for loc, _ in kept]))
+    axis.set_major_formatter(mpl.ticker.FixedFormatter([label for _, label in kept]))
 
 
 def _freeze_ticks(axis: Axis, minor: np.ndarray) -> None:

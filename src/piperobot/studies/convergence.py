@@ -14,7 +14,8 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import Case, ConvergenceStudy, ModelParams, case_id
-from piperobot.metrics import compute_metrics, metrics_frame
+from piperobot.fit import log_slope
+from piperobot.metrics import common_grid, compute_metrics, grid_x_error, metrics_frame
 from piperobot.numerics.exact import solve_exact
 from piperobot.numerics.methods import simulate
 
@@ -47,8 +48,10 @@ def convergence_errors(study: ConvergenceStudy, model: ModelParams) -> pd.DataFr
     -------
     pandas.DataFrame
         One row per case: ``case``, the metrics of
-        :data:`piperobot.metrics.METRIC_NAMES`, then ``steps_per_period``,
-        ``method`` and ``T``.
+        :data:`piperobot.metrics.METRIC_NAMES`, ``max_abs_x_error_grid``
+        (the largest displacement error on the common grid of the
+        work-precision study, :func:`piperobot.metrics.common_grid`), then
+        ``steps_per_period``, ``method`` and ``T``.
     """
     cases = convergence_cases(study, model)
     exact = solve_exact(model, study.periods * model.period)
@@ -62,6 +65,10 @@ def convergence_errors(study: ConvergenceStudy, model: ModelParams) -> pd.DataFr
         for (case_id, case), samples in zip(cases.items(), runs, strict=True)
     }
     frame = metrics_frame(rows)
+    t_end = study.periods * model.period
+    grid = common_grid(exact, t_end)
+    x_grid = exact(grid)[0]
+    frame["max_abs_x_error_grid"] = [grid_x_error(samples, grid, x_grid) for samples in runs]
     frame["steps_per_period"] = [c.steps_per_period for c in cases.values()]
     frame["method"] = [c.method for c in cases.values()]
     frame["T"] = [c.time_step for c in cases.values()]
@@ -76,21 +83,26 @@ def observed_orders(errors: pd.DataFrame, fit_from: int) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        Columns ``method``, ``metric``, ``order``, ``points`` (step sizes
+        Columns ``method``, ``metric``, ``order``, ``order_low`` and
+        ``order_high`` (its 95 % interval, :func:`piperobot.fit.log_slope`;
+        NaN with fewer than three step sizes), ``points`` (step sizes
         fitted), ``fit_from``.
     """
     rows = []
     fitted = errors[errors["steps_per_period"] >= fit_from]
     for method, group in fitted.groupby("method", sort=False):
-        log_T = np.log(group["T"].to_numpy())
+        T = group["T"].to_numpy()
         for metric, _ in ORDER_METRICS:
             values = np.abs(group[metric].to_numpy(dtype=float))
             if np.all(np.isfinite(values)) and np.all(values > 0):
-                order = float(np.polyfit(log_T, np.log(values), 1)[0])
+                order = float(np.polyfit(np.log(T), np.log(values), 1)[0])
+                fit = log_slope(T, values)
+                low, high = fit["slope_low"], fit["slope_high"]
             else:
-                order = math.nan
-            rows.append((method, metric, order, len(group), fit_from))
-    return pd.DataFrame(rows, columns=["method", "metric", "order", "points", "fit_from"])
+                order = low = high = math.nan
+            rows.append((method, metric, order, low, high, len(group), fit_from))
+    columns = ["method", "metric", "order", "order_low", "order_high", "points", "fit_from"]
+    return pd.DataFrame(rows, columns=columns)
 
 
 def halving_ratios(errors: pd.DataFrame, fit_from: int) -> pd.DataFrame:

@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import METHODS, Case, ModelParams, SensitivityStudy
+from piperobot.fit import log_slope
 from piperobot.metrics import compute_metrics
 from piperobot.numerics.batch import simulate_batch
 from piperobot.numerics.exact import ExactSolution, solve_exact
@@ -155,7 +156,12 @@ def sensitivity_summary(ratios: pd.DataFrame) -> pd.DataFrame:
         undefined or zero metric, is left out), ``min``, ``p10``, ``median``,
         ``p90``, ``max`` (``np.percentile`` with its default linear
         interpolation), ``steps_per_period_at_min`` and
-        ``steps_per_period_at_max`` (the first such step, ascending). A set
+        ``steps_per_period_at_max`` (the first such step, ascending);
+        ``slope``, the least-squares slope of log(ratio) against log(N),
+        with ``slope_low`` and ``slope_high`` its 95 % confidence interval
+        (Student's t with count - 2 degrees of freedom; NaN below three
+        ratios), since a ratio that grows with N has a median set by the
+        window of N; and ``median_per_n``, the median of ratio / N. A set
         without finite ratios has count 0 and NaN elsewhere.
     """
     rows = []
@@ -177,10 +183,13 @@ def sensitivity_summary(ratios: pd.DataFrame) -> pd.DataFrame:
                     "max": values.max(),
                     "steps_per_period_at_min": steps[np.argmin(values)],
                     "steps_per_period_at_max": steps[np.argmax(values)],
+                    "median_per_n": float(np.median(values / steps)),
                 }
+                row |= log_slope(steps, values)
             rows.append(row)
     columns = ["metric", "set", "count", "min", "p10", "median", "p90", "max"]
     columns += ["steps_per_period_at_min", "steps_per_period_at_max"]
+    columns += ["slope", "slope_low", "slope_high", "median_per_n"]
     return pd.DataFrame(rows, columns=columns)
 
 

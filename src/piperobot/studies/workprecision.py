@@ -12,8 +12,16 @@ Rows of the study, each a method at one setting on the model over
   event-located and without events (:func:`piperobot.numerics.ivp.ivp_solve`
   gives the recipe).
 
-Error: max |x - x_exact| over the method's own output points, and the
-relative error of the drift over the last period. Cost, in separate
+Error: max |x - x_exact| on one common grid of times for every method
+(:func:`piperobot.metrics.common_grid`: ``grid_points`` even times and the
+exact switch times), each method through its own interpolant (Newmark: the
+cubic Hermite of the metrics; ``solve_ivp``: its dense output); the same
+over the method's own output points as a second column; and the relative
+error of the drift over the last period. The cost of an error target is
+that of a run that was made: for Newmark, the fewest steps per period that
+reach it, found by bisection between the ladder's rungs
+(:func:`newmark_search`); for a solver, its cheapest setting that reaches
+it. Cost, in separate
 columns because the solvers count differently: ``nfev`` as each solver
 reports it (Radau leaves out the right-hand-side calls of its
 finite-difference Jacobian, LSODA counts them in), ``njev_x_dim``
@@ -30,6 +38,7 @@ frame (:func:`workprecision_timings`).
 
 from __future__ import annotations
 
+import json
 import math
 import platform
 import statistics
@@ -42,7 +51,7 @@ import numpy as np
 import pandas as pd
 
 from piperobot.config import METHODS, Case, Method, ModelParams, WorkPrecisionStudy
-from piperobot.metrics import compute_metrics, crossing_times
+from piperobot.metrics import common_grid, compute_metrics, crossing_times, grid_x_error
 from piperobot.numerics.batch import drift_last_period_batch
 from piperobot.numerics.exact import ExactSolution, solve_exact
 from piperobot.numerics.ivp import ivp_solve
@@ -62,6 +71,7 @@ COST_COLUMNS = (
     "atol",
     "batch_cases",
     "max_abs_x_error",
+    "max_abs_x_error_points",
     "drift",
     "drift_exact",
     "drift_rel_error",
@@ -178,9 +188,18 @@ def run_setting(setting: Setting, model: ModelParams, periods: float):
 
 
 def score_setting(
-    setting: Setting, output, model: ModelParams, periods: float, exact: ExactSolution
+    setting: Setting,
+    output,
+    model: ModelParams,
+    periods: float,
+    exact: ExactSolution,
+    grid: np.ndarray,
 ) -> dict:
     """Score one setting's raw output: its row of the cost frame (:data:`COST_COLUMNS`).
+
+    ``grid`` is the common grid of times (:func:`piperobot.metrics.common_grid`)
+    on which ``max_abs_x_error`` is taken; ``max_abs_x_error_points`` is the
+    same at the method's own output points.
 
     A batch row takes max_abs_x_error, the switch-time error and the counts
     from the single-case run of its case: the batch solver reproduces that
@@ -195,6 +214,7 @@ def score_setting(
     row = {name: getattr(setting, name) for name in COST_COLUMNS if hasattr(setting, name)}
     row["setting"] = "rtol" if setting.integrator == "solve_ivp" else "steps_per_period"
     row["drift_exact"] = drift_exact
+    x_grid = exact(grid)[0]
     if setting.integrator == "solve_ivp":
         x_exact = exact(output.t)[0]
         if setting.events:
@@ -203,7 +223,8 @@ def score_setting(
             frame = pd.DataFrame({"t": output.t, "v": output.v, "crossing": False})
             crossings = crossing_times(frame)
         row |= {
-            "max_abs_x_error": float(np.max(np.abs(output.x - x_exact))),
+            "max_abs_x_error": float(np.max(np.abs(output.x_at(grid) - x_grid))),
+            "max_abs_x_error_points": float(np.max(np.abs(output.x - x_exact))),
             "drift": output.drift,
             "switch_time_error": _switch_time_error(crossings, exact.switch_times),
             "n_switches": len(crossings),
@@ -226,7 +247,8 @@ def score_setting(
             drift = float(output[np.argmax(np.abs(output - drift_exact))])
         n_steps = int(metrics["n_steps"])
         row |= {
-            "max_abs_x_error": metrics["max_abs_x_error"],
+            "max_abs_x_error": grid_x_error(samples, grid, x_grid),
+            "max_abs_x_error_points": metrics["max_abs_x_error"],
             "drift": drift,
             "switch_time_error": metrics["crossing_time_error"],
             "n_switches": int(metrics["n_crossings"]),
@@ -250,7 +272,9 @@ def _switch_time_error(times: np.ndarray, switches: np.ndarray) -> float:
     return float(np.max(np.min(np.abs(times[:, None] - switches[None, :]), axis=1)))
 
 
-def workprecision_cost(study: WorkPrecisionStudy, model: ModelParams) -> pd.DataFrame:
+def workprecision_cost(
+    study: WorkPrecisionStudy, model: ModelParams, settings: list[Setting] | None = None
+) -> pd.DataFrame:
     """Error and cost counts of every setting of the study (no timing).
 
     Parameters
@@ -259,6 +283,9 @@ def workprecision_cost(study: WorkPrecisionStudy, model: ModelParams) -> pd.Data
         Ladder of steps, tolerances, solvers, batch size.
     model : ModelParams
         The model (the paper's).
+    settings : list of Setting, optional
+        The rows to run (one job's part of :func:`workprecision_settings`);
+        all by default.
 
     Returns
     -------
@@ -272,8 +299,10 @@ def workprecision_cost(study: WorkPrecisionStudy, model: ModelParams) -> pd.Data
           improved method finds its switches by eq (9)), ``setting`` (the
           name of the varied parameter), ``steps_per_period`` or ``rtol``
           and ``atol`` (NaN where they do not apply), ``batch_cases``;
-        - ``max_abs_x_error`` (max |x - x_exact| over the output points, in
-          units of x), ``drift`` and ``drift_exact`` (x(t_end) - x(t_end -
+        - ``max_abs_x_error`` (max |x - x_exact| on the common grid of
+          ``study.grid_points`` times and the exact switch times, in units
+          of x), ``max_abs_x_error_points`` (the same over the method's own
+          output points), ``drift`` and ``drift_exact`` (x(t_end) - x(t_end -
           period)), ``drift_rel_error`` ((drift - drift_exact) / drift_exact),
           ``switch_time_error`` (largest distance in time from a numerical
           switch to the nearest exact one: event times; without events,
@@ -285,11 +314,158 @@ def workprecision_cost(study: WorkPrecisionStudy, model: ModelParams) -> pd.Data
           batch row's counts are per case.
     """
     exact = solve_exact(model, study.periods * model.period)
+    grid = common_grid(exact, study.periods * model.period, study.grid_points)
+    settings = workprecision_settings(study) if settings is None else settings
     rows = [
-        score_setting(s, run_setting(s, model, study.periods), model, study.periods, exact)
-        for s in workprecision_settings(study)
+        score_setting(s, run_setting(s, model, study.periods), model, study.periods, exact, grid)
+        for s in settings
     ]
     return pd.DataFrame(rows, columns=list(COST_COLUMNS))
+
+
+#: Columns of :func:`newmark_search`, one row per run it made.
+SEARCH_COLUMNS = (
+    "method",
+    "target",
+    "steps_per_period",
+    "max_abs_x_error",
+    "rhs_calls",
+    "reaches",
+)
+
+
+def newmark_search(
+    study: WorkPrecisionStudy,
+    model: ModelParams,
+    cost: pd.DataFrame,
+    targets: tuple[float, ...] | None = None,
+) -> pd.DataFrame:
+    """Search, per Newmark method and error target, the fewest steps per period that reach it.
+
+    The error is the common-grid ``max_abs_x_error`` of :func:`workprecision_cost`.
+    The ladder's rungs bracket the answer: the smallest rung that reaches the
+    target (``hi``) and the rung below it (``lo``, which does not); bisection
+    over the integers between them runs the case at each probe, so the answer
+    is a run that was made, with ``hi - 1`` not reaching it. Below the
+    ladder's first rung the steps are halved until one does not reach it.
+    Where the error does not fall monotonically between two rungs a smaller
+    number could reach the target too; the search does not look for it. A
+    target below the ladder's finest rung's error is not searched (the
+    ladder must reach it first).
+
+    Parameters
+    ----------
+    study, model
+        As for :func:`workprecision_cost`.
+    cost : pandas.DataFrame
+        That function's frame (its Newmark ladder rows bracket the search).
+    targets : tuple of float, optional
+        Error targets; :data:`REACH_TARGETS` by default.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`SEARCH_COLUMNS`: every probe of every search, in the
+        order made (a rung of the ladder is not run again), with its error,
+        its calls and whether it ``reaches`` the target it was made for.
+    """
+    targets = REACH_TARGETS if targets is None else targets
+    t_end = study.periods * model.period
+    exact = solve_exact(model, t_end)
+    grid = common_grid(exact, t_end, study.grid_points)
+    x_grid = exact(grid)[0]
+    rows = []
+    newmark = cost[cost["integrator"] == "newmark"]
+    for method in cast(list[Method], list(dict.fromkeys(newmark["method"]))):
+        ladder = newmark[newmark["method"] == method]
+        known = {
+            int(n): (float(e), int(c))
+            for n, e, c in ladder[["steps_per_period", "max_abs_x_error", "rhs_calls"]].to_numpy()
+        }
+
+        def run(n: int, method: Method = method) -> tuple[float, int]:
+            case = Case(model=model, steps_per_period=n, method=method, periods=study.periods)
+            samples = simulate(case)
+            return grid_x_error(samples, grid, x_grid), len(samples) - 1
+
+        for target in targets:
+            rows += [(method, target, *probe) for probe in _bisect(known, target, run)]
+    return pd.DataFrame(rows, columns=list(SEARCH_COLUMNS))
+
+
+def _bisect(known: dict[int, tuple[float, int]], target: float, run) -> list[tuple]:
+    """Probes (steps, error, calls, reaches) of one search; ``known`` caches runs by steps."""
+    probes: dict[int, tuple] = {}
+
+    def reaches(n: int) -> bool:
+        if n not in known:
+            known[n] = run(n)
+        error, calls = known[n]
+        probes.setdefault(n, (n, error, calls, error <= target))
+        return error <= target
+
+    rungs = sorted(known)
+    reaching = [n for n in rungs if known[n][0] <= target]
+    if not reaching:
+        return []
+    hi = reaching[0]
+    below = [n for n in rungs if n < hi]
+    lo = below[-1] if below else 0
+    while not below and hi > 1:
+        # under the first rung: halve until a run misses the target
+        if not reaches(hi // 2):
+            lo = hi // 2
+            break
+        hi //= 2
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if reaches(mid):
+            hi = mid
+        else:
+            lo = mid
+    reaches(hi)
+    return list(probes.values())
+
+
+def searched_reach(reach: pd.DataFrame, search: pd.DataFrame, cost: pd.DataFrame) -> pd.DataFrame:
+    """Replace the Newmark rows of a ``reach`` frame by the search's answers.
+
+    Each (target, Newmark series) row takes the fewest steps per period of
+    :func:`newmark_search` that reach the target, its error and its calls
+    (``cost``); ``ladder_cost`` keeps what the doubling ladder alone gives,
+    and ``loglog_cost`` the calls read off the ladder by log-log
+    interpolation between its two rungs around the target (NaN where no
+    two rungs bracket it), for comparison.
+    """
+    reach = reach.copy()
+    reach["ladder_cost"] = reach["cost"]
+    reach["loglog_cost"] = math.nan
+    for i, row in reach[reach["integrator"] == "newmark"].iterrows():
+        method = cost.loc[cost["label"] == row["label"], "method"].iloc[0]
+        found = search[
+            (search["method"] == method) & (search["target"] == row["target"]) & search["reaches"]
+        ]
+        if found.empty:
+            continue
+        best = found.loc[found["steps_per_period"].idxmin()]
+        reach.loc[i, ["steps_per_period", "max_abs_x_error", "cost"]] = [
+            float(best["steps_per_period"]),
+            float(best["max_abs_x_error"]),
+            float(best["rhs_calls"]),
+        ]
+        ladder = cost[cost["label"] == row["label"]].sort_values("rhs_calls")
+        reach.loc[i, "loglog_cost"] = _loglog_calls(ladder, float(row["target"]))
+    return reach
+
+
+def _loglog_calls(ladder: pd.DataFrame, target: float) -> float:
+    """Interpolate the calls at ``target`` log-log between the rungs around it (else NaN)."""
+    errors, calls = ladder["max_abs_x_error"].to_numpy(), ladder["rhs_calls"].to_numpy()
+    for k in range(len(errors) - 1):
+        if errors[k] > target >= errors[k + 1]:
+            share = math.log(errors[k] / target) / math.log(errors[k] / errors[k + 1])
+            return float(calls[k] * (calls[k + 1] / calls[k]) ** share)
+    return math.nan
 
 
 def cpu_name() -> str:
@@ -321,13 +497,16 @@ def time_settings(
 
 
 def workprecision_timings(
-    study: WorkPrecisionStudy, model: ModelParams, cost: pd.DataFrame
+    study: WorkPrecisionStudy,
+    model: ModelParams,
+    cost: pd.DataFrame,
+    settings: list[Setting] | None = None,
 ) -> pd.DataFrame:
     """CPU time of every setting, the median of ``study.repeats`` runs.
 
     Parameters
     ----------
-    study, model
+    study, model, settings
         As for :func:`workprecision_cost`.
     cost : pandas.DataFrame
         That function's frame, whose errors the rows repeat.
@@ -339,7 +518,7 @@ def workprecision_timings(
         setting (a batch row: all its cases), ``cpu_seconds_per_case`` the
         same over ``batch_cases``, and ``cpu`` the processor's name.
     """
-    settings = workprecision_settings(study)
+    settings = workprecision_settings(study) if settings is None else settings
     seconds = time_settings(settings, model, study.periods, study.repeats)
     frame = cost[[c for c in TIMING_COLUMNS if c in cost.columns]].copy()
     frame["repeats"] = study.repeats
@@ -362,6 +541,8 @@ REACH_COLUMNS = (
     "cost",
     "n_event_calls",
 )
+#: :data:`REACH_COLUMNS` and the two comparisons of :func:`searched_reach`.
+SEARCHED_REACH_COLUMNS = (*REACH_COLUMNS, "ladder_cost", "loglog_cost")
 
 
 def cheapest_to_reach(
@@ -414,24 +595,75 @@ def cheapest_to_reach(
     return pd.DataFrame(rows, columns=list(REACH_COLUMNS))
 
 
-def workprecision_study(study: WorkPrecisionStudy, model: ModelParams) -> dict[str, pd.DataFrame]:
-    """Run the study.
+def part_description(study: WorkPrecisionStudy, model: ModelParams, part: str) -> str:
+    """Describe one job's part for its file: the study, the model and the part's name."""
+    return json.dumps(
+        {
+            "study": study.model_dump(mode="json"),
+            "model": model.model_dump(mode="json"),
+            "part": part,
+        },
+        sort_keys=True,
+    )
+
+
+def workprecision_part(
+    study: WorkPrecisionStudy, model: ModelParams, part: str
+) -> dict[str, pd.DataFrame]:
+    """Run one part of the study (``study.parts``): its rows, timed where asked.
 
     Returns
     -------
     dict of str to pandas.DataFrame
-        ``cost`` (:func:`workprecision_cost`) and ``reach`` (its
-        :func:`cheapest_to_reach` in right-hand-side calls); with
-        ``study.timing`` also ``timings`` (:func:`workprecision_timings`)
-        and ``reach_time`` (the same in CPU seconds per case).
+        ``cost``, the part's rows of :func:`workprecision_cost`, and with
+        ``study.timing`` its ``timings`` (:func:`workprecision_timings`,
+        interleaved within the part).
     """
-    cost = workprecision_cost(study, model)
-    frames = {"cost": cost, "reach": cheapest_to_reach(cost, "rhs_calls")}
+    settings = [
+        s
+        for s in workprecision_settings(study)
+        if (s.method if s.integrator == "solve_ivp" else "newmark") == part
+    ]
+    cost = workprecision_cost(study, model, settings)
+    frames = {"cost": cost}
     if study.timing:
-        timings = workprecision_timings(study, model, cost)
+        frames["timings"] = workprecision_timings(study, model, cost, settings)
+    return frames
+
+
+def gather_workprecision(
+    study: WorkPrecisionStudy, model: ModelParams, parts: list[dict[str, pd.DataFrame]]
+) -> dict[str, pd.DataFrame]:
+    """Join the parts (in ``study.parts`` order), search Newmark's costs, pick per target.
+
+    Returns
+    -------
+    dict of str to pandas.DataFrame
+        ``cost`` (:func:`workprecision_cost`), ``search``
+        (:func:`newmark_search`) and ``reach`` (the fewest right-hand-side
+        calls to each target: :func:`cheapest_to_reach` with the Newmark
+        rows from the search, :func:`searched_reach`; the batch series,
+        whose calls per case are the improved Newmark's, is left out); with
+        ``study.timing`` also ``timings`` (:func:`workprecision_timings`)
+        and ``reach_time`` (the cheapest setting run in CPU seconds per case).
+    """
+    cost = pd.concat([part["cost"] for part in parts], ignore_index=True)
+    search = newmark_search(study, model, cost)
+    # in calls a batch row is its single run's row: the search answers for both
+    single = cost[cost["integrator"] != "newmark-batch"]
+    reach = searched_reach(cheapest_to_reach(single, "rhs_calls"), search, cost)
+    frames = {"cost": cost, "search": search, "reach": reach}
+    if study.timing:
+        timings = pd.concat([part["timings"] for part in parts], ignore_index=True)
         frames["timings"] = timings
         frames["reach_time"] = cheapest_to_reach(timings, "cpu_seconds_per_case")
     return frames
+
+
+def workprecision_study(study: WorkPrecisionStudy, model: ModelParams) -> dict[str, pd.DataFrame]:
+    """Run the whole study in this process: every part, then :func:`gather_workprecision`."""
+    parts = [workprecision_part(study, model, part) for part in study.parts]
+    return gather_workprecision(study, model, parts)
 
 
 #: The series whose cost the text sets beside the cheapest one's.
@@ -489,6 +721,46 @@ def newmark_targets(reach: pd.DataFrame) -> list[float]:
     return sorted(set(winners[winners["integrator"] != "solve_ivp"]["target"]))
 
 
+def beat_improved(reach: pd.DataFrame) -> list[str]:
+    """List the series that reach every target the improved Newmark reaches, with fewer calls.
+
+    In the frame's order; empty where the improved Newmark reaches nothing.
+    """
+    reached = reach[reach["reached"]]
+    mine = reached[reached["label"] == IMPROVED_LABEL].set_index("target")["cost"]
+    if mine.empty:
+        return []
+    found = []
+    for label, series in reached.groupby("label", sort=False):
+        costs = series.set_index("target")["cost"]
+        if label != IMPROVED_LABEL and all(
+            t in costs.index and costs[t] < c for t, c in mine.items()
+        ):
+            found.append(str(label))
+    return found
+
+
+def events_at_cost(reach: pd.DataFrame, cost: pd.DataFrame) -> pd.DataFrame:
+    """Set each solver's calls to reach each target with events beside those without.
+
+    One row per solver run both ways and target both reach, solvers in the
+    order of ``cost``: ``method``, ``target``, ``with_events``,
+    ``without_events``.
+    """
+    ivp = cost[cost["integrator"] == "solve_ivp"]
+    labels = ivp.drop_duplicates("label").set_index("label")
+    at = reach[reach["reached"] & reach["label"].isin(labels.index)].copy()
+    at["method"] = labels.loc[at["label"], "method"].to_numpy()
+    at["events"] = labels.loc[at["label"], "events"].to_numpy()
+    rows = []
+    for method in dict.fromkeys(ivp["method"]):
+        mine = at[at["method"] == method]
+        both = mine.pivot(index="target", columns="events", values="cost").dropna()
+        if {True, False} <= set(both.columns):
+            rows += [(method, t, float(r[True]), float(r[False])) for t, r in both.iterrows()]
+    return pd.DataFrame(rows, columns=["method", "target", "with_events", "without_events"])
+
+
 @dataclass(frozen=True)
 class WorkPrecisionSummary:
     """What the text says of the work-precision study, decided from its frames.
@@ -510,15 +782,19 @@ class WorkPrecisionSummary:
         run, in per cent.
     events_smallest : pandas.Series
         Each event-located solver's smallest displacement error.
-    events : dict of str to pandas.DataFrame
-        At the ``loosest`` and the ``tightest`` rtol: one row per solver
-        run both with and without events, in the study's order, columns
-        ``method``, ``with_events`` and ``without_events`` (the largest
-        displacement errors).
     improved_smallest : float or None
         The improved Newmark's smallest displacement error on its ladder.
     time_winners : pandas.DataFrame or None
         :func:`target_winners` in CPU time, when the study was timed.
+    beat_improved : list of str
+        The series that reach every target the improved Newmark reaches,
+        each with fewer calls than it.
+    events_at_cost : pandas.DataFrame
+        Per solver run both ways and target both reach, in the study's
+        order: ``method``, ``target``, ``with_events`` and ``without_events``
+        (the calls to reach it).
+    own_points_factor : ndarray
+        Each row's common-grid error over its error at its own points.
     """
 
     fewest_settings: int
@@ -527,9 +803,11 @@ class WorkPrecisionSummary:
     x_ratios: np.ndarray | None
     event_shares: np.ndarray
     events_smallest: pd.Series
-    events: dict[str, pd.DataFrame]
     improved_smallest: float | None
     time_winners: pd.DataFrame | None
+    beat_improved: list[str]
+    events_at_cost: pd.DataFrame
+    own_points_factor: np.ndarray
 
 
 def workprecision_summary(
@@ -560,26 +838,17 @@ def workprecision_summary(
         x_ratios = (by_step["conventional"] / by_step["improved"]).to_numpy()
     ivp = cost[cost["integrator"] == "solve_ivp"]
     located = ivp[ivp["events"]]
-    events = {}
-    for name, rtol in (("loosest", max(study.rtol)), ("tightest", min(study.rtol))):
-        at = ivp[ivp["rtol"] == rtol].set_index(["method", "events"])["max_abs_x_error"]
-        both = [str(m) for m in study.solvers if (m, True) in at.index and (m, False) in at.index]
-        events[name] = pd.DataFrame(
-            {
-                "method": both,
-                "with_events": [float(at[(m, True)]) for m in both],
-                "without_events": [float(at[(m, False)]) for m in both],
-            }
-        )
     improved = newmark[newmark["method"] == "improved"]
     return WorkPrecisionSummary(
+        beat_improved=beat_improved(reach),
+        events_at_cost=events_at_cost(reach, cost),
+        own_points_factor=(cost["max_abs_x_error"] / cost["max_abs_x_error_points"]).to_numpy(),
         fewest_settings=int(cost.groupby("label", sort=False).size().min()),
         winners=target_winners(reach),
         newmark_targets=newmark_targets(reach),
         x_ratios=x_ratios,
         event_shares=(100.0 * located["n_event_calls"] / located["rhs_calls"]).to_numpy(),
         events_smallest=located.groupby("method", sort=False)["max_abs_x_error"].min(),
-        events=events,
         improved_smallest=float(improved["max_abs_x_error"].min()) if len(improved) else None,
         time_winners=None if reach_time is None else target_winners(reach_time),
     )
