@@ -67,6 +67,8 @@ studies:
            3.16e-7, 1.0e-7, 3.16e-8, 1.0e-8, 3.16e-9, 1.0e-9, 3.16e-10, 1.0e-10]
     atol_factor: 1.0e-3
     solvers: [RK45, DOP853, LSODA, Radau]
+    # SUNDIALS CVODE (scikit-sundae), with a root function on v
+    cvode: [Adams, BDF]
     batch_cases: 10000
     batch_max_steps_per_period: 1280
     timing: false

@@ -98,6 +98,9 @@ def test_macros_give_the_switch_ratio_not_the_start_up(paper_metrics):
     # the text's \ifcase: 0 smaller, 1 larger
     assert values["cost", "n40_improved_vs_n80_conventional"] == ("1" if larger else "0")
     assert values["exact", "switch1"] == "4.89247"
+    # the drift error in per cent of the exact drift: the issue's -0.542 and -0.319
+    assert values["n40-conventional", "drift_rel_percent"] == r"\ensuremath{-0.542}"
+    assert values["n40-improved", "drift_rel_percent"] == r"\ensuremath{-0.319}"
     assert values["study", "cases"] == "4" and values["study", "extra"] == "0"
     # the choices of the text's \ifcase: forward (0), and the original study's values (1)
     assert values["model", "drift"] == "0" and values["model", "origin"] == "1"

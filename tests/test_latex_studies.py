@@ -381,3 +381,18 @@ def test_the_text_defines_every_sentence_the_macros_choose():
     named = {n for text in values.values() for n in re.findall(r"\\((?:wp|design)\w*)", text)}
     assert {"wpwin", "wpnoseries", "wpnothing", "designsign", "designtrendat"} <= named
     assert named <= defined
+
+
+@pytest.mark.parametrize(
+    ("shape", "trend"),
+    [(lambda n: 3.0 * n, "1"), (lambda n: 0 * n + 4.0, "0"), (lambda n: 1e3 / n, "2")],
+)
+def test_the_text_says_a_factor_grows_only_where_its_interval_says_so(shape, trend):
+    ratios = _ratios()
+    for metric in RATIO_METRICS:
+        ratios[f"{metric}_ratio"] = shape(ratios["steps_per_period"])
+    values = sensitivity_macros(ratios, sensitivity_summary(ratios), SensitivityStudy())
+    assert {values["sens", f"{n}_comm_trend"] for n in ("origin", "x", "drift")} == {trend}
+    main = (Path(__file__).resolve().parents[1] / "paper" / "main.tex").read_text()
+    # every growth claim of the text goes through the macro that reads the code
+    assert "grows with $N$" not in main.replace(r"\or grows with $N$\or", "")

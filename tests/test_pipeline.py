@@ -498,7 +498,8 @@ def test_timing_adds_the_timed_figure_and_the_paper_names_the_cpu(tmp_path, smal
     assert planned_jobs(root, "--configfile", "timed.yaml") == {
         "all": 1,
         "build_paper": 1,
-        "compute_workprecision_part": 3,  # newmark, RK45 and LSODA
+        # newmark, RK45, LSODA and CVODE's two methods
+        "compute_workprecision_part": 5,
         "compute_workprecision": 1,
         "make_tables": 1,
         "plot_workprecision": 1,

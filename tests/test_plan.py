@@ -26,9 +26,9 @@ def test_the_default_plan_is_the_papers():
     assert plan.figures.study_names[:3] == ["force-residuals", "errors-n40", "errors-n80"]
     assert plan.figures.numbers["errors-n40"] == 14  # after the paper's twelve and the residuals
     # four cases of three jobs, two errors figures, the residuals, six study jobs and
-    # the work-precision study's five parts, the design map's chunk and three more, the
-    # tables, the PDF and `all`
-    assert plan.job_count() == 12 + 2 + 1 + 6 + 5 + 4 + 1 + 1 + 1
+    # the work-precision study's seven parts, the design map's chunk and three more,
+    # the tables, the PDF and `all`
+    assert plan.job_count() == 12 + 2 + 1 + 6 + 7 + 4 + 1 + 1 + 1
     assert plan.job_count(pdf=False) == plan.job_count() - 1
 
 
@@ -141,16 +141,16 @@ def test_a_config_without_chunks_says_it_makes_none():
 
 
 def test_a_config_of_too_many_jobs_is_refused_when_it_is_loaded():
-    # 10,001 frequencies at 4 h ratios, a point to a chunk: 40,004 design jobs and 32 more
+    # 10,001 frequencies at 4 h ratios, a point to a chunk: 40,004 design jobs and 34 more
     values = {"studies": {"design": {"chunk_size": 1, "omega": {"num": 10_001}}}}
     with pytest.raises(ConfigError) as error:
         load_plan(values)
     assert str(error.value) == (
-        f"the config makes about 40,036 jobs, over the limit of {MAX_JOBS:,}; use fewer "
+        f"the config makes about 40,038 jobs, over the limit of {MAX_JOBS:,}; use fewer "
         "cases or figures, or a larger cases.chunk_size or studies.design.chunk_size"
     )
     values["studies"]["design"]["omega"]["num"] = 9_900
-    assert load_plan(values).job_count() == 4 * 9_900 + 32 <= MAX_JOBS
+    assert load_plan(values).job_count() == 4 * 9_900 + 34 <= MAX_JOBS
 
 
 @pytest.mark.parametrize(

@@ -121,6 +121,17 @@ def test_design_velocity_figure_has_a_panel_per_forcing_and_limits_only_at_const
     assert [line.get_linestyle() for line in constant.lines].count("--") == 2
 
 
+def test_a_quasi_static_limit_far_above_the_curves_is_written_not_drawn():
+    table = _table()
+    table.loc[table["h_ratio"] == 0.1, "h2"] = 0.01  # limit (1/pi)(50 - 0.5) = 15.8
+    constant = design_velocity_figure(table).axes[0]
+    assert [line.get_linestyle() for line in constant.lines].count("--") == 1
+    limits = [t.get_text() for t in constant.texts if t.get_text().startswith("limit")]
+    assert len(limits) == 1 and limits[0].startswith("limit 15.8")
+    # the curves, 0.5 to 2, keep the panel
+    assert constant.get_ylim()[1] < 4
+
+
 def _data_lines(ax):
     return [line for line in ax.lines if len(line.get_xdata()) > 2]
 

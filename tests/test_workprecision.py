@@ -11,12 +11,14 @@ from scipy.integrate import solve_ivp
 from piperobot.config import Case, ModelParams, PipelineConfig, WorkPrecisionStudy
 from piperobot.metrics import common_grid, grid_x_error
 from piperobot.numerics.batch import drift_last_period_batch
+from piperobot.numerics.cvode import cvode_solve
 from piperobot.numerics.exact import solve_exact
 from piperobot.numerics.ivp import ivp_solve, rest_direction
 from piperobot.numerics.methods import simulate
 from piperobot.numerics.model import forcing, friction_coefficient
 from piperobot.studies.workprecision import (
     COST_COLUMNS,
+    DIMENSION,
     REACH_COLUMNS,
     SEARCH_COLUMNS,
     TIMING_COLUMNS,
@@ -41,6 +43,7 @@ SMALL = WorkPrecisionStudy(
     steps_per_period=[20, 40],
     rtol=[1e-3, 1e-5],
     solvers=["RK45", "Radau", "LSODA"],
+    cvode=[],
     batch_cases=3,
     batch_max_steps_per_period=20,
 )
@@ -297,7 +300,12 @@ def test_the_cost_scores_on_the_common_grid_and_keeps_the_error_at_the_points(sm
 
 
 SEARCHED = WorkPrecisionStudy(
-    periods=2, steps_per_period=[10, 160, 1280], rtol=[1e-3], solvers=["RK45"], batch_cases=0
+    periods=2,
+    steps_per_period=[10, 160, 1280],
+    rtol=[1e-3],
+    solvers=["RK45"],
+    cvode=[],
+    batch_cases=0,
 )
 
 
@@ -362,3 +370,51 @@ def test_below_the_first_rung_the_search_halves_until_a_run_misses(searched):
     found = int(mine.loc[mine["reaches"], "steps_per_period"].min())
     assert found < 10 and not mine[mine["steps_per_period"] == found - 1]["reaches"].any()
     assert (found - 1) in set(mine["steps_per_period"]) or found == 1
+
+
+@pytest.fixture(scope="module")
+def adams():
+    return cvode_solve(P, T_END, "Adams", 1e-9, 1e-12)
+
+
+def test_cvode_with_a_root_function_agrees_with_the_exact_solution(adams, exact):
+    switches = exact.switch_times[exact.switch_times <= T_END]
+    assert len(adams.switches) == len(switches)
+    np.testing.assert_allclose(adams.switches, switches, rtol=0, atol=1e-7)
+    # each restart holds the coefficient of law (4) for the phase it starts
+    np.testing.assert_array_equal(
+        adams.segment_coefficients, exact.coefs[: len(adams.switches) + 1]
+    )
+    assert np.max(np.abs(adams.x - exact(adams.t)[0])) < 1e-6
+    assert adams.drift == pytest.approx(
+        float(np.diff(exact(np.array([T_END - P.period, T_END]))[0])[0]), rel=1e-7
+    )
+
+
+def test_cvodes_interpolant_replays_the_runs_own_steps(adams):
+    # a replayed segment that took other steps would miss the run's points
+    np.testing.assert_allclose(adams.x_at(adams.t), adams.x, rtol=0, atol=1e-12)
+    between = (adams.t[1:] + adams.t[:-1]) / 2
+    assert np.all(np.isfinite(adams.x_at(between)))
+
+
+def test_cvode_counts_its_finite_difference_jacobians_apart(adams):
+    # scikit-sundae's nfev leaves out the two calls of each Jacobian column pair
+    assert adams.rhs_calls == adams.nfev + adams.njev * DIMENSION
+    assert adams.n_event_calls > len(adams.switches)
+
+
+def test_cvode_series_are_part_of_the_study_in_their_own_jobs():
+    study = WorkPrecisionStudy(
+        periods=2,
+        steps_per_period=[20],
+        rtol=[1e-4],
+        solvers=["RK45"],
+        cvode=["BDF"],
+        batch_cases=0,
+    )
+    assert study.parts == ["newmark", "RK45", "CVODE-BDF"]
+    part = workprecision_part(study, P, "CVODE-BDF")["cost"]
+    assert part["label"].tolist() == ["CVODE BDF, events"]
+    assert part["integrator"].tolist() == ["cvode"] and part["setting"].tolist() == ["rtol"]
+    assert (part[["rhs_calls", "n_event_calls", "n_segments"]] > 0).all().all()

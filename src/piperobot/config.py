@@ -519,8 +519,9 @@ class WorkPrecisionStudy(StrictModel):
     Both Newmark methods at each of ``steps_per_period``, the improved one
     also through the batch solver at ``batch_cases`` identical cases (for the
     steps up to ``batch_max_steps_per_period``; 0 cases leaves these rows
-    out), and each of ``solvers`` at each ``rtol`` with
-    ``atol = rtol * atol_factor``, with and without events at v = 0.
+    out), each of ``solvers`` at each ``rtol`` with
+    ``atol = rtol * atol_factor``, with and without events at v = 0, and
+    SUNDIALS CVODE with each method of ``cvode`` (a root function on v).
     Every run is scored on one grid of ``grid_points`` even times (and the
     exact switch times). ``timing`` adds CPU times, each the median of
     ``repeats`` runs.
@@ -541,12 +542,13 @@ class WorkPrecisionStudy(StrictModel):
         "LSODA",
         "Radau",
     ]
+    cvode: list[Literal["Adams", "BDF"]] = ["Adams", "BDF"]
     batch_cases: Annotated[int, Field(ge=0, le=MAX_BATCH_CASES)] = 10_000
     batch_max_steps_per_period: StepsPerPeriod = 1280
     timing: bool = False
     repeats: Annotated[int, Field(ge=1, le=99)] = 3
 
-    _distinct_values = field_validator("steps_per_period", "rtol", "solvers")(_distinct)
+    _distinct_values = field_validator("steps_per_period", "rtol", "solvers", "cvode")(_distinct)
 
     @model_validator(mode="after")
     def _bounded(self) -> WorkPrecisionStudy:
@@ -561,8 +563,8 @@ class WorkPrecisionStudy(StrictModel):
 
     @property
     def parts(self) -> list[str]:
-        """Name the study's jobs: ``newmark`` (both methods and the batch), then each solver."""
-        return ["newmark", *self.solvers]
+        """Name the study's jobs: ``newmark`` (both methods and the batch), each solver."""
+        return ["newmark", *self.solvers, *(f"CVODE-{method}" for method in self.cvode)]
 
 
 class Studies(StrictModel):

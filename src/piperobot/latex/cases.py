@@ -196,7 +196,9 @@ def case_macros(
     r"""Collect the numbers of the cases that the text quotes.
 
     Keys: each case id with every metric; ``exact`` with ``switch1`` and
-    ``switch2`` (the first switch times of the config's model); ``n<steps>``
+    ``switch2`` (the first switch times of the config's model); per case
+    also ``drift_rel_percent`` (its drift error over the exact drift, in
+    per cent); ``n<steps>``
     with ``x_ratio`` and ``force_ratio`` (conventional over improved error)
     for each step size that has both methods; ``<method>`` with ``x_ratio``,
     the error ratio between its first two step sizes; ``study`` with
@@ -217,6 +219,15 @@ def case_macros(
             value = table.at[case_id, name]
             kind = "int" if name.startswith("n_") else "sci" if _is_error(name) else "num"
             values[case_id, name] = format_number(value, kind)
+    for case_id in cases:
+        drift, error = (
+            float(table.at[case_id, n]) if table.at[case_id, n] is not None else math.nan
+            for n in ("drift_per_period_exact", "drift_per_period_error")
+        )
+        ratio = 100.0 * error / drift if math.isfinite(error) and drift else math.nan
+        values[case_id, "drift_rel_percent"] = (
+            format_number(ratio, "num3") if math.isfinite(ratio) else "---"
+        )
     values["exact", "switch1"], values["exact", "switch2"] = (
         format_number(t) for t in (list(switch_times) + [math.nan] * 2)[:2]
     )

@@ -75,7 +75,7 @@ STUDY_CAPTIONS = {
         r"force evaluation a step). Orange and blue: conventional and improved Newmark "
         r"over the ladder of steps; each other colour a solver of \texttt{solve\_ivp} "
         r"over the ladder of tolerances, solid with an event at $\dot{x} = 0$, dashed "
-        r"without. The batch runs of the improved method (open rings) cost the same "
+        r"without; diamonds, CVODE's methods with a root function on $\dot{x}$. The batch runs of the improved method (open rings) cost the same "
         r"per case in calls and lie on its curve.",
     ),
     "workprecision-time": (
@@ -252,7 +252,9 @@ def sensitivity_macros(
     ``p90``, ``max``, ``at_min`` and ``at_max`` (the steps per period
     there), ``slope``, ``slope_low`` and ``slope_high`` (the trend of log
     ratio against log N and its 95 % interval, two decimals) and ``per_n``
-    (the median of ratio / N); ``origin_first_count`` and
+    (the median of ratio / N), and ``trend``: 1 where the slope's interval
+    lies above zero (the ratio grows with N), 2 below, 0 where it holds
+    zero (the text's ``\ifcase``); ``origin_first_count`` and
     ``origin_settled_count``, the integer N where the conventional method's
     largest residual after the first step lies in the first period or at a
     settled switch, and ``origin_first_n<N>`` (1 or 0) for the original's
@@ -292,6 +294,7 @@ def sensitivity_macros(
             values["sens", f"{name}_{stat}"] = _steps(getattr(row, f"steps_per_period_{stat}"))
         for stat in ("slope", "slope_low", "slope_high"):
             values["sens", f"{name}_{stat}"] = _signed(getattr(row, stat))
+        values["sens", f"{name}_trend"] = _trend(row.slope_low, row.slope_high)
         values["sens", f"{name}_per_n"] = format_number(row.median_per_n, "num3")
     # where the conventional method's largest residual after the first step is:
     # in the first period (the first switches) or at a settled switch
@@ -345,7 +348,8 @@ def workprecision_macros(
     :func:`piperobot.studies.workprecision.workprecision_summary`; the
     sentences are ``paper/main.tex``'s, which reads the choices below.
 
-    Names: ``periods``, ``solvers`` (a list), ``rtol_loosest``,
+    Names: ``periods``, ``solvers`` (a list), ``cvode`` (CVODE's methods, a
+    list) and ``cvode_count``, ``rtol_loosest``,
     ``rtol_tightest``, ``atol_factor``, ``coarsest``, ``finest``,
     ``batch_cases``, ``batch_finest``, ``fewest_settings`` (the fewest
     settings of any series); ``who_wins``, per error target of ``reach``
@@ -402,6 +406,8 @@ def workprecision_macros(
     values = {
         ("wp", "periods"): f"{study.periods:g}",
         ("wp", "solvers"): _words([str(solver) for solver in study.solvers]),
+        ("wp", "cvode"): _words([str(method) for method in study.cvode]),
+        ("wp", "cvode_count"): str(len(study.cvode)),
         ("wp", "rtol_loosest"): _power(max(study.rtol)),
         ("wp", "rtol_tightest"): _power(min(study.rtol)),
         ("wp", "atol_factor"): _power(study.atol_factor),
@@ -623,6 +629,15 @@ def _power(value: float) -> str:
     if math.isclose(value, 10.0**exponent, rel_tol=1e-12):
         return rf"\ensuremath{{10^{{{exponent}}}}}"
     return format_number(value, "sci")
+
+
+def _trend(low: float, high: float) -> str:
+    """Say whether a slope's 95 % interval lies above zero (1), below it (2) or holds it (0)."""
+    if math.isfinite(low) and low > 0:
+        return "1"
+    if math.isfinite(high) and high < 0:
+        return "2"
+    return "0"
 
 
 def _signed(value: float) -> str:

@@ -335,6 +335,16 @@ def sensitivity_figure(ratios: pd.DataFrame, marked: Sequence[int]) -> Figure:
                     label="integer $N$" if commensurate else "non-integer $N$",
                     **style,
                 )
+            # room above the data for the labels of the marked steps, and a
+            # ratio of one (no advantage) on the axis where the data come near it
+            values = ratios[f"{metric}_ratio"].to_numpy(dtype=float)
+            values = values[np.isfinite(values) & (values > 0)]
+            if values.size:
+                lo, hi = float(values.min()), float(values.max())
+                lo = min(lo, 1.0) if lo < 3.0 else lo
+                ax.set_ylim(lo / 1.25, hi * (hi / lo) ** 0.1 * 1.05)
+                if lo <= 1.0:
+                    ax.axhline(1.0, color="0.6", linewidth=0.4, zorder=0)
             for n in marked:
                 ax.axvline(period / n, color="0.35", linewidth=0.6, linestyle="--", zorder=0)
                 ax.annotate(
@@ -380,6 +390,9 @@ def _series_style(integrator: str, method: str, events: bool) -> dict:
             markersize=5.0,
             zorder=3,
         )
+    if integrator == "cvode":
+        color = SOLVER_COLORS.get(f"CVODE {method}", GREY)
+        return dict(color=color, linestyle="-", marker="D", markerfacecolor=color)
     color = SOLVER_COLORS.get(method, GREY)
     return dict(
         color=color,
@@ -450,10 +463,17 @@ def workprecision_figure(frame: pd.DataFrame, cost: str, cost_label: str) -> Fig
     return fig
 
 
+#: A quasi-static limit above this many times the highest curve of its panel is
+#: written in the panel's corner instead of drawn, so that the curves keep the panel.
+QUASI_STATIC_ROOM = 1.5
+
+
 def design_velocity_figure(table: pd.DataFrame) -> Figure:
     """Exact mean velocity against omega, a panel per forcing, one curve per h_ratio.
 
-    The constant-forcing panel also draws each curve's quasi-static limit.
+    The constant-forcing panel also draws each curve's quasi-static limit,
+    dashed, or where it lies above :data:`QUASI_STATIC_ROOM` times the
+    panel's highest curve, writes its value in the panel's corner.
 
     Parameters
     ----------
@@ -479,6 +499,8 @@ def design_velocity_figure(table: pd.DataFrame) -> Figure:
         for ax, forcing in zip(axes, forcings, strict=True):
             log_axes(ax)
             part = points[points["forcing"] == forcing]
+            highest = float(part["mean_velocity_exact"].max())
+            above = 0
             for k, (ratio, group) in enumerate(part.groupby("h_ratio", sort=True)):
                 color = SERIES_COLORS[k % len(SERIES_COLORS)]
                 group = group.sort_values("omega")
@@ -490,8 +512,23 @@ def design_velocity_figure(table: pd.DataFrame) -> Figure:
                 )
                 first = group.iloc[0]
                 limit = quasi_static_velocity(first.f, first.h1, first.h2)
-                if forcing == "constant" and math.isfinite(limit) and limit > 0:
+                if forcing != "constant" or not (math.isfinite(limit) and limit > 0):
+                    continue
+                if limit <= QUASI_STATIC_ROOM * highest:
                     ax.axhline(limit, color=color, linewidth=0.6, linestyle="--", alpha=0.8)
+                else:
+                    # far above the curves: named in the corner, so that the
+                    # curves keep the panel
+                    ax.annotate(
+                        rf"limit {limit:.3g} $\uparrow$",
+                        xy=(0.97, 0.96 - 0.08 * above),
+                        xycoords="axes fraction",
+                        ha="right",
+                        va="top",
+                        fontsize=6.0,
+                        color=color,
+                    )
+                    above += 1
             ax.set_xlabel(r"$\omega$", labelpad=1)
             ax.set_ylabel(r"mean velocity (drift per period $\times\,\omega/2\pi$)")
             title_above(ax, titles.get(forcing, forcing))

@@ -93,7 +93,7 @@ METHOD_COLORS = {"conventional": ORANGE, "improved": BLUE}
 METHOD_MARKERS = {"conventional": "s", "improved": "o"}
 #: Colours of series that are not methods (friction ratios): none of the methods' colours.
 SERIES_COLORS = [GREEN, PURPLE, OCHRE, PINK, GREY]
-#: One colour per solver of scipy's solve_ivp in the work-precision figures.
+#: One colour per solver of scipy's solve_ivp and of CVODE in the work-precision figures.
 #: (Radau in grey: ochre, a friction ratio's colour elsewhere, reads as the
 #: conventional method's orange in print.)
 SOLVER_COLORS = {
@@ -103,6 +103,9 @@ SOLVER_COLORS = {
     "Radau": GREY,
     "RK23": OCHRE,
     "BDF": OFF_LAW_COLOR,
+    # SUNDIALS CVODE's two methods (diamonds, with a root function on v)
+    "CVODE Adams": "#000000",
+    "CVODE BDF": "#e6ab02",
 }
 #: The zero-velocity points of a case: black, no method's colour.
 CROSSING_COLOR = "k"

@@ -8,6 +8,8 @@ Rows of the study, each a method at one setting on the model over
 - the improved method through the batch solver at ``batch_cases``
   identical cases (:func:`piperobot.numerics.batch.drift_last_period_batch`,
   the history-free path of the design map), cost per case;
+- SUNDIALS CVODE (scikit-sundae) with its Adams and BDF methods and a root
+  function on v (:func:`piperobot.numerics.cvode.cvode_solve`), at each rtol;
 - ``solve_ivp`` with each solver at each rtol (atol = rtol * atol_factor),
   event-located and without events (:func:`piperobot.numerics.ivp.ivp_solve`
   gives the recipe).
@@ -15,7 +17,7 @@ Rows of the study, each a method at one setting on the model over
 Error: max |x - x_exact| on one common grid of times for every method
 (:func:`piperobot.metrics.common_grid`: ``grid_points`` even times and the
 exact switch times), each method through its own interpolant (Newmark: the
-cubic Hermite of the metrics; ``solve_ivp``: its dense output); the same
+cubic Hermite of the metrics; ``solve_ivp`` and CVODE: their dense output); the same
 over the method's own output points as a second column; and the relative
 error of the drift over the last period. The cost of an error target is
 that of a run that was made: for Newmark, the fewest steps per period that
@@ -59,6 +61,8 @@ from piperobot.numerics.methods import simulate
 
 #: Dimension of the first-order system (x, v).
 DIMENSION = 2
+#: The integrators of adaptive step (their setting is rtol).
+ADAPTIVE = ("solve_ivp", "cvode")
 
 COST_COLUMNS = (
     "label",
@@ -108,7 +112,7 @@ TIMING_COLUMNS = (
 class Setting:
     """One row of the study: a method at one step size or tolerance.
 
-    ``integrator`` is ``newmark``, ``newmark-batch`` or ``solve_ivp``;
+    ``integrator`` is ``newmark``, ``newmark-batch``, ``solve_ivp`` or ``cvode``;
     the fields that do not apply are NaN (floats) or False.
     """
 
@@ -163,6 +167,13 @@ def workprecision_settings(study: WorkPrecisionStudy) -> list[Setting]:
                 Setting(label, solver, "solve_ivp", events, rtol=rtol, atol=study.atol(rtol))
                 for rtol in sorted(study.rtol, reverse=True)
             ]
+    for method in study.cvode:
+        rows += [
+            Setting(
+                f"CVODE {method}, events", method, "cvode", True, rtol=rtol, atol=study.atol(rtol)
+            )
+            for rtol in sorted(study.rtol, reverse=True)
+        ]
     return rows
 
 
@@ -172,6 +183,12 @@ def run_setting(setting: Setting, model: ModelParams, periods: float):
     A samples frame (Newmark), the drifts of the batch's cases (an ndarray
     of shape (batch_cases,)), or an :class:`~piperobot.numerics.ivp.IvpRun`.
     """
+    if setting.integrator == "cvode":
+        from piperobot.numerics.cvode import cvode_solve
+
+        return cvode_solve(
+            model, periods * model.period, setting.method, setting.rtol, setting.atol
+        )
     if setting.integrator == "solve_ivp":
         return ivp_solve(
             model,
@@ -212,10 +229,11 @@ def score_setting(
     x_exact_ends = exact(np.array([t_end, t_end - model.period]))[0]
     drift_exact = float(x_exact_ends[0] - x_exact_ends[1])
     row = {name: getattr(setting, name) for name in COST_COLUMNS if hasattr(setting, name)}
-    row["setting"] = "rtol" if setting.integrator == "solve_ivp" else "steps_per_period"
+    adaptive = setting.integrator in ADAPTIVE
+    row["setting"] = "rtol" if adaptive else "steps_per_period"
     row["drift_exact"] = drift_exact
     x_grid = exact(grid)[0]
-    if setting.integrator == "solve_ivp":
+    if adaptive:
         x_exact = exact(output.t)[0]
         if setting.events:
             crossings = output.switches
@@ -294,7 +312,7 @@ def workprecision_cost(
         :data:`COST_COLUMNS`:
 
         - ``label`` (the series), ``method`` (Newmark method or solver),
-          ``integrator`` (``newmark``, ``newmark-batch``, ``solve_ivp``),
+          ``integrator`` (``newmark``, ``newmark-batch``, ``solve_ivp``, ``cvode``),
           ``events`` (solve_ivp's event location; False for Newmark, whose
           improved method finds its switches by eq (9)), ``setting`` (the
           name of the varied parameter), ``steps_per_period`` or ``rtol``
@@ -595,6 +613,15 @@ def cheapest_to_reach(
     return pd.DataFrame(rows, columns=list(REACH_COLUMNS))
 
 
+def part_of(setting: Setting) -> str:
+    """Name the job (``study.parts``) that runs a setting."""
+    if setting.integrator == "solve_ivp":
+        return setting.method
+    if setting.integrator == "cvode":
+        return f"CVODE-{setting.method}"
+    return "newmark"
+
+
 def part_description(study: WorkPrecisionStudy, model: ModelParams, part: str) -> str:
     """Describe one job's part for its file: the study, the model and the part's name."""
     return json.dumps(
@@ -619,11 +646,7 @@ def workprecision_part(
         ``study.timing`` its ``timings`` (:func:`workprecision_timings`,
         interleaved within the part).
     """
-    settings = [
-        s
-        for s in workprecision_settings(study)
-        if (s.method if s.integrator == "solve_ivp" else "newmark") == part
-    ]
+    settings = [s for s in workprecision_settings(study) if part_of(s) == part]
     cost = workprecision_cost(study, model, settings)
     frames = {"cost": cost}
     if study.timing:
@@ -714,11 +737,11 @@ def _cheapest(rows: pd.DataFrame) -> pd.Series | None:
 
 
 def newmark_targets(reach: pd.DataFrame) -> list[float]:
-    """List the targets at which a Newmark series (not ``solve_ivp``) ties for the cheapest."""
+    """List the targets at which a Newmark series (not an adaptive solver) is the cheapest."""
     winners = reach[reach["reached"]].loc[
         lambda r: r.groupby("target")["cost"].transform("min") == r["cost"]
     ]
-    return sorted(set(winners[winners["integrator"] != "solve_ivp"]["target"]))
+    return sorted(set(winners[~winners["integrator"].isin(ADAPTIVE)]["target"]))
 
 
 def beat_improved(reach: pd.DataFrame) -> list[str]:
