@@ -321,7 +321,7 @@ def test_a_largest_error_on_the_maps_edge_is_named_with_its_2_h1_t():
     summary = _summary(signs, ["falls", "rises"])
     summary["largest"].loc[summary["largest"]["method"] == "improved", "omega"] = 0.1
     values = design_macros(summary, np.array([1.0]), DesignStudy(steps_per_period=[40]), h1=1.0)
-    assert values["design", "edge_count"] == "1"
+    assert values["design", "edge_count"] == "1" and values["design", "edge_oscillates"] == "1"
     # T = 2 pi / (40 * 0.1) = 1.57: 2 h1 T = 3.14, above 2
     assert values["design", "edge"] == (
         r"improved, $N = 40$, $\omega = 0.100$, where $2h_1T = 3.14$"

@@ -75,8 +75,9 @@ STUDY_CAPTIONS = {
         r"force evaluation a step). Orange and blue: conventional and improved Newmark "
         r"over the ladder of steps; each other colour a solver of \texttt{solve\_ivp} "
         r"over the ladder of tolerances, solid with an event at $\dot{x} = 0$, dashed "
-        r"without; diamonds, CVODE's methods with a root function on $\dot{x}$. The batch runs of the improved method (open rings) cost the same "
-        r"per case in calls and lie on its curve.",
+        r"without; diamonds, CVODE's methods with a root function on $\dot{x}$. The "
+        r"batch runs of the improved method (open rings) cost the same per case in "
+        r"calls and lie on its curve.",
     ),
     "workprecision-time": (
         r"\textwidth",
@@ -708,7 +709,8 @@ def design_macros(
     ``wraps_backward_n<N>`` and ``wraps_forward_n<N>`` (how often each
     switch passes a step end across the map); ``edge_count`` and ``edge``,
     the largest errors that lie on the map's edge in omega, each with
-    2 h1 T there (``h1``, the model's); ``qs_lowest`` and
+    2 h1 T there (``h1``, the model's), and ``edge_oscillates`` (1 where
+    2 h1 T > 2 at each of them, else 0); ``qs_lowest`` and
     ``qs_highest``, the smallest and largest ratio of the exact mean
     velocity at the lowest omega to its quasi-static limit (constant
     forcing) over the h_ratio values.
@@ -768,6 +770,12 @@ def design_macros(
         if math.isclose(row.omega, study.omega.start) or math.isclose(row.omega, study.omega.stop)
     ]
     values["design", "edge_count"] = str(len(edge))
+    # 1 where every such point has 2 h1 T > 2, where the text's explanation holds
+    values["design", "edge_oscillates"] = (
+        "1"
+        if all(2 * h1 * 2 * math.pi / (r.steps_per_period * r.omega) > 2 for r in edge)
+        else "0"
+    )
     values["design", "edge"] = _words(
         [
             rf"{row.method}, $N = {row.steps_per_period}$, "

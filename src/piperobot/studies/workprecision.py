@@ -859,8 +859,8 @@ def workprecision_summary(
     x_ratios = None
     if {"conventional", "improved"} <= set(by_step.columns):
         x_ratios = (by_step["conventional"] / by_step["improved"]).to_numpy()
-    ivp = cost[cost["integrator"] == "solve_ivp"]
-    located = ivp[ivp["events"]]
+    adaptive = cost[cost["integrator"].isin(ADAPTIVE)]
+    located = adaptive[adaptive["events"].astype(bool)]
     improved = newmark[newmark["method"] == "improved"]
     return WorkPrecisionSummary(
         beat_improved=beat_improved(reach),
@@ -871,7 +871,9 @@ def workprecision_summary(
         newmark_targets=newmark_targets(reach),
         x_ratios=x_ratios,
         event_shares=(100.0 * located["n_event_calls"] / located["rhs_calls"]).to_numpy(),
-        events_smallest=located.groupby("method", sort=False)["max_abs_x_error"].min(),
+        events_smallest=located.groupby(located["label"].str.removesuffix(", events"), sort=False)[
+            "max_abs_x_error"
+        ].min(),
         improved_smallest=float(improved["max_abs_x_error"].min()) if len(improved) else None,
         time_winners=None if reach_time is None else target_winners(reach_time),
     )
