@@ -23,6 +23,19 @@ include: "workflow/rules/paper.smk"
 report: "workflow/report/workflow.rst"
 
 
+# the last line of a build says what it made; a failed job's own line is above
+onsuccess:
+    print(build_summary(), file=sys.stderr)
+
+
+onerror:
+    print(
+        "piperobot: the build stopped; each failed job's line is above, its log under "
+        f"{outputs.RESULTS}/logs/",
+        file=sys.stderr,
+    )
+
+
 # On a cluster these run where Snakemake runs (the login node): they are
 # light, read many files, and the PDF needs TeX.
 localrules:

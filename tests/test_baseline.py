@@ -63,14 +63,26 @@ def test_compare_metrics_treats_nan_as_equal_to_nan(tmp_path, paper_metrics):
     assert main(["compare-metrics", path, path]) == 0
 
 
-def test_compare_metrics_compares_text_columns_exactly(tmp_path, convergence, capsys):
+def test_compare_metrics_compares_metrics_only_and_reads_a_baseline_without_parameters(
+    tmp_path, paper_metrics, convergence, capsys
+):
+    cases, metrics = paper_metrics
+    rows = metrics.set_index("case").to_dict(orient="index")
+    with_parameters = _write(metrics_frame(rows, cases), tmp_path / "new.csv")
+    without = _write(metrics, tmp_path / "baseline.csv")
+    capsys.readouterr()
+    assert main(["compare-metrics", with_parameters, without]) == 0
+    said = capsys.readouterr().out
+    assert "not the case's parameters (" in said and "omega" in said and "method" in said
+    # a parameter that differs is not a metric that moved; a metric is
     errors, _ = convergence
     path = _write(errors, tmp_path / "errors.csv")
-    assert main(["compare-metrics", path, path]) == 0
     other = _write(errors.assign(method=errors.method.str.upper()), tmp_path / "other.csv")
+    assert main(["compare-metrics", other, path]) == 0
+    moved = _write(errors.assign(x_end=errors.x_end * (1 + 1e-6)), tmp_path / "moved.csv")
     capsys.readouterr()
-    assert main(["compare-metrics", other, path]) == 1
-    assert "method" in capsys.readouterr().out
+    assert main(["compare-metrics", moved, path]) == 1
+    assert "x_end " in capsys.readouterr().out
 
 
 def _table(tmp_path, name, text):

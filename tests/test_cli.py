@@ -310,13 +310,13 @@ def test_schema_names_a_read_only_folder_as_the_other_commands_do(
     try:
         assert main(["schema", "--out", str(folder / "s.json")]) == 2
         schema = capsys.readouterr()
-        assert main([*SIMULATE, "--out", str(folder / "s.json")]) == 2
+        assert main([*SIMULATE, "--out", str(folder / "s.parquet")]) == 2
         simulate = capsys.readouterr()
     finally:
         folder.chmod(0o755)
     line = f"--out: {folder}/s.json: the folder {folder} is not writable\n"
     assert schema.err == f"piperobot schema: error: {line}"
-    assert simulate.err == f"piperobot simulate: error: {line}"
+    assert simulate.err == f"piperobot simulate: error: {line}".replace("s.json", "s.parquet")
     assert schema.out == ""
     assert [p.name for p in folder.iterdir()] == (["s.json"] if existing else [])
     assert not existing or (folder / "s.json").read_text() == "{}"
@@ -407,3 +407,71 @@ def test_check_config_refuses_always_without_latexmk_as_the_pipeline_does(
     monkeypatch.setattr(piperobot.plan.shutil, "which", {"latexmk": "/bin/latexmk"}.get)
     assert main(["check-config", "always.yaml"]) == 0
     assert capsys.readouterr().out.startswith("always.yaml: valid; 4 cases: n40-conventional")
+
+
+# --- what a newcomer reads: names, the model's words, the hint of a close option ---------
+
+
+def test_the_top_help_has_no_markup_and_the_model_options_say_what_they_are():
+    top = run_cli("--help")
+    assert top.returncode == 0 and "``" not in top.stdout
+    help_text = " ".join(run_cli("simulate", "--help").stdout.split())
+    assert "dimensionless" in help_text
+    assert "friction coefficient h2 of forward motion (2h = 2 h2 where x' > 0)" in help_text
+    assert "friction coefficient h1 of backward motion and rest" in help_text
+    assert "studies.design (the paper's map)" in " ".join(
+        run_cli("design", "--help").stdout.split()
+    )
+
+
+@pytest.mark.parametrize(
+    ("words", "said"),
+    [
+        (
+            ["design", "--h2", "0.05", "--out", "m.parquet"],
+            "piperobot design: error: unrecognized arguments: --h2 0.05; did you mean "
+            "--h-ratio (the map sets h2 = h_ratio * h1 at each point)?",
+        ),
+        (
+            [
+                "simulate",
+                "--steps-per-period",
+                "40",
+                "--method",
+                "improved",
+                "--perods",
+                "2",
+                "--out",
+                "a.parquet",
+            ],
+            "piperobot simulate: error: unrecognized arguments: --perods 2; "
+            "did you mean --periods?",
+        ),
+        (
+            ["exact", "--out", "e.parquet", "extra"],
+            "piperobot exact: error: unrecognized arguments: extra",
+        ),
+    ],
+)
+def test_an_unknown_option_names_the_command_and_the_option_meant(tmp_path, words, said):
+    ran = run_cli(*words, cwd=tmp_path)
+    assert ran.returncode == 2 and ran.stderr == said + "\n"
+    assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize(
+    ("words", "out", "suffix"),
+    [
+        (["simulate", "--steps-per-period", "40", "--method", "improved"], "a.csv", ".parquet"),
+        (["exact"], "e.json", ".parquet"),
+        (["design", "--omega-num", "2"], "map.csv", ".parquet"),
+        (["schema"], "s.yaml", ".json"),
+    ],
+)
+def test_out_refuses_a_suffix_that_is_not_the_files_before_any_work(tmp_path, words, out, suffix):
+    ran = run_cli(*words, "--out", out, cwd=tmp_path)
+    assert ran.returncode == 2
+    assert ran.stderr.endswith(
+        f"error: --out: {out} does not end in {suffix}, the kind of file written here\n"
+    )
+    assert not list(tmp_path.iterdir())

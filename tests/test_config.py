@@ -108,3 +108,75 @@ def test_a_study_list_that_names_a_value_twice_is_refused(study, values):
 
 def test_one_frequency_is_a_map_of_one_point():
     assert DesignStudy(omega={"start": 1.0, "stop": 1.0, "num": 1}).n_points == 4
+
+
+# --- cases.sweep: a product of cases, named by index -------------------------------------
+
+OMEGA_SCAN = {
+    "name": "omega-scan",
+    "model": {"h1": 0.2, "h2": 0.05, "f": 2.0, "omega": {"start": 0.5, "stop": 3.0, "num": 26}},
+    "steps_per_period": [40, 80],
+    "method": ["conventional", "improved"],
+}
+
+
+def _sweep_error(*sweeps, extra=()):
+    from piperobot.config import ConfigError, load_pipeline_config
+
+    with pytest.raises(ConfigError) as error:
+        load_pipeline_config({"cases": {"sweep": list(sweeps), "extra": list(extra)}})
+    return str(error.value)
+
+
+def test_a_sweep_is_the_product_of_its_axes_slowest_first():
+    from piperobot.plan import Plan
+
+    config = PipelineConfig.model_validate({"cases": {"sweep": [OMEGA_SCAN]}})
+    cases = config.case_list()
+    swept = [i for i in cases if i.startswith("omega-scan-")]
+    assert len(swept) == 26 * 2 * 2 and swept[0] == "omega-scan-0000"
+    assert swept[-1] == "omega-scan-0103"
+    # index 7: omega is the slowest axis (its 2nd value), then the step, then the method
+    seventh = cases["omega-scan-0007"]
+    assert (seventh.model.omega, seventh.steps_per_period, seventh.method) == (0.6, 80, "improved")
+    assert (seventh.model.h1, seventh.model.h2, seventh.model.f) == (0.2, 0.05, 2.0)
+    assert seventh.periods == config.simulation.periods  # not swept: inherited
+    # no figures: the sweep runs in the chunk jobs, and stays out of the long tables
+    plan = Plan(config)
+    assert set(swept) <= set(plan.chunked) and not set(swept) & set(plan.tabled)
+    assert plan.tabled == plan.grid_cases
+
+
+def test_a_range_may_be_logarithmic_and_a_single_number_is_one_value():
+    sweep = {
+        "name": "h",
+        "model": {"h2": {"start": 0.01, "stop": 1.0, "num": 3, "spacing": "log"}, "f": 2.0},
+        "T": [0.05, 0.1],
+        "method": "improved",
+        "periods": 4,
+    }
+    cases = PipelineConfig.model_validate({"cases": {"sweep": [sweep]}}).case_list()
+    h = [c for i, c in cases.items() if i.startswith("h-")]
+    assert [c.model.h2 for c in h] == pytest.approx([0.01, 0.01, 0.1, 0.1, 1.0, 1.0], rel=1e-12)
+    assert [c.T for c in h] == [0.05, 0.1] * 3 and {c.periods for c in h} == {4.0}
+
+
+def test_an_id_given_twice_names_both_sources():
+    said = _sweep_error(extra=[{"steps_per_period": 40, "method": "improved"}])
+    assert said == (
+        "cases: case id n40-improved is both cases.grid (steps_per_period 40, method "
+        "improved) and cases.extra[0]; give cases.extra[0] a name:"
+    )
+    said = _sweep_error(OMEGA_SCAN, OMEGA_SCAN)
+    assert "case id omega-scan-0000 is both cases.sweep[0] (omega-scan) and cases.sweep[1]" in said
+
+
+def test_a_sweep_too_large_is_refused_by_its_product_before_it_is_expanded():
+    big = OMEGA_SCAN | {"model": {"omega": {"start": 0.5, "stop": 3.0, "num": 5000}}}
+    assert "5000 x 2 x 2 = 20,000 cases exceed the limit of 10,000" in _sweep_error(big)
+
+
+def test_a_bad_value_of_a_sweep_names_its_case():
+    bad = OMEGA_SCAN | {"model": {"omega": [1.0, 2.0], "h1": -1.0}}
+    said = _sweep_error(bad)
+    assert "cases.sweep[0] (omega-scan-0000)" in said and "h1" in said

@@ -1,9 +1,12 @@
-"""Pydantic errors phrased as the lines a user reads (config_errors)."""
+"""Pydantic errors phrased as the lines a user reads (config_errors), and --config text typed."""
+
+import math
 
 import pytest
 from messages import validation_message
 
 from piperobot.config import Case
+from piperobot.configfile import retype_cli_values
 
 
 @pytest.mark.parametrize(
@@ -38,3 +41,43 @@ def test_unknown_keys_are_rejected_with_the_allowed_ones():
     message = validation_message(Case, {"steps_per_period": 40, "mehtod": "improved"})
     assert message.startswith("mehtod: unknown key")
     assert "method" in message
+
+
+@pytest.mark.parametrize(
+    ("text", "value"),
+    [
+        ("0.2", 0.2),
+        ("1.0e-1", 0.1),
+        ("1e-3", 1e-3),
+        ("-5", -5),
+        ("+7", 7),
+        ("007", 7),
+        ("0x1f", 31),
+        ("0o17", 15),
+        ("true", True),
+        ("False", False),
+        ("null", None),
+        (".inf", math.inf),
+        ("-.Inf", -math.inf),
+        # YAML 1.1's words and forms stay text in YAML 1.2's core schema
+        ("yes", "yes"),
+        ("on", "on"),
+        ("1:20", "1:20"),
+        ("0.2.1", "0.2.1"),
+        ("n40-improved", "n40-improved"),
+        ("", ""),
+    ],
+)
+def test_config_text_is_typed_by_yaml_1_2_core(text, value):
+    typed = retype_cli_values({"model": {"h1": text}, "cases": {"extra": [{"name": text}]}})
+    assert typed["model"]["h1"] == value and type(typed["model"]["h1"]) is type(value)
+    assert typed["cases"]["extra"][0]["name"] == value
+
+
+def test_config_nan_text_is_a_float_and_typed_values_stay_as_they_are():
+    assert math.isnan(retype_cli_values(".nan"))
+    assert retype_cli_values({"paper": {"pdf": "never"}, "n": 3, "x": 0.5}) == {
+        "paper": {"pdf": "never"},
+        "n": 3,
+        "x": 0.5,
+    }

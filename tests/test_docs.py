@@ -78,6 +78,7 @@ SNAKEMAKE: dict[str, tuple[str, int]] = {
     ".venv/bin/snakemake -c8": ("dry", 0),
     ".venv/bin/snakemake --unlock": ("run", 0),
     ".venv/bin/snakemake -c2 --configfile configs/design-large.yaml": ("dry", 0),
+    ".venv/bin/snakemake -n --config model='{h1: 0.2, h2: 5.0e-2}'": ("run", 0),
     # two warnings left on purpose (docs/development.md)
     ".venv/bin/snakemake --lint": ("run", 1),
 }

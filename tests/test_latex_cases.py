@@ -153,7 +153,9 @@ def test_undefined_values_print_as_a_dash_and_the_text_says_so(overrides):
 def test_a_step_per_period_is_written_with_the_cases_omega():
     fast = Case(steps_per_period=40, model={"omega": 3.0})
     slow = Case(steps_per_period=40, model={"omega": 0.3})
-    assert step_label(fast) == r"$2\pi/120$" and step_label(slow) == r"$2\pi/12$"
+    # the steps per period stay visible: 40 at omega = 0.3 is not 12 at omega = 1
+    assert step_label(fast) == r"$2\pi/(40 \times 3)$"
+    assert step_label(slow) == r"$2\pi/(40 \times 0.3)$"
     assert fast.time_step == pytest.approx(2 * math.pi / 120, rel=1e-15)
     assert step_label(Case(steps_per_period=40)) == r"$2\pi/40$"
 
@@ -167,7 +169,8 @@ def test_cases_of_other_models_have_their_exact_values_in_a_row_below():
     state = tables_tex(metrics, cases).split(r"\end{longtable}")[0]
     rows = [r for r in state.splitlines() if r.startswith((r"\texttt", " & exact"))]
     assert [r.split(" & ")[1] for r in rows] == ["improved", "exact"] * 2
-    assert "(" not in "".join(rows)  # no values in parentheses, which widen the table
+    # no values in parentheses, which widen the table (the step's own aside)
+    assert "(" not in "".join(rows).replace(r"$2\pi/(40 \times", "")
     for case_id, row in zip(cases, rows[1::2], strict=True):
         assert row.split(" & ")[4] == str(
             int(metrics.set_index("case").at[case_id, "n_crossings_exact"])

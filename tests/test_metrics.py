@@ -9,6 +9,7 @@ import pytest
 from piperobot.config import Case, ExactRun, ModelParams
 from piperobot.metrics import (
     METRIC_NAMES,
+    PARAMETER_COLUMNS,
     compute_metrics,
     crossing_times,
     metrics_frame,
@@ -142,3 +143,26 @@ def test_last_switches_of_the_paper_model_are_its_last_two_of_each_direction():
     # a run too short for any switch has none
     early = solve_exact(p, 1.0)
     assert all(math.isnan(v) for v in last_switch_offsets(early, p.period / 40))
+
+
+def test_a_metrics_table_says_what_each_case_was_before_its_metrics():
+    cases = {
+        "n40-improved": Case(steps_per_period=40, method="improved", periods=2),
+        "slow": Case(T=0.05, method="conventional", periods=2, model={"omega": 0.5, "h2": 0.05}),
+    }
+    rows = {i: compute_metrics(simulate(c), c) for i, c in cases.items()}
+    frame = metrics_frame(rows, cases)
+    assert list(frame.columns) == ["case", *PARAMETER_COLUMNS, *METRIC_NAMES]
+    slow = frame.set_index("case").loc["slow"]
+    assert (slow["omega"], slow["h2"], slow["T"], slow["method"]) == (
+        0.5,
+        0.05,
+        0.05,
+        "conventional",
+    )
+    # a case given by its time step has no steps per period: an empty cell
+    assert pd.isna(slow["steps_per_period"])
+    assert frame.to_csv(index=False).splitlines()[2].split(",")[8] == ""
+    assert frame.set_index("case").loc["n40-improved", "steps_per_period"] == 40
+    # and the metrics are those of the frame without parameters
+    pd.testing.assert_frame_equal(frame[["case", *METRIC_NAMES]], metrics_frame(rows))

@@ -71,6 +71,18 @@ def test_bad_config_stops_the_dry_run_before_anything_is_written(tmp_path):
     assert not (root / "results").exists()
 
 
+@pytest.mark.pipeline
+def test_numbers_given_with_config_are_numbers_and_a_bad_one_is_refused(tmp_path):
+    root = checkout(tmp_path / "piperobot")
+    # Snakemake hands the nested values over as text; they plan as numbers
+    jobs = planned_jobs(root, "--config", "model={h1: 0.2, h2: 5.0e-2, x0: -1}")
+    assert jobs["compute_workprecision"] == 1 and jobs["simulate_case"] == 4
+    result = snakemake(root, "-n", "--config", "model={h1: abc}", check=False)
+    lines = (result.stdout + result.stderr).strip().splitlines()
+    assert result.returncode != 0 and "Traceback" not in result.stderr
+    assert lines[-1] == "config error: model.h1: Input should be a valid number (got 'abc')"
+
+
 #: Configs whose dry runs the plan's job table must match rule by rule: every
 #: rule of the Snakefile has jobs in one of them, and none where the plan has none.
 JOB_CONFIGS = {
@@ -257,6 +269,26 @@ def test_the_latex_build_of_a_killed_run_is_cleaned(tmp_path, small_builds):
 
 
 @pytest.mark.pipeline
+def test_a_sweep_runs_in_a_chunk_job_and_its_rows_carry_their_parameters(small_builds, tmp_path):
+    root = built_copy(small_builds, tmp_path / "piperobot")
+    (root / "sweep.yaml").write_text(
+        NO_PDF + "cases:\n  sweep:\n    - {name: w, model: {omega: [0.5, 2.0]}, "
+        "steps_per_period: 40, method: [conventional, improved]}\n"
+    )
+    jobs = planned_jobs(root, "--configfile", "sweep.yaml")
+    assert jobs["simulate_chunk_0"] == 1 and "simulate_case" not in jobs
+    snakemake(root, "--configfile", "sweep.yaml")
+    metrics = pd.read_csv(root / "results" / "metrics.csv")
+    swept = metrics[metrics["case"].str.startswith("w-")]
+    assert swept["case"].tolist() == ["w-0000", "w-0001", "w-0002", "w-0003"]
+    assert swept["omega"].tolist() == [0.5, 0.5, 2.0, 2.0]
+    assert swept["method"].tolist() == ["conventional", "improved"] * 2
+    assert (swept["steps_per_period"] == 40).all() and (swept["n_steps"] > 0).all()
+    # a sweep is summarised by metrics.csv, not by rows of the long tables
+    assert "w-0000" not in (root / "results" / "tables" / "tables.tex").read_text()
+
+
+@pytest.mark.pipeline
 def test_a_new_case_is_a_config_edit(small_builds):
     root = small_builds[0]
     (root / "extra.yaml").write_text(NO_PDF + EXTRA_CASE)
@@ -268,9 +300,15 @@ def test_a_new_case_is_a_config_edit(small_builds):
         "plot_case": 1,
         "simulate_case": 1,
     }
-    snakemake(root, "--configfile", "extra.yaml")
+    built = snakemake(root, "--configfile", "extra.yaml")
     results = root / "results"
     assert (results / "simulations" / "n160-improved.parquet").is_file()
+    # the build's last line of its own says what it made, and why there is no PDF
+    said = [line for line in built.stderr.splitlines() if line.startswith("piperobot: done")]
+    assert said == [
+        "piperobot: done: no PDF (paper.pdf is never), results/metrics.csv; the HTML "
+        "report: snakemake --report results/report.html"
+    ]
     metrics = pd.read_csv(results / "metrics.csv")
     assert list(metrics.case)[-1] == "n160-improved"
     extra = metrics.set_index("case").loc["n160-improved"]
@@ -504,7 +542,8 @@ def test_timing_adds_the_timed_figure_and_the_paper_names_the_cpu(tmp_path, smal
         "make_tables": 1,
         "plot_workprecision": 1,
     }
-    snakemake(root, "--configfile", "timed.yaml")
+    built = snakemake(root, "--configfile", "timed.yaml")
+    assert "piperobot: done: results/paper/main.pdf, results/metrics.csv;" in built.stderr
     results = root / "results"
     assert (results / "figures" / "studies" / "workprecision-time.pdf").is_file()
     timings = pd.read_csv(results / "studies" / "workprecision" / "timings.csv")

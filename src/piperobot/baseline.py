@@ -17,10 +17,13 @@ from pathlib import Path
 import pandas as pd
 
 from piperobot.config_errors import short_repr
-from piperobot.metrics import METRIC_NAMES
+from piperobot.metrics import METRIC_NAMES, PARAMETER_COLUMNS
 
 #: Columns of a metrics table that hold numbers; every other column is text.
-NUMERIC_COLUMNS = (*METRIC_NAMES, "steps_per_period", "T")
+NUMERIC_COLUMNS = (*METRIC_NAMES, *(c for c in PARAMETER_COLUMNS if c != "method"))
+#: Columns that say what a case is, not what it scored: not compared, so that a
+#: baseline written before a table carried them compares the same.
+NOT_COMPARED = PARAMETER_COLUMNS
 #: Columns of the report of :func:`compare_metrics`.
 MOVED_COLUMNS = ["case", "metric", "baseline", "new", "difference"]
 
@@ -106,7 +109,8 @@ def compare_metrics(
         Relative and absolute tolerance for finite numbers. A missing value
         equals a missing one, NaN equals NaN and an infinity the same
         infinity; any other change from or to a non-finite value has moved.
-        Text (such as a ``method`` column) must match exactly.
+        Text must match exactly. The columns of :data:`NOT_COMPARED` (the
+        case's parameters) are left out: only metric columns are compared.
 
     Returns
     -------
@@ -117,7 +121,13 @@ def compare_metrics(
     """
     cases = list(dict.fromkeys([*baseline, *new]))
     names = list(
-        dict.fromkeys(name for table in (baseline, new) for row in table.values() for name in row)
+        dict.fromkeys(
+            name
+            for table in (baseline, new)
+            for row in table.values()
+            for name in row
+            if name not in NOT_COMPARED
+        )
     )
     moved = []
     for case in cases:

@@ -41,6 +41,28 @@ RUN_OPTIONS = {
 }
 
 
+#: What each model option is, in --help (the model is dimensionless).
+MODEL_HELP = {
+    "omega": "forcing frequency w",
+    "f": "forcing amplitude",
+    "h1": "friction coefficient h1 of backward motion and rest (2h = 2 h1 where x' <= 0)",
+    "h2": "friction coefficient h2 of forward motion (2h = 2 h2 where x' > 0)",
+    "x0": "initial displacement",
+    "v0": "initial velocity",
+}
+#: The one suffix the file of ``--out`` may have, by command.
+OUT_SUFFIXES = {
+    "simulate": ".parquet",
+    "exact": ".parquet",
+    "design": ".parquet",
+    "schema": ".json",
+}
+#: An option of one command that another spells differently: the hint of its error.
+CLOSE_OPTIONS = {
+    ("design", "--h2"): "--h-ratio (the map sets h2 = h_ratio * h1 at each point)",
+}
+
+
 class UsageError(Exception):
     """A bad command-line input; its message is the one line shown to the user."""
 
@@ -123,30 +145,43 @@ def build_parser() -> argparse.ArgumentParser:
         Spacing,
     )
 
-    parser = _Parser(prog="piperobot", description=__doc__.splitlines()[0])
+    # the module docstring's first line, without its reST markup
+    parser = _Parser(prog="piperobot", description=__doc__.splitlines()[0].replace("``", ""))
     parser.add_argument("--version", action="version", version=f"%(prog)s {version('piperobot')}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    parser.commands = {}  # type: ignore[attr-defined]
 
     def command(name: str, summary: str, description: str) -> argparse.ArgumentParser:
-        return commands.add_parser(name, help=summary, description=description)
+        sub = commands.add_parser(name, help=summary, description=description)
+        parser.commands[name] = sub  # type: ignore[attr-defined]
+        return sub
 
     def model_options(sub: argparse.ArgumentParser, names: Sequence[str]) -> None:
         for name in names:
             default = ModelParams.model_fields[name].default
             sub.add_argument(
-                f"--{name}", type=float, default=default, help=f"default {_shown(default)}"
+                f"--{name}",
+                type=float,
+                default=default,
+                help=f"{MODEL_HELP[name]} (default {_shown(default)})",
             )
 
     def out_option(sub: argparse.ArgumentParser, what: str) -> None:
         # a str, not a Path: Path("dir/") drops the slash that marks a folder
-        sub.add_argument("--out", required=True, metavar="FILE.parquet", help=f"{what} (required)")
+        sub.add_argument(
+            "--out",
+            required=True,
+            metavar="FILE.parquet",
+            help=f"{what}, a .parquet file (required)",
+        )
 
     simulate = command(
         "simulate",
         "integrate one case to a Parquet file",
-        "Integrate x'' + 2h x' = f sin(w t) with Newmark's average-acceleration scheme, "
-        "conventionally or with the reduced step at every zero of the velocity, and write "
-        "the samples (t, x, v, a, va, P, coef, crossing) to a Parquet file.",
+        "Integrate x'' + 2h x' = f sin(w t) (dimensionless; 2h = 2 h2 where x' > 0, 2 h1 "
+        "otherwise) with Newmark's average-acceleration scheme, conventionally or with the "
+        "reduced step at every zero of the velocity, and write the samples (t, x, v, a, va, "
+        "P, coef, crossing) to a Parquet file.",
     )
     step = simulate.add_mutually_exclusive_group(required=True)
     step.add_argument(
@@ -213,8 +248,9 @@ def build_parser() -> argparse.ArgumentParser:
     compare = command(
         "compare-metrics",
         "list metrics that moved from a baseline; exit 1 if any did",
-        "Compare two metrics tables by case and list every value that moved beyond "
-        "atol + rtol * |baseline|. Exit 0 nothing moved, 1 something moved, 2 bad input.",
+        "Compare two metrics tables by case and list every metric value that moved beyond "
+        "atol + rtol * |baseline| (the case's parameter columns, such as omega or method, "
+        "are not compared). Exit 0 nothing moved, 1 something moved, 2 bad input.",
     )
     compare.add_argument("new", metavar="NEW.csv", help="the table just made")
     compare.add_argument("baseline", metavar="BASELINE.csv", help="the committed table")
@@ -226,9 +262,9 @@ def build_parser() -> argparse.ArgumentParser:
         "compute a design map to a Parquet file",
         "Compute the design map outside Snakemake, as the pipeline does: at every (omega, "
         "h_ratio) point the exact steady drift and mean velocity, and for each method and "
-        "step size the drift over the last period with its relative error. Defaults are "
-        "those of studies.design. A progress bar goes to stderr when the work takes more "
-        "than a second and stderr is a terminal.",
+        "step size the drift over the last period with its relative error. The defaults "
+        "are those of config.yaml's studies.design (the paper's map). A progress bar goes "
+        "to stderr when the work takes more than a second and stderr is a terminal.",
     )
     study = DesignStudy()
     for flag, kind, default, metavar, what in (
@@ -314,6 +350,31 @@ def _model_values(args: argparse.Namespace, names: Sequence[str] | None = None) 
     from piperobot.config import ModelParams
 
     return {name: getattr(args, name) for name in names or list(ModelParams.model_fields)}
+
+
+def _unknown(parser: argparse.ArgumentParser, args: argparse.Namespace, words: list[str]) -> str:
+    """Say which words a command does not know, with the option a reader may have meant."""
+    message = f"unrecognized arguments: {' '.join(words)}"
+    given = next((w.split("=", 1)[0] for w in words if w.startswith("--")), None)
+    if given is None:
+        return message
+    if hint := CLOSE_OPTIONS.get((args.command, given)):
+        return f"{message}; did you mean {hint}?"
+    import difflib
+
+    known = parser.commands[args.command]._option_string_actions  # type: ignore[attr-defined]
+    close = difflib.get_close_matches(given, [o for o in known if o.startswith("--")], n=1)
+    return f"{message}; did you mean {close[0]}?" if close else message
+
+
+def _check_suffix(args: argparse.Namespace) -> None:
+    """Refuse an ``--out`` whose suffix is not that of the file the command writes."""
+    suffix = OUT_SUFFIXES.get(args.command)
+    out = getattr(args, "out", None)
+    if out is None or out.endswith(os.sep) or (os.path.exists(out) and not os.path.isfile(out)):
+        return  # a folder (the command's own check says so), or a device such as /dev/null
+    if suffix and not out.lower().endswith(suffix):
+        raise UsageError(f"--out: {out} does not end in {suffix}, the kind of file written here")
 
 
 def _checked_out(path: str) -> str:
@@ -416,7 +477,7 @@ def _run_check_config(args: argparse.Namespace) -> None:
 def _run_compare_metrics(args: argparse.Namespace) -> int:
     import math
 
-    from piperobot.baseline import TableError, compare_metrics, read_metrics_table
+    from piperobot.baseline import NOT_COMPARED, TableError, compare_metrics, read_metrics_table
 
     for name in ("rtol", "atol"):
         value = getattr(args, name)
@@ -430,6 +491,11 @@ def _run_compare_metrics(args: argparse.Namespace) -> int:
             raise UsageError(f"{label}: {error}") from None
     moved = compare_metrics(tables["NEW"], tables["BASELINE"], rtol=args.rtol, atol=args.atol)
     tolerance = f"rtol={args.rtol:g}, atol={args.atol:g}"
+    skipped = sorted(
+        {c for table in tables.values() for row in table.values() for c in row} & set(NOT_COMPARED)
+    )
+    if skipped:
+        print(f"metric columns compared; not the case's parameters ({', '.join(skipped)})")
     if moved.empty:
         print(f"no metric moved beyond {tolerance}")
         return 0
@@ -511,12 +577,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         signal.signal(signal.SIGINT, signal.default_int_handler)
         parser = build_parser()
         try:
-            args = parser.parse_args(argv)
+            args, unknown = parser.parse_known_args(argv)
         except SystemExit as stop:  # argparse has printed its one line (or --help)
             return int(stop.code or 0)
+        if unknown:
+            print(
+                f"piperobot {args.command}: error: {_unknown(parser, args, unknown)}",
+                file=sys.stderr,
+            )
+            return 2
         try:
             if sys.stdout is None:  # started with stdout closed (>&-)
                 raise UsageError("stdout is closed; nothing could be printed")
+            _check_suffix(args)
             status = COMMANDS[args.command](args) or 0
             sys.stdout.flush()
             return status

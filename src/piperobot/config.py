@@ -29,9 +29,10 @@ machine (so a config is valid everywhere or nowhere):
 
 from __future__ import annotations
 
+import itertools
 import math
 import re
-from typing import Annotated, Literal, get_args
+from typing import Annotated, Any, Literal, get_args
 
 from pydantic import (
     BaseModel,
@@ -290,6 +291,122 @@ class ExtraCase(StrictModel):
         return self
 
 
+class SweepRange(StrictModel):
+    """``num`` values from ``start`` to ``stop``, both included, evenly or in log spacing."""
+
+    start: FiniteFloat
+    stop: FiniteFloat
+    num: Annotated[int, Field(ge=1, le=MAX_CASES)]
+    spacing: Spacing = "linear"
+
+    @model_validator(mode="after")
+    def _ordered(self) -> SweepRange:
+        if self.num > 1 and self.stop == self.start:
+            raise ValueError(f"start and stop are both {self.start}: num must be 1")
+        if self.spacing == "log" and min(self.start, self.stop) <= 0:
+            raise ValueError("spacing log needs start and stop above 0")
+        return self
+
+    def values(self) -> list[float]:
+        """Return the range's values, ``start`` first."""
+        if self.num == 1:
+            return [self.start]
+        if self.spacing == "log":
+            ratio = math.log(self.stop / self.start)
+            return [self.start * math.exp(ratio * k / (self.num - 1)) for k in range(self.num)]
+        width = self.stop - self.start
+        return [self.start + width * k / (self.num - 1) for k in range(self.num)]
+
+
+#: A swept number: one value, a list of values, or a range.
+SweepNumbers = FiniteFloat | list[FiniteFloat] | SweepRange
+
+
+def _sweep_values(value: SweepNumbers | int | list | str | None) -> list | None:
+    """Return the values of one axis of a sweep (None where the axis is not given)."""
+    if value is None:
+        return None
+    if isinstance(value, SweepRange):
+        return value.values()
+    return list(value) if isinstance(value, list) else [value]
+
+
+class ModelSweep(StrictModel):
+    """The model values a sweep sets: each a number, a list or a range; unset ones inherited."""
+
+    omega: SweepNumbers | None = None
+    f: SweepNumbers | None = None
+    h1: SweepNumbers | None = None
+    h2: SweepNumbers | None = None
+    x0: SweepNumbers | None = None
+    v0: SweepNumbers | None = None
+
+
+class Sweep(StrictModel):
+    """A product of cases: every combination of the values of its axes, named ``<name>-0000`` on.
+
+    Axes, slowest first: the model's values (in the order omega, f, h1, h2,
+    x0, v0), ``steps_per_period`` or ``T``, ``method``, ``periods``. A sweep's
+    cases have no figures unless ``figures: true``, so that they run in the
+    chunk jobs.
+    """
+
+    name: CaseName
+    model: ModelSweep = ModelSweep()
+    steps_per_period: StepsPerPeriod | list[StepsPerPeriod] | None = None
+    T: SweepNumbers | None = None
+    method: Method | list[Method] = ["conventional", "improved"]
+    periods: SweepNumbers | None = None
+    figures: bool = False
+
+    @model_validator(mode="after")
+    def _bounded(self) -> Sweep:
+        _check_one_time_step(
+            None if self.steps_per_period is None else 1, None if self.T is None else 1.0
+        )
+        if any(len(values) == 0 for _, values in self.axes()):
+            empty = next(name for name, values in self.axes() if not values)
+            raise ValueError(f"{empty}: give at least one value")
+        if (size := self.size) > MAX_CASES:
+            product = " x ".join(str(len(v)) for _, v in self.axes())
+            raise ValueError(
+                f"{product} = {size:,} cases exceed the limit of {MAX_CASES:,}; sweep fewer values"
+            )
+        return self
+
+    def axes(self) -> list[tuple[str, list]]:
+        """Return the swept axes, slowest first, with their values (one-value axes too)."""
+        found = [
+            (f"model.{name}", values)
+            for name in ModelSweep.model_fields
+            if (values := _sweep_values(getattr(self.model, name))) is not None
+        ]
+        step = "steps_per_period" if self.steps_per_period is not None else "T"
+        found.append((step, _sweep_values(getattr(self, step)) or []))
+        found.append(("method", _sweep_values(self.method) or []))
+        if self.periods is not None:
+            found.append(("periods", _sweep_values(self.periods) or []))
+        return found
+
+    @property
+    def size(self) -> int:
+        """Number of cases of the sweep (the product of its axes' lengths)."""
+        return math.prod(len(values) for _, values in self.axes())
+
+    def ids(self) -> list[str]:
+        """Case ids: the name and a zero-padded index, ``omega-scan-0007``."""
+        width = max(4, len(str(self.size - 1)))
+        return [f"{self.name}-{k:0{width}d}" for k in range(self.size)]
+
+    def points(self) -> list[dict[str, Any]]:
+        """Each case's values by axis name (``model.omega``, ``method`` ...), in id order."""
+        names = [name for name, _ in self.axes()]
+        return [
+            dict(zip(names, combo, strict=True))
+            for combo in itertools.product(*(values for _, values in self.axes()))
+        ]
+
+
 class CaseList(StrictModel):
     """The cases of a pipeline run: a grid, then extra items.
 
@@ -300,24 +417,49 @@ class CaseList(StrictModel):
 
     grid: Grid = Grid()
     extra: list[ExtraCase] = []
+    sweep: list[Sweep] = []
     chunk_size: Annotated[int, Field(ge=1, le=MAX_CASES)] = 50
 
     @model_validator(mode="after")
     def _unique_ids(self) -> CaseList:
-        ids = self.ids()
-        if not ids:
+        # sizes first: a sweep's ids are not listed before the total is known to fit
+        total = len(self.grid_ids()) + len(self.extra) + sum(x.size for x in self.sweep)
+        if not total:
             raise ValueError("none given; add cases.grid values or cases.extra items")
-        if len(ids) > MAX_CASES:
-            raise ValueError(f"{len(ids)} cases exceed the limit of {MAX_CASES}")
-        repeated = sorted({i for i in ids if ids.count(i) > 1})
-        if repeated:
-            raise ValueError(f"case ids must be unique; repeated: {', '.join(repeated)}")
+        if total > MAX_CASES:
+            raise ValueError(f"{total:,} cases exceed the limit of {MAX_CASES:,}")
+        sources: dict[str, str] = {}
+        for case, source in zip(self.ids(), self.sources(), strict=True):
+            if case in sources:
+                first = sources[case]
+                hint = (
+                    f"; give {source} a name:"
+                    if source.startswith("cases.extra") and not first.startswith("cases.sweep")
+                    else ""
+                )
+                raise ValueError(f"case id {case} is both {first} and {source}{hint}")
+            sources[case] = source
         return self
 
     def ids(self) -> list[str]:
-        """Case ids in figure order: ``n<steps>-<method>`` or the item's name."""
+        """Case ids in figure order: ``n<steps>-<method>``, the item's name, the sweeps' ids."""
         extra = [x.name or case_id(x.steps_per_period or 0, x.method) for x in self.extra]
-        return self.grid_ids() + extra
+        return self.grid_ids() + extra + [i for sweep in self.sweep for i in sweep.ids()]
+
+    def sources(self) -> list[str]:
+        """Where each id of :meth:`ids` comes from, as a key path of the config."""
+        grid = [
+            f"cases.grid (steps_per_period {n}, method {m})"
+            for n in self.grid.steps_per_period
+            for m in self.grid.method
+        ]
+        extra = [f"cases.extra[{k}]" for k in range(len(self.extra))]
+        swept = [
+            f"cases.sweep[{k}] ({sweep.name})"
+            for k, sweep in enumerate(self.sweep)
+            for _ in range(sweep.size)
+        ]
+        return grid + extra + swept
 
     def grid_ids(self, steps_per_period: int | None = None) -> list[str]:
         """Ids of the grid's cases, in order; only those of one step size if given."""
@@ -610,6 +752,16 @@ class PipelineConfig(StrictModel):
                 model=model, steps_per_period=item.steps_per_period, T=item.T, method=item.method
             )
             cases.append((f"cases.extra[{k}]", values | settings))
+        for k, sweep in enumerate(self.cases.sweep):
+            for index, point in enumerate(sweep.points()):
+                model = self.model.model_dump() | {
+                    name.removeprefix("model."): value
+                    for name, value in point.items()
+                    if name.startswith("model.")
+                }
+                values = shared | dict(model=model, method=point["method"])
+                values |= {n: point[n] for n in ("steps_per_period", "T", "periods") if n in point}
+                cases.append((f"cases.sweep[{k}] ({sweep.ids()[index]})", values))
         built = []
         for where, values in cases:
             try:

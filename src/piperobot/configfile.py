@@ -11,6 +11,7 @@ nesting stops at :data:`MAX_DEPTH` levels.
 from __future__ import annotations
 
 import copy
+import math
 import re
 import sys
 from collections.abc import Iterable
@@ -114,6 +115,46 @@ def _check_nodes(root: yaml.Node) -> None:
                 todo.append((value_node, where, depth + 1))
         elif isinstance(node, yaml.SequenceNode):
             todo += [(item, f"{path}[{i}]", depth + 1) for i, item in enumerate(node.value)]
+
+
+#: YAML 1.2 core schema: the plain scalars that are not strings, by the type they resolve to.
+_CORE_SCALARS = (
+    (re.compile(r"~|null|Null|NULL"), lambda text: None),
+    (re.compile(r"true|True|TRUE"), lambda text: True),
+    (re.compile(r"false|False|FALSE"), lambda text: False),
+    (re.compile(r"[-+]?[0-9]+"), lambda text: int(text, 10)),
+    (re.compile(r"0o[0-7]+"), lambda text: int(text[2:], 8)),
+    (re.compile(r"0x[0-9a-fA-F]+"), lambda text: int(text[2:], 16)),
+    (
+        re.compile(r"[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"),
+        float,
+    ),
+    # Python writes these without YAML's dot: -.inf as -inf
+    (re.compile(r"[-+]?\.(?:inf|Inf|INF)"), lambda text: float(text.replace(".", ""))),
+    (re.compile(r"\.(?:nan|NaN|NAN)"), lambda text: math.nan),
+)
+
+
+def retype_cli_values(value):
+    """Type the text that ``snakemake --config`` hands over, by YAML 1.2 core resolution.
+
+    Snakemake parses a top-level ``--config key=value`` itself, but reads a
+    nested mapping (``model='{h1: 0.2}'``) with YAML's base loader, which
+    leaves every scalar a string. Each string, at any depth, that the core
+    schema resolves to a number, a boolean or null becomes that value
+    (``0.2``, ``1.0e-1``, ``-5``, ``0x1f``, ``true``); every other string
+    stays text. Quoting on the command line is gone by then: ``'007'``
+    arrives as the integer 7.
+    """
+    if isinstance(value, dict):
+        return {key: retype_cli_values(item) for key, item in value.items()}
+    if isinstance(value, list):
+        return [retype_cli_values(item) for item in value]
+    if isinstance(value, str):
+        for pattern, convert in _CORE_SCALARS:
+            if pattern.fullmatch(value):
+                return convert(value)
+    return value
 
 
 def merge_config(base: dict, override: dict) -> dict:

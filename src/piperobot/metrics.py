@@ -234,7 +234,54 @@ def errors_in_time(samples: pd.DataFrame, exact: ExactSolution) -> pd.DataFrame:
     )
 
 
-def metrics_frame(rows: dict[str, dict]) -> pd.DataFrame:
-    """One row per case: column ``case``, then :data:`METRIC_NAMES`."""
+#: What a case is, in the columns of a metrics table before its metrics.
+PARAMETER_COLUMNS = (
+    "omega",
+    "f",
+    "h1",
+    "h2",
+    "x0",
+    "v0",
+    "T",
+    "steps_per_period",
+    "method",
+    "periods",
+)
+
+
+def case_parameters(case: Case) -> dict[str, float | int | str | None]:
+    """Return the model, step, method and duration of a case, by :data:`PARAMETER_COLUMNS`.
+
+    ``steps_per_period`` is None for a case given by its time step ``T``.
+    """
+    p = case.model
+    return {
+        "omega": p.omega,
+        "f": p.f,
+        "h1": p.h1,
+        "h2": p.h2,
+        "x0": p.x0,
+        "v0": p.v0,
+        "T": case.time_step,
+        "steps_per_period": case.steps_per_period,
+        "method": case.method,
+        "periods": case.periods,
+    }
+
+
+def metrics_frame(rows: dict[str, dict], cases: dict[str, Case] | None = None) -> pd.DataFrame:
+    """One row per case: column ``case``, the case's parameters if ``cases`` is given, the metrics.
+
+    With ``cases``, :data:`PARAMETER_COLUMNS` (:func:`case_parameters`)
+    come between ``case`` and :data:`METRIC_NAMES`, so that a sweep's rows
+    say what each case was.
+    """
     frame = pd.DataFrame.from_dict(rows, orient="index", columns=list(METRIC_NAMES))
-    return frame.rename_axis("case").reset_index()
+    frame = frame.rename_axis("case").reset_index()
+    if cases is None:
+        return frame
+    parameters = pd.DataFrame(
+        [case_parameters(cases[case]) for case in frame["case"]], columns=list(PARAMETER_COLUMNS)
+    )
+    parameters["steps_per_period"] = parameters["steps_per_period"].astype("Int64")
+    return pd.concat([frame[["case"]], parameters, frame[list(METRIC_NAMES)]], axis=1)

@@ -150,9 +150,15 @@ class Plan:
         self.cases = config.case_list()
         cases = config.cases
         self.grid_cases = cases.grid_ids()
-        figure_flags = [cases.grid.figures] * len(self.grid_cases) + [
-            x.figures for x in cases.extra
-        ]
+        figure_flags = (
+            [cases.grid.figures] * len(self.grid_cases)
+            + [x.figures for x in cases.extra]
+            + [sweep.figures for sweep in cases.sweep for _ in range(sweep.size)]
+        )
+        swept = {i for sweep in cases.sweep if not sweep.figures for i in sweep.ids()}
+        # a sweep without figures is summarised by metrics.csv, not by rows of the
+        # paper's long tables
+        self.tabled = [i for i in self.cases if i not in swept]
         flagged = list(zip(self.cases, figure_flags, strict=True))
         self.drawn = [i for i, drawn in flagged if drawn]
         quiet = [i for i, drawn in flagged if not drawn]

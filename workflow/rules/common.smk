@@ -14,7 +14,11 @@ os.environ["PYTHONPATH"] = str(SRC)
 
 from piperobot import outputs  # noqa: E402
 from piperobot.config import CASE_PATTERN, ConfigError  # noqa: E402
-from piperobot.configfile import merge_config, read_config_files  # noqa: E402
+from piperobot.configfile import (  # noqa: E402
+    merge_config,
+    read_config_files,
+    retype_cli_values,
+)
 from piperobot.environment import environment_id  # noqa: E402
 from piperobot.imports import code_files  # noqa: E402
 from piperobot.plan import NO_TEX_NOTE, TEX_HINT, builds_pdf, load_plan  # noqa: E402
@@ -27,7 +31,8 @@ def _config_values():
     string there) and keeping the last of two equal keys; the values are
     taken from a strict re-read instead (YAML 1.2 numbers, repeated keys
     refused): the workflow's ``configfile:`` first, then each --configfile,
-    then the values given with --config, which stay Snakemake's.
+    then the values given with --config, Snakemake's, with the text of
+    nested ones typed by YAML 1.2 (``retype_cli_values``).
     """
     cli = [Path(f) for f in workflow.overwrite_configfiles]
     given = {p.absolute() for p in cli}
@@ -37,7 +42,8 @@ def _config_values():
         else [Path(f) for f in workflow.configfiles if Path(f).absolute() not in given]
     )
     values = read_config_files(dict.fromkeys([*directive, *cli]))
-    return merge_config(values, copy.deepcopy(dict(workflow.config_settings.config)))
+    typed = retype_cli_values(copy.deepcopy(dict(workflow.config_settings.config)))
+    return merge_config(values, typed)
 
 
 def _load_plan():
@@ -191,6 +197,20 @@ def _builds_pdf():
 
 
 BUILDS_PDF = _builds_pdf()
+
+
+def build_summary():
+    """The last line of a finished build: the PDF (or why there is none), the metrics, the report."""
+    if BUILDS_PDF:
+        pdf = outputs.PAPER_PDF
+    elif SETTINGS.paper.pdf == "never":
+        pdf = "no PDF (paper.pdf is never)"
+    else:
+        pdf = "no PDF (latexmk is not installed)"
+    return (
+        f"piperobot: done: {pdf}, {outputs.METRICS_TABLE}; the HTML report: "
+        f"snakemake --report {outputs.RESULTS}/report.html"
+    )
 
 
 def pdf_planned(wildcards):

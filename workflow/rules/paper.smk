@@ -17,6 +17,7 @@ rule make_tables:
     params:
         environment=ENVIRONMENT,
         cases={case_id: case.model_dump_json() for case_id, case in CASES.items()},
+        tabled=PLAN.tabled,
         # the three values of piperobot.plan.PaperFigures, which numbers the figures
         drawn=PLAN.figures.drawn,
         grid_steps=PLAN.figures.grid_steps,

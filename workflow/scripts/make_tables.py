@@ -16,12 +16,16 @@ with job_log(snakemake.log[0], "make_tables") as log:
         i: read_input_metrics(path) for i, path in zip(cases, snakemake.input.metrics, strict=True)
     }
     model = ModelParams.model_validate_json(params.model)
-    metrics = metrics_frame(rows)
-    write_text(metrics.to_csv(index=False), snakemake.output.csv)
+    write_text(metrics_frame(rows, cases).to_csv(index=False), snakemake.output.csv)
+    # the long tables hold the cases that are not a sweep's
+    tabled = {i: cases[i] for i in params.tabled}
+    metrics = metrics_frame({i: rows[i] for i in tabled})
     figures = PaperFigures(list(params.drawn), list(params.grid_steps), bool(params.timed))
     numbers = figures.numbers
     switches = first_switch_times(model)
-    texts = case_texts(metrics, cases, model, figures.drawn, switches, params.environment, numbers)
+    texts = case_texts(
+        metrics, tabled, model, figures.drawn, switches, params.environment, numbers
+    )
     texts["studyfigures"] = study_figures_tex(
         figures.grid_steps, figures.has_grid, figures.timed, numbers
     )

@@ -81,11 +81,16 @@ def _scientific(text: str) -> str:
 def step_label(case: Case) -> str:
     r"""``$2\pi/40$`` or ``$0.05$``: the time step T of a case.
 
-    ``steps_per_period`` N gives T = 2 pi / (N omega): ``$2\pi/120$`` for N =
-    40 at omega = 3 (N omega to six significant digits).
+    ``steps_per_period`` N gives T = 2 pi / (N omega), written with both
+    numbers where omega is not 1 (``$2\pi/(40\,\omega)$, $\omega = 3$`` would
+    hide N; ``$2\pi/(40 \times 3)$`` shows it), so that a reader sees the
+    steps per period: ``$2\pi/40$`` at omega = 1.
     """
     if case.steps_per_period is not None:
-        return rf"$2\pi/{case.steps_per_period * case.model.omega:.6g}$"
+        omega = case.model.omega
+        if omega == 1.0:
+            return rf"$2\pi/{case.steps_per_period}$"
+        return rf"$2\pi/({case.steps_per_period} \times {omega:.6g})$"
     return rf"${case.T:g}$"
 
 
