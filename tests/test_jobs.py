@@ -10,6 +10,8 @@ from clirun import run_cli
 
 from piperobot.config import Case
 from piperobot.jobs import InputError, job_log, read_input_metrics, read_input_samples
+from piperobot.metrics import PARAMETER_COLUMNS, compute_metrics, metrics_json
+from piperobot.numerics.methods import simulate
 
 TINY_PAPER = r"""\documentclass{article}
 \begin{document}
@@ -126,3 +128,27 @@ def test_hand_edited_or_broken_metrics_files_are_refused_naming_the_file(tmp_pat
         with pytest.raises(InputError) as refused:
             read_input_metrics(path)
         assert str(path) in str(refused.value) and "\n" not in str(refused.value), text
+
+
+def test_a_metrics_file_says_what_it_scored_and_is_refused_for_another_case(tmp_path):
+    case = Case(steps_per_period=40, method="improved", periods=2)
+    metrics = compute_metrics(simulate(case), case)
+    text = metrics_json(metrics, case)
+    written = json.loads(text)
+    # the parameters first, then the metrics
+    assert list(written)[: len(PARAMETER_COLUMNS)] == list(PARAMETER_COLUMNS)
+    assert written["steps_per_period"] == 40 and written["method"] == "improved"
+    path = tmp_path / "n40-improved.json"
+    path.write_text(text)
+    assert read_input_metrics(path, case) == read_input_metrics(path)
+    assert set(read_input_metrics(path, case)) == set(metrics)
+    other = Case(steps_per_period=80, method="improved", periods=2)
+    with pytest.raises(InputError) as refused:
+        read_input_metrics(path, other)
+    said = str(refused.value)
+    # the first parameter that differs: T, 2 pi / 40 against 2 pi / 80
+    assert f"it was computed for another case: T {case.time_step!r} (this case: " in said
+    assert str(path) in said
+    # a file written before the metrics carried the parameters is still read
+    path.write_text(metrics_json(metrics))
+    assert read_input_metrics(path, other) == read_input_metrics(path)

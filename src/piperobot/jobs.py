@@ -114,24 +114,41 @@ def read_input_table(path: str | Path, description: str) -> pd.DataFrame:
     return frame
 
 
-def read_input_metrics(path: str | Path) -> dict:
+def read_input_metrics(path: str | Path, case: Case | None = None) -> dict:
     """Read a metrics file that an earlier job wrote, checked against :class:`CaseMetrics`.
+
+    The case's parameters a file carries before its metrics
+    (:data:`piperobot.metrics.PARAMETER_COLUMNS`) must be those of ``case``
+    when it is given; the metrics are returned without them.
 
     Raises
     ------
     InputError
         Naming the file and what is wrong: not UTF-8 JSON, a key given twice,
-        an unknown or missing metric, a value of the wrong type or sign.
+        an unknown or missing metric, a value of the wrong type or sign, the
+        parameters of another case.
     """
     from pydantic import ValidationError
 
     from piperobot.config_errors import format_validation_error
-    from piperobot.metrics import CaseMetrics
+    from piperobot.metrics import PARAMETER_COLUMNS, CaseMetrics, case_parameters
 
     try:
         values = json.loads(Path(path).read_text(encoding="utf-8"), object_pairs_hook=_unique)
     except (OSError, UnicodeDecodeError, ValueError) as error:
         _refuse(path, f"not a metrics file: {' '.join(str(error).split())[:120]}")
+    if isinstance(values, dict):
+        given = {k: values.pop(k) for k in PARAMETER_COLUMNS if k in values}
+        if case is not None and given:
+            expected = case_parameters(case)
+            wrong = [k for k, v in given.items() if v != expected[k]]
+            if wrong:
+                k = wrong[0]
+                _refuse(
+                    path,
+                    f"it was computed for another case: {k} {given[k]!r} (this case: "
+                    f"{expected[k]!r})",
+                )
     try:
         return CaseMetrics.model_validate(values).model_dump()
     except ValidationError as error:

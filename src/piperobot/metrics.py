@@ -213,10 +213,15 @@ def _nearest_distance(times: np.ndarray, reference: np.ndarray) -> float:
     return float(np.max(nearest))
 
 
-def metrics_json(values: dict[str, float | int]) -> str:
-    """Metrics as a JSON object; NaN and infinities become ``null`` (valid JSON)."""
+def metrics_json(values: dict[str, float | int], case: Case | None = None) -> str:
+    """Metrics as a JSON object; NaN and infinities become ``null`` (valid JSON).
+
+    With ``case``, its parameters (:func:`case_parameters`) come first, so
+    that a metrics file says what it scored.
+    """
+    shown = ({} if case is None else case_parameters(case)) | values
     clean = {
-        k: None if isinstance(v, float) and not math.isfinite(v) else v for k, v in values.items()
+        k: None if isinstance(v, float) and not math.isfinite(v) else v for k, v in shown.items()
     }
     return json.dumps(clean, indent=1, allow_nan=False) + "\n"
 

@@ -9,5 +9,5 @@ with job_log(snakemake.log[0], f"compute_metrics {snakemake.wildcards.case}") as
     case = Case.model_validate_json(snakemake.params.case)
     samples = read_input_samples(snakemake.input.samples, case)
     metrics = compute_metrics(samples, case)
-    write_text(metrics_json(metrics), snakemake.output.metrics)
+    write_text(metrics_json(metrics, case), snakemake.output.metrics)
     log.info("%s: %s", snakemake.wildcards.case, metrics)

@@ -13,7 +13,8 @@ with job_log(snakemake.log[0], "make_tables") as log:
     params = snakemake.params
     cases = {i: Case.model_validate_json(text) for i, text in params.cases.items()}
     rows = {
-        i: read_input_metrics(path) for i, path in zip(cases, snakemake.input.metrics, strict=True)
+        i: read_input_metrics(path, cases[i])
+        for i, path in zip(cases, snakemake.input.metrics, strict=True)
     }
     model = ModelParams.model_validate_json(params.model)
     write_text(metrics_frame(rows, cases).to_csv(index=False), snakemake.output.csv)

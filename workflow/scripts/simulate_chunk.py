@@ -13,5 +13,5 @@ with job_log(snakemake.log[0], f"simulate_chunk {snakemake.params.chunk}") as lo
     ids = snakemake.params.ids
     for k, samples, metrics in simulate_and_score(cases, ids=ids):
         write_samples(samples, cases[k], out.samples[k])
-        write_text(metrics_json(metrics), out.metrics[k])
+        write_text(metrics_json(metrics, cases[k]), out.metrics[k])
         log.info("%s: %d samples, %s", ids[k], len(samples), metrics)
