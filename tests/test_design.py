@@ -279,3 +279,31 @@ def test_progress_counts_the_steps_of_one_unsplit_run_and_changes_no_row(model):
     assert {t for _, t in calls} == {total} and calls[-1] == (total, total)
     done = [d for d, _ in calls]
     assert done == sorted(done) and len(done) >= runs * (total // runs // 256)
+
+
+def test_weak_advantage_lists_the_stretches_where_the_factor_is_below_the_threshold():
+    from piperobot.studies.design import weak_advantage
+
+    omega = [0.5, 1.0, 1.5, 2.0, 2.5]
+    conventional = [-0.02, -0.011, -0.012, -0.03, -0.013]
+    improved = [-0.01, -0.01, -0.01, -0.01, -0.01]
+    rows = [
+        {
+            "forcing": "constant",
+            "steps_per_period": 40,
+            "h_ratio": 0.1,
+            "omega": w,
+            "method": m,
+            "drift_rel_error": e,
+        }
+        for m, errors in (("conventional", conventional), ("improved", improved))
+        for w, e in zip(omega, errors, strict=True)
+    ]
+    weak = weak_advantage(pd.DataFrame(rows))
+    # factors 2, 1.1, 1.2, 3, 1.3: two stretches below 1.5
+    assert weak[["omega_from", "omega_to", "points"]].values.tolist() == [
+        [1.0, 1.5, 2],
+        [2.5, 2.5, 1],
+    ]
+    assert weak["smallest_factor"].tolist() == pytest.approx([1.1, 1.3])
+    assert weak["omega_at_smallest"].tolist() == [1.0, 2.5]

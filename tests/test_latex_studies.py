@@ -26,7 +26,7 @@ from piperobot.latex.studies import (
 )
 from piperobot.outputs import figure_numbers, study_figure_names
 from piperobot.studies.convergence import convergence_errors, observed_orders
-from piperobot.studies.design import design_findings
+from piperobot.studies.design import WEAK_COLUMNS, design_findings
 from piperobot.studies.sensitivity import RATIO_METRICS, sensitivity_summary
 from piperobot.studies.workprecision import newmark_targets, target_winners
 
@@ -314,6 +314,18 @@ def test_design_macros_quote_the_refined_maxima_and_the_signs():
     assert values["design", "spacing"] == "0"  # logarithmically
     # no largest error lies on the map's edge (omega 0.1 or 5)
     assert values["design", "edge_count"] == "0"
+    # a stretch of 3 of the map's 400 x 1 constant-forcing points where the factor is 1.2
+    weak = pd.DataFrame(
+        [
+            ["constant", 40, 0.1, 1.0, 1.1, 3, 1.2, 1.05],
+            ["unbalance", 40, 0.1, 1.0, 1.1, 3, 1.2, 1.05],
+        ],
+        columns=WEAK_COLUMNS,
+    )
+    summary = _summary(signs, ["falls", "rises"]) | {"weak": weak}
+    values = design_macros(summary, np.array([1.0]), study)
+    assert values["design", "weak_count"] == "1" and values["design", "weak_smallest"] == "1.20"
+    assert values["design", "weak_share"] == f"{100 * 3 / (400 * 4):.3g}"
 
 
 def test_a_largest_error_on_the_maps_edge_is_named_with_its_2_h1_t():

@@ -61,6 +61,7 @@ STUDY_OUTPUTS = {
     "summarise_design": {
         "largest": study_file("design", "largest-errors.csv"),
         "offsets": study_file("design", "switch-offsets.csv"),
+        "weak": study_file("design", "weak-advantage.csv"),
         "macros": study_file("design", "macros.tex"),
     },
 }

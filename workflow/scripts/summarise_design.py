@@ -15,6 +15,7 @@ with job_log(snakemake.log[0], "summarise_design") as log:
     out = snakemake.output
     write_text(summary["largest"].to_csv(index=False), out.largest)
     write_text(summary["offsets"].to_csv(index=False), out.offsets)
+    write_text(summary["weak"].to_csv(index=False), out.weak)
     values = design_macros(summary, quasi_static_ratios(table), study, model.h1)
     write_text(macros_tex(values, "Numbers of the design map"), out.macros)
     log.info("largest errors, refined:\n%s", summary["largest"].to_string(index=False))

@@ -30,6 +30,7 @@ from piperobot.studies.design import (
     REFINE_CANDIDATES,
     REFINE_POINTS,
     REFINE_ROUNDS,
+    WEAK_ADVANTAGE,
     DesignFindings,
     design_findings,
 )
@@ -710,7 +711,10 @@ def design_macros(
     switch passes a step end across the map); ``edge_count`` and ``edge``,
     the largest errors that lie on the map's edge in omega, each with
     2 h1 T there (``h1``, the model's), and ``edge_oscillates`` (1 where
-    2 h1 T > 2 at each of them, else 0); ``qs_lowest`` and
+    2 h1 T > 2 at each of them, else 0); ``weak_count``, ``weak_share``,
+    ``weak_smallest`` and ``weak_smallest_where`` (the stretches of omega
+    where the conventional over improved drift error is below
+    ``weak_threshold``, at constant forcing); ``qs_lowest`` and
     ``qs_highest``, the smallest and largest ratio of the exact mean
     velocity at the lowest omega to its quasi-static limit (constant
     forcing) over the h_ratio values.
@@ -784,6 +788,7 @@ def design_macros(
             for row in edge
         ]
     )
+    values |= _weak_macros(summary.get("weak"), study)
     values["design", "half_shift"] = format_number(100.0 * found.half_shift, "num3")
     if found.unbalance_same is not None:
         values["design", "unbalance_same"] = "1" if found.unbalance_same else "0"
@@ -813,6 +818,30 @@ def design_macros(
             values["design", f"wraps_{phase}_n{n}"] = str(count)
     values["design", "qs_lowest"] = format_number(float(np.min(quasi_static)), "num3")
     values["design", "qs_highest"] = format_number(float(np.max(quasi_static)), "num3")
+    return values
+
+
+def _weak_macros(weak: pd.DataFrame | None, study: DesignStudy) -> dict[tuple[str, str], str]:
+    """Where the improved method's advantage is below 1.5, at constant forcing (or the first)."""
+    if weak is None:
+        return {("design", "weak_count"): "0"}
+    forcing = "constant" if "constant" in study.forcing else study.forcing[0]
+    part = weak[weak["forcing"] == forcing]
+    values = {
+        ("design", "weak_count"): str(len(part)),
+        ("design", "weak_threshold"): format_number(WEAK_ADVANTAGE, "num"),
+        ("design", "weak_share"): format_number(
+            100.0 * part["points"].sum() / (study.n_points * len(study.steps_per_period)), "num3"
+        ),
+    }
+    if len(part):
+        row = part.loc[part["smallest_factor"].idxmin()]
+        values["design", "weak_smallest"] = format_number(float(row["smallest_factor"]), "num3")
+        values["design", "weak_smallest_where"] = (
+            rf"$N = {int(row['steps_per_period'])}$, "
+            rf"$h_2/h_1 = {format_number(float(row['h_ratio']), 'num3')}$, "
+            rf"$\omega = {format_number(float(row['omega_at_smallest']), 'num3')}$"
+        )
     return values
 
 

@@ -619,6 +619,64 @@ def sign_changes(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=[*keys, "omega"])
 
 
+#: Below this factor (conventional over improved drift error) the advantage is weak.
+WEAK_ADVANTAGE = 1.5
+#: Columns of :func:`weak_advantage`.
+WEAK_COLUMNS = (
+    "forcing",
+    "steps_per_period",
+    "h_ratio",
+    "omega_from",
+    "omega_to",
+    "points",
+    "smallest_factor",
+    "omega_at_smallest",
+)
+
+
+def weak_advantage(table: pd.DataFrame, threshold: float = WEAK_ADVANTAGE) -> pd.DataFrame:
+    """Where the improved method's advantage in the drift falls below ``threshold``.
+
+    The factor at a grid point is |conventional drift error| / |improved
+    drift error| at the same forcing, step and friction ratio.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per stretch of consecutive grid frequencies where the factor
+        is below ``threshold`` (:data:`WEAK_COLUMNS`): its first and last
+        frequency, the number of grid points, and the smallest factor in it
+        and where.
+    """
+    rows = []
+    keys = ["forcing", "steps_per_period", "h_ratio"]
+    both = table.pivot_table(
+        index=[*keys, "omega"], columns="method", values="drift_rel_error", sort=True
+    )
+    if not {"conventional", "improved"} <= set(both.columns):
+        return pd.DataFrame(columns=list(WEAK_COLUMNS))
+    factor = (both["conventional"].abs() / both["improved"].abs()).rename("factor")
+    for key, series in factor.groupby(level=keys, sort=False):
+        omega = series.index.get_level_values("omega").to_numpy()
+        values = series.to_numpy()
+        weak = values < threshold
+        # the starts and ends of the runs of weak points
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], weak.astype(int), [0]])))
+        for start, stop in zip(edges[::2], edges[1::2], strict=True):
+            k = start + int(np.argmin(values[start:stop]))
+            rows.append(
+                dict(zip(keys, key, strict=True))
+                | {
+                    "omega_from": float(omega[start]),
+                    "omega_to": float(omega[stop - 1]),
+                    "points": int(stop - start),
+                    "smallest_factor": float(values[k]),
+                    "omega_at_smallest": float(omega[k]),
+                }
+            )
+    return pd.DataFrame(rows, columns=list(WEAK_COLUMNS))
+
+
 def every_other_frequency(table: pd.DataFrame) -> pd.DataFrame:
     """Keep the rows of the map at every other frequency of its grid (the first one kept)."""
     omegas = np.sort(table["omega"].unique())
@@ -638,7 +696,8 @@ def design_summary(
         the grid with half the frequencies), ``offsets``
         (:func:`switch_offsets` at the model's own h2/h1 where the map has
         it, else at its first friction ratio), ``trends``
-        (:func:`velocity_trends`) and ``signs`` (:func:`sign_changes`).
+        (:func:`velocity_trends`), ``signs`` (:func:`sign_changes`) and
+        ``weak`` (:func:`weak_advantage`).
     """
     own = model.h2 / model.h1 if model.h1 else math.nan
     ratio = own if own in study.h_ratio else study.h_ratio[0]
@@ -651,6 +710,7 @@ def design_summary(
         "offsets": switch_offsets(table, study, model, ratio),
         "trends": velocity_trends(table),
         "signs": sign_changes(table),
+        "weak": weak_advantage(table),
     }
 
 
