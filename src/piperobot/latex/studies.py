@@ -769,23 +769,19 @@ def design_macros(
     # a largest error on the map's edge: at the lowest omega the step is
     # longest, and where 2 h1 T > 2 Newmark's damping factor turns negative
     edge = [
-        row
+        (row, 2 * h1 * 2 * math.pi / (row.steps_per_period * row.omega))
         for row in found.shown.itertuples()
         if math.isclose(row.omega, study.omega.start) or math.isclose(row.omega, study.omega.stop)
     ]
     values["design", "edge_count"] = str(len(edge))
     # 1 where every such point has 2 h1 T > 2, where the text's explanation holds
-    values["design", "edge_oscillates"] = (
-        "1"
-        if all(2 * h1 * 2 * math.pi / (r.steps_per_period * r.omega) > 2 for r in edge)
-        else "0"
-    )
+    values["design", "edge_oscillates"] = "1" if all(damping > 2 for _, damping in edge) else "0"
     values["design", "edge"] = _words(
         [
             rf"{row.method}, $N = {row.steps_per_period}$, "
             rf"$\omega = {format_number(row.omega, 'num3')}$, where $2h_1T = "
-            rf"{format_number(2 * h1 * 2 * math.pi / (row.steps_per_period * row.omega), 'num3')}$"
-            for row in edge
+            rf"{format_number(damping, 'num3')}$"
+            for row, damping in edge
         ]
     )
     values |= _weak_macros(summary.get("weak"), study)

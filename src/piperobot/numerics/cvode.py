@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from piperobot.config import ModelParams
-from piperobot.numerics.ivp import IvpRun, rest_direction
-from piperobot.numerics.model import forcing, moves_forward, phase_coefficients
+from piperobot.numerics.ivp import IvpRun, segment_coefficient
+from piperobot.numerics.model import forcing
 
 #: CVODE's linear multistep methods, by the name the study gives them.
 CVODE_METHODS = ("Adams", "BDF")
@@ -68,7 +68,7 @@ def cvode_solve(p: ModelParams, t_end: float, method: str, rtol: float, atol: fl
     """Integrate eqs (1)-(2) on ``[0, t_end]`` with CVODE, restarting at each root of v.
 
     Each segment holds one coefficient, chosen from the state at its start by
-    :func:`piperobot.numerics.model.moves_forward` (law (4); at rest with no
+    :func:`piperobot.numerics.ivp.segment_coefficient` (law (4); at rest with no
     acceleration, the sign of the forcing's derivative), and ends at a root
     of v, where the next starts from CVODE's state with v set to exactly 0.
     CVODE does not report a root at the initial time of an integration, so
@@ -109,9 +109,7 @@ def cvode_solve(p: ModelParams, t_end: float, method: str, rtol: float, atol: fl
     coefficients: list[float] = []
     nfev = njev = 0
     while True:
-        v_start = y0[1] if y0[1] != 0.0 else rest_direction(p, t0)
-        forward = moves_forward(v_start, p.f, p.omega, t0)
-        coefficient = phase_coefficients(p.h1, p.h2)[0 if forward else 1]
+        coefficient = segment_coefficient(p, t0, y0[1])
         coefficients.append(coefficient)
         solver = _solver(p, method, rtol, atol, coefficient, counts)
         result = solver.solve(np.array([t0, t_end]), np.array(y0))

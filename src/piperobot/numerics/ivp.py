@@ -86,6 +86,17 @@ def rest_direction(p: ModelParams, t: float) -> float:
     return float(_rest_direction(p.f, p.omega, t))
 
 
+def segment_coefficient(p: ModelParams, t0: float, v0: float) -> float:
+    """Return the coefficient 2h of a segment that starts at ``t0`` with velocity ``v0``.
+
+    Law (4) by :func:`piperobot.numerics.model.moves_forward`: the sign of
+    v0, or at rest the direction the velocity takes next; the rule of every
+    event-located restart, for ``solve_ivp`` and CVODE alike.
+    """
+    forward = moves_forward(v0, p.f, p.omega, t0)
+    return phase_coefficients(p.h1, p.h2)[0 if forward else 1]
+
+
 def ivp_solve(
     p: ModelParams, t_end: float, solver: str, rtol: float, atol: float, events: bool = True
 ) -> IvpRun:
@@ -156,8 +167,7 @@ def ivp_solve(
         event, coefficient = None, None
         if events:
             start = y0[1] if y0[1] != 0.0 else rest_direction(p, t0)
-            forward = moves_forward(y0[1], p.f, p.omega, t0)
-            coefficient = phase_coefficients(p.h1, p.h2)[0 if forward else 1]
+            coefficient = segment_coefficient(p, t0, y0[1])
             event = _counted_event(counts, t0, start)
         coefficients.append(math.nan if coefficient is None else coefficient)
         sol = solve_ivp(

@@ -211,12 +211,14 @@ def score_setting(
     periods: float,
     exact: ExactSolution,
     grid: np.ndarray,
+    x_grid: np.ndarray,
 ) -> dict:
     """Score one setting's raw output: its row of the cost frame (:data:`COST_COLUMNS`).
 
     ``grid`` is the common grid of times (:func:`piperobot.metrics.common_grid`)
-    on which ``max_abs_x_error`` is taken; ``max_abs_x_error_points`` is the
-    same at the method's own output points.
+    on which ``max_abs_x_error`` is taken, against ``x_grid``, the exact
+    displacement there; ``max_abs_x_error_points`` is the same at the
+    method's own output points.
 
     A batch row takes max_abs_x_error, the switch-time error and the counts
     from the single-case run of its case: the batch solver reproduces that
@@ -232,7 +234,6 @@ def score_setting(
     adaptive = setting.integrator in ADAPTIVE
     row["setting"] = "rtol" if adaptive else "steps_per_period"
     row["drift_exact"] = drift_exact
-    x_grid = exact(grid)[0]
     if adaptive:
         x_exact = exact(output.t)[0]
         if setting.events:
@@ -333,9 +334,12 @@ def workprecision_cost(
     """
     exact = solve_exact(model, study.periods * model.period)
     grid = common_grid(exact, study.periods * model.period, study.grid_points)
+    x_grid = exact(grid)[0]
     settings = workprecision_settings(study) if settings is None else settings
     rows = [
-        score_setting(s, run_setting(s, model, study.periods), model, study.periods, exact, grid)
+        score_setting(
+            s, run_setting(s, model, study.periods), model, study.periods, exact, grid, x_grid
+        )
         for s in settings
     ]
     return pd.DataFrame(rows, columns=list(COST_COLUMNS))
