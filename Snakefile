@@ -25,13 +25,15 @@ report: "workflow/report/workflow.rst"
 
 # the last line of a build says what it made; a failed job's own line is above
 onsuccess:
+    if stale := stale_line():
+        print(stale, file=sys.stderr)
     print(build_summary(), file=sys.stderr)
 
 
 onerror:
     print(
         "piperobot: the build stopped; each failed job's line is above, its log under "
-        f"{outputs.RESULTS}/logs/",
+        f"{OUT}/logs/",
         file=sys.stderr,
     )
 
@@ -49,6 +51,7 @@ localrules:
     plot_errors,
     plot_force_residuals,
     plot_convergence,
+    plot_sweep,
 
 
 rule all:
@@ -58,6 +61,7 @@ rule all:
         expand(rules.compute_metrics.output.metrics, case=CASE_IDS),
         expand(rules.plot_case.output, case=DRAWN),
         STUDY_FIGURE_FILES,
+        SWEEP_FIGURE_FILES,
         rules.make_tables.output,
         rules.compute_convergence.output,
         rules.compute_sensitivity.output,

@@ -475,3 +475,42 @@ def test_out_refuses_a_suffix_that_is_not_the_files_before_any_work(tmp_path, wo
         f"error: --out: {out} does not end in {suffix}, the kind of file written here\n"
     )
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.sweep
+def test_advise_prints_the_cheapest_setting_of_each_series_per_target_and_writes_them(tmp_path):
+    out = tmp_path / "advice.csv"
+    model = ["--h1", "0.2", "--h2", "0.05", "--f", "2"]
+    ran = run_cli("advise", "--periods", "1", "--repeats", "1", *model, "--out", str(out))
+    assert ran.returncode == 0, ran.stderr
+    verdicts = [line for line in ran.stdout.splitlines() if line.startswith("To 1e-")]
+    assert [v.split(":")[0] for v in verdicts] == [f"To 1e-0{k}" for k in range(2, 7)]
+    assert ran.stderr.count("piperobot advise: ") == 7  # a line per part of the study
+    rows = pd.read_csv(out)
+    assert rows["target"].drop_duplicates().tolist() == [1e-2, 1e-3, 1e-4, 1e-5, 1e-6]
+    # every setting named reaches its target, in calls and in CPU time alike
+    for error in ("calls_error", "time_error"):
+        reached = rows[rows[error].notna()]
+        assert (reached[error] <= reached["target"]).all() and len(reached) > 20
+    mine = rows[rows["label"] == "improved Newmark"]
+    assert mine["calls_setting"].str.fullmatch(r"N = \d+").all()
+    # the calls are the same in a second run; only CPU times may differ
+    again = tmp_path / "again.csv"
+    run_cli("advise", "--periods", "1", "--repeats", "1", *model, "--out", str(again))
+    assert pd.read_csv(again)["rhs_calls"].equals(rows["rhs_calls"])
+
+
+@pytest.mark.parametrize(
+    "args, said",
+    [
+        (["--out", "advice.parquet"], "--out: advice.parquet does not end in .csv"),
+        (["--h1", "-1"], "--h1"),
+        (["--repeats", "0"], "--repeats"),
+    ],
+)
+def test_advise_refuses_a_bad_option_in_one_line_before_any_work(tmp_path, args, said):
+    ran = run_cli("advise", *args, cwd=tmp_path)
+    assert ran.returncode == 2 and ran.stdout == ""
+    (line,) = ran.stderr.splitlines()
+    assert line.startswith("piperobot advise: error: ") and said in line
+    assert list(tmp_path.iterdir()) == []

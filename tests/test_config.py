@@ -8,9 +8,12 @@ from pydantic import ValidationError
 
 from piperobot.config import (
     Case,
+    ConfigError,
     DesignStudy,
     ModelParams,
     PipelineConfig,
+    Sweep,
+    load_pipeline_config,
 )
 
 
@@ -180,3 +183,60 @@ def test_a_bad_value_of_a_sweep_names_its_case():
     bad = OMEGA_SCAN | {"model": {"omega": [1.0, 2.0], "h1": -1.0}}
     said = _sweep_error(bad)
     assert "cases.sweep[0] (omega-scan-0000)" in said and "h1" in said
+
+
+@pytest.mark.parametrize(
+    "folder, why",
+    [
+        (".", "plain folder names"),
+        ("..", "plain folder names"),
+        ("a/../b", "plain folder names"),
+        ("/tmp/results", "plain folder names"),
+        ("my results", "plain folder names"),
+        ("src", "source folder src/"),
+        ("paper/out", "source folder paper/"),
+        ("tests", "source folder tests/"),
+    ],
+)
+def test_an_output_folder_beside_the_sources_is_refused_in_one_line(folder, why):
+    with pytest.raises(ConfigError) as error:
+        load_pipeline_config({"output_dir": folder})
+    (line,) = str(error.value).splitlines()
+    assert line.startswith("output_dir: ") and why in line
+
+
+def test_an_output_folder_is_a_plain_relative_path():
+    assert PipelineConfig().output_dir == "results"
+    assert load_pipeline_config({"output_dir": "runs/omega-scan/"}).output_dir == "runs/omega-scan"
+
+
+def test_a_sweep_is_drawn_against_each_axis_whose_other_axes_fit_in_the_panels():
+    sweep = Sweep.model_validate(
+        {
+            "name": "s",
+            "model": {
+                "omega": {"start": 0.5, "stop": 3.0, "num": 26, "spacing": "log"},
+                "f": [1.0, 2.0],
+            },
+            "steps_per_period": [40, 80],
+        }
+    )
+    # against f, omega's 26 values would make 26 panels: no such figure
+    assert sweep.figure_axes() == [("model.omega", ["model.f"])]
+    assert sweep.log_axis("model.omega") and not sweep.log_axis("model.f")
+    assert sweep.log_axis("steps_per_period")
+    only_method = Sweep.model_validate({"name": "m", "steps_per_period": 40})
+    assert only_method.figure_axes() == []
+
+
+def test_a_sweep_that_no_figure_can_draw_is_refused_naming_the_axes_to_fix():
+    wide = OMEGA_SCAN | {
+        "model": {
+            "omega": [1.0, 2.0, 3.0, 4.0],
+            "f": [1.0, 2.0, 3.0, 4.0, 5.0],
+            "h1": [0.1, 0.2, 0.3, 0.4],
+        }
+    }
+    said = _sweep_error(wide)
+    assert "more than 12 panels" in said and "fix one of" in said
+    assert len(said.splitlines()) == 1

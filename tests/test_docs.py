@@ -74,6 +74,7 @@ RUN: dict[str, int] = {
 #: Snakemake commands run in a scratch copy: "dry" adds -n, "run" runs as written.
 SNAKEMAKE: dict[str, tuple[str, int]] = {
     ".venv/bin/snakemake -c2 --configfile mine.yaml": ("dry", 0),
+    ".venv/bin/snakemake -c2 --configfile mine.yaml --config output_dir=results-mine": ("dry", 0),
     ".venv/bin/snakemake -c2": ("dry", 0),
     ".venv/bin/snakemake -c8": ("dry", 0),
     ".venv/bin/snakemake --unlock": ("run", 0),
@@ -96,6 +97,7 @@ CI: set[str] = {
     ".venv/bin/mypy src/piperobot",
     ".venv/bin/snakefmt --check Snakefile workflow/rules",
     ".venv/bin/piperobot compare-metrics results/metrics.csv tests/baseline/metrics.csv",
+    ".venv/bin/snakemake -c2 --configfile configs/own-study.yaml",
 }
 
 

@@ -185,6 +185,35 @@ def test_the_appendix_sets_its_figures_in_order_without_a_page_each():
     assert text.count(r"\clearpage") == 1  # before the appendix only
 
 
+def test_the_appendix_places_each_sweep_figure_with_its_number_and_fixed_values():
+    config = PipelineConfig.model_validate(
+        {
+            "cases": {
+                "grid": {"steps_per_period": [40], "method": ["improved"]},
+                "sweep": [
+                    {
+                        "name": "w_scan",
+                        "model": {"omega": [0.5, 1.0, 2.0], "f": [1.0, 2.0], "h1": 0.2},
+                        "steps_per_period": 40,
+                    }
+                ],
+            }
+        }
+    )
+    cases = config.case_list()
+    sweeps = config.cases.sweep
+    keys = ["sweeps/w_scan/omega", "sweeps/w_scan/f"]
+    numbers = figure_numbers(["n40-improved"], [], keys)
+    text = appendix_tex(cases, ["n40-improved"], sweeps, numbers)
+    assert r"\section{Figures of the sweeps}" in text
+    assert "Figures of the further cases" not in text  # the grid's case is the paper's own
+    assert r"\setcounter{figure}{3}" in text and r"\setcounter{figure}{4}" in text
+    assert "{figures/sweeps/w_scan/omega.pdf}" in text and "{figures/sweeps/w_scan/f.pdf}" in text
+    caption = text.split(r"\caption{")[1]
+    assert r"\texttt{w\_scan} (12 cases)" in caption and r"against $\omega$" in caption
+    assert "$h_1 = 0.2$" in caption and r"\omega =" not in caption.split("Held fixed")[1]
+
+
 def test_the_step_ratios_pair_the_cases_their_ids_name(paper_metrics):
     cases, metrics = paper_metrics
     # a case of another name and model at step 40, ahead of the paper's own

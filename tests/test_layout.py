@@ -79,7 +79,7 @@ def test_a_case_id_is_made_in_one_place():
 
 def test_every_output_path_is_made_in_outputs_py():
     # the rules, scripts and modules take their paths from piperobot.outputs,
-    # which builds each from RESULTS once
+    # each relative to the output folder, spelled once
     outputs = REPO / "src" / "piperobot" / "outputs.py"
     spelled = [
         (p.relative_to(REPO), s)
@@ -88,7 +88,9 @@ def test_every_output_path_is_made_in_outputs_py():
         if re.fullmatch(r"(\.\./)?results/[\w./{}-]+", s)
     ]
     assert spelled == []
-    made = Counter(re.findall(r"\{RESULTS\}/([\w./{}-]+)", outputs.read_text()))
+    made = Counter(
+        re.findall(r"\"((?:logs|studies|figures|tables|paper)/[\w./{}-]+)\"", outputs.read_text())
+    )
     assert made["logs/{rule}.log"] == 1 and made["studies/{study}/{name}"] == 1
     assert [p for p, n in made.items() if n > 1] == []
 

@@ -6,10 +6,12 @@ from piperobot.outputs import (
     STUDY_FIGURES,
     case_figure,
     figure_numbers,
-    in_results,
+    list_stale_files,
     log,
+    stale_files,
     study_figure_names,
     study_outputs,
+    under,
 )
 
 
@@ -29,10 +31,36 @@ def test_study_figures_follow_the_grid_in_the_papers_order():
     assert len({f.name for f in STUDY_FIGURES}) == len(STUDY_FIGURES)
 
 
-def test_the_latex_finds_figures_relative_to_results():
-    assert (
-        in_results(case_figure("force", "pdf", "n40-improved")) == "figures/n40-improved/force.pdf"
-    )
+def test_paths_are_relative_to_the_output_folder_the_rules_place_them_in():
+    # the LaTeX finds a figure by this path, whatever the output folder
+    assert case_figure("force", "pdf", "n40-improved") == "figures/n40-improved/force.pdf"
+    assert under("results-mine", "metrics.csv") == "results-mine/metrics.csv"
+    assert under("r", {"a": "x.csv"}) == {"a": "r/x.csv"}
+    assert under("r", ["x", "y/z"]) == ["r/x", "r/y/z"]
+
+
+def test_files_the_config_no_longer_makes_are_listed_not_deleted(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    for name in [
+        "metrics.csv",
+        "metrics/a.json",
+        "metrics/gone.json",
+        "logs/x.log",
+        "report.html",
+    ]:
+        (tmp_path / "out" / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / "out" / name).write_text("")
+    made = {"out/metrics.csv", "out/metrics/./a.json", "out/logs/x.log"}
+    assert stale_files("out", made) == ["out/metrics/gone.json"]
+    line = list_stale_files("out", made)
+    assert "1 file under out/" in line and "xargs rm -- < out/logs/stale-files.txt" in line
+    assert (tmp_path / "out/logs/stale-files.txt").read_text() == "out/metrics/gone.json\n"
+    assert (tmp_path / "out/metrics/gone.json").exists()
+    # the list is not itself stale; once the file is gone, the list goes too
+    assert stale_files("out", made) == ["out/metrics/gone.json"]
+    (tmp_path / "out/metrics/gone.json").unlink()
+    assert list_stale_files("out", made) == ""
+    assert not (tmp_path / "out/logs/stale-files.txt").exists()
 
 
 def test_figures_are_numbered_in_one_sequence():
@@ -53,12 +81,12 @@ def test_figures_are_numbered_in_one_sequence():
 
 
 def test_a_log_is_one_per_rule_or_one_per_job_of_a_rule():
-    assert log("make_tables") == "results/logs/make_tables.log"
-    assert log("plot_case", "{case}") == "results/logs/plot_case/{case}.log"
+    assert log("make_tables") == "logs/make_tables.log"
+    assert log("plot_case", "{case}") == "logs/plot_case/{case}.log"
 
 
 def test_the_timings_are_a_work_precision_output_only_when_timed():
     timed = study_outputs("compute_workprecision", timed=True)
     assert list(timed) == ["timings", "cost", "reach", "search", "table", "macros"]
     assert list(study_outputs("compute_workprecision", timed=False)) == list(timed)[1:]
-    assert study_outputs("gather_design") == {"table": "results/studies/design/design.parquet"}
+    assert study_outputs("gather_design") == {"table": "studies/design/design.parquet"}

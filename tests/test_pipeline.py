@@ -106,6 +106,9 @@ JOB_CONFIGS = {
     + "    - {name: mine, steps_per_period: 30, method: improved}\n",
     "timing.yaml": "studies: {workprecision: {timing: true}}\n",
     "never.yaml": NO_PDF,
+    # a sweep over two axes: one chunk, a figure against each
+    "swept.yaml": "cases:\n  sweep:\n    - {name: w, model: {omega: [0.5, 1.0], f: [1.0, 2.0]}, "
+    "steps_per_period: 40}\n",
 }
 
 
@@ -130,6 +133,7 @@ def test_the_plans_job_table_is_what_snakemake_plans(tmp_path):
     assert totals["never.yaml"] == totals["config.yaml"] - int(builds_pdf("auto"))
     assert totals["nogrid.yaml"] == totals["never.yaml"] - 4 * 3 - 2 - 1 + 3 + 1
     assert totals["nomethod.yaml"] == totals["nogrid.yaml"] - 1
+    assert totals["swept.yaml"] == totals["config.yaml"] + 1 + 2
 
 
 @pytest.mark.pipeline
@@ -286,6 +290,47 @@ def test_a_sweep_runs_in_a_chunk_job_and_its_rows_carry_their_parameters(small_b
     assert (swept["steps_per_period"] == 40).all() and (swept["n_steps"] > 0).all()
     # a sweep is summarised by metrics.csv, not by rows of the long tables
     assert "w-0000" not in (root / "results" / "tables" / "tables.tex").read_text()
+
+
+@pytest.mark.pipeline
+def test_a_study_in_its_own_folder_leaves_results_alone_and_lists_what_it_no_longer_makes(
+    small_builds, tmp_path
+):
+    root = built_copy(small_builds, tmp_path / "piperobot")
+    before = result_files(root)
+    sweep = (
+        "cases:\n  sweep:\n    - {name: scan, model: {omega: {start: 0.5, stop: 2.0, num: 3}}, "
+        "steps_per_period: [40, 80], method: [conventional, improved]}\n"
+    )
+    (root / "mine.yaml").write_text(NO_PDF + "output_dir: results-mine\n" + sweep)
+    done = snakemake(root, "--configfile", "mine.yaml")
+    assert result_files(root) == before  # not a byte of results/ changed
+    mine = root / "results-mine"
+    assert (mine / "logs" / "make_tables.log").is_file()
+    for ext in ("pdf", "png"):
+        assert (mine / "figures" / "sweeps" / "scan" / f"omega.{ext}").is_file()
+    metrics = pd.read_csv(mine / "metrics.csv")
+    assert (
+        metrics[metrics["case"].str.startswith("scan-")]["omega"].tolist()
+        == [0.5] * 4 + [1.25] * 4 + [2.0] * 4
+    )
+    last = done.stderr.strip().splitlines()
+    summary = next(line for line in last if line.startswith("piperobot: done:"))
+    assert "no PDF (paper.pdf is never), results-mine/metrics.csv" in summary
+    assert "--report results-mine/report.html" in summary
+    # a smaller sweep: the files of the cases it dropped are listed, not deleted
+    (root / "mine.yaml").write_text(
+        NO_PDF + "output_dir: results-mine\n" + sweep.replace("num: 3", "num: 2")
+    )
+    done = snakemake(root, "--configfile", "mine.yaml")
+    line = next(x for x in done.stderr.splitlines() if "not made by this config" in x)
+    assert line.startswith("piperobot: 8 files under results-mine/")
+    listed = (mine / "logs" / "stale-files.txt").read_text().split()
+    assert "results-mine/metrics/scan-0011.json" in listed and len(listed) == 8
+    assert all((root / path).is_file() for path in listed)
+    assert "xargs rm -- < results-mine/logs/stale-files.txt" in line
+    # the figure of the smaller sweep's two values of omega
+    assert (mine / "figures" / "sweeps" / "scan" / "omega.pdf").is_file()
 
 
 @pytest.mark.pipeline

@@ -251,3 +251,18 @@ def test_the_design_map_must_make_the_steps_the_text_quotes():
         "paper.pdf: the paper's text quotes the design map at steps_per_period 40 and 80; "
         "add 80 to studies.design.steps_per_period or set paper: {pdf: never}"
     )
+
+
+def test_a_sweeps_figures_are_planned_and_numbered_after_the_other_cases():
+    sweep = {"name": "scan", "model": {"omega": [0.5, 1.0, 2.0], "f": [1.0, 2.0]}, "T": 0.1}
+    extra = [{"name": "mine", "steps_per_period": 30, "method": "improved"}]
+    plan = _plan({"cases": {"extra": extra, "sweep": [sweep]}})
+    # against omega a row per f, against f a row per omega
+    assert plan.sweep_figures == {
+        "sweeps/scan/omega": (plan.config.cases.sweep[0], "model.omega", ["model.f"]),
+        "sweeps/scan/f": (plan.config.cases.sweep[0], "model.f", ["model.omega"]),
+    }
+    numbers = plan.figures.numbers
+    assert numbers["sweeps/scan/omega"] == numbers["mine/force"] + 1
+    assert numbers["sweeps/scan/f"] == max(numbers.values())
+    assert plan.jobs()["plot_sweep"] == 2

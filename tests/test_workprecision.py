@@ -418,3 +418,51 @@ def test_cvode_series_are_part_of_the_study_in_their_own_jobs():
     assert part["label"].tolist() == ["CVODE BDF, events"]
     assert part["integrator"].tolist() == ["cvode"] and part["setting"].tolist() == ["rtol"]
     assert (part[["rhs_calls", "n_event_calls", "n_segments"]] > 0).all().all()
+
+
+def _reach(rows):
+    columns = ["target", "label", "integrator", "reached", "steps_per_period", "rtol"]
+    columns += ["max_abs_x_error", "cost"]
+    return pd.DataFrame(rows, columns=columns)
+
+
+def test_advice_takes_each_series_cheapest_setting_in_calls_and_in_time():
+    from piperobot.studies.workprecision import advice, advice_verdicts
+
+    nan = math.nan
+    calls = _reach(
+        [
+            (1e-3, "improved Newmark", "newmark", True, 96, nan, 9e-4, 1930),
+            (1e-3, "RK45 events", "solve_ivp", True, nan, 1e-4, 8e-4, 4100),
+            (1e-6, "improved Newmark", "newmark", False, nan, nan, nan, nan),
+            (1e-6, "RK45 events", "solve_ivp", True, nan, 1e-8, 5e-7, 90000),
+            (1e-8, "RK45 events", "solve_ivp", False, nan, nan, nan, nan),
+        ]
+    )
+    time = _reach(
+        [
+            (1e-3, "improved Newmark", "newmark", True, 160, nan, 3e-4, 0.0036),
+            (1e-3, "RK45 events", "solve_ivp", True, nan, 1e-4, 8e-4, 0.0126),
+            (1e-3, "improved Newmark, batch", "newmark-batch", True, 160, nan, 3e-4, 0.0002),
+            (1e-6, "improved Newmark", "newmark", False, nan, nan, nan, nan),
+            (1e-6, "RK45 events", "solve_ivp", True, nan, 1e-8, 5e-7, 0.2),
+            (1e-6, "improved Newmark, batch", "newmark-batch", False, nan, nan, nan, nan),
+        ]
+    )
+    table = advice(calls, time)
+    # the targets of advise only (1e-8 is the study's, not advise's), a row per timed series
+    assert table["target"].tolist() == [1e-3] * 3 + [1e-6] * 3
+    first = table.iloc[0]
+    assert (first["calls_setting"], first["rhs_calls"]) == ("N = 96", 1930)
+    assert (first["time_setting"], first["cpu_seconds_per_case"]) == ("N = 160", 0.0036)
+    assert table.iloc[1]["calls_setting"] == "rtol = 1e-04"
+    # the batch series has no calls of its own, and an unreached target no setting
+    assert table.iloc[2]["calls_setting"] == "" and math.isnan(table.iloc[2]["rhs_calls"])
+    assert table.iloc[3]["time_setting"] == "" and math.isnan(table.iloc[3]["rhs_calls"])
+    said = advice_verdicts(table)
+    assert said[0] == (
+        "To 1e-03: fewest calls improved Newmark (N = 96, 1,930); least CPU time "
+        "improved Newmark, batch (N = 160, 0.2 ms); the improved Newmark 1,930 calls, 3.6 ms."
+    )
+    assert said[1].startswith("To 1e-06: fewest calls RK45 events (rtol = 1e-08, 90,000)")
+    assert said[1].endswith("the improved Newmark does not reach it.")

@@ -26,6 +26,7 @@ OPTION_NAMES = {
     "method": "--method",
     "periods": "--periods",
     "points_per_period": "--points-per-period",
+    "repeats": "--repeats",
     "start": "--omega-start",
     "stop": "--omega-stop",
     "num": "--omega-num",
@@ -38,6 +39,7 @@ RUN_OPTIONS = {
     "simulate": "--steps-per-period/--time-step/--periods",
     "exact": "--points-per-period/--periods",
     "design": "--periods/--steps-per-period/--omega-num",
+    "advise": "--periods/--repeats",
 }
 
 
@@ -56,6 +58,7 @@ OUT_SUFFIXES = {
     "exact": ".parquet",
     "design": ".parquet",
     "schema": ".json",
+    "advise": ".csv",
 }
 #: An option of one command that another spells differently: the hint of its error.
 CLOSE_OPTIONS = {
@@ -311,6 +314,44 @@ def build_parser() -> argparse.ArgumentParser:
     model_options(design, ("f", "h1", "x0", "v0"))
     out_option(design, "where to write the table")
 
+    from piperobot.config import WorkPrecisionStudy
+
+    wp = WorkPrecisionStudy()
+    advise = command(
+        "advise",
+        "which method reaches an error target cheapest, for a model",
+        "Run the work-precision study (config.yaml's studies.workprecision: both Newmark "
+        "methods over their ladder with the search for each target's step, the improved one "
+        "in a batch, scipy's solve_ivp solvers and CVODE over rtol) for the model given, "
+        "score every run on the common grid against the exact solution, and print per target "
+        "of the largest displacement error (1e-2 ... 1e-6) the cheapest setting of each "
+        "series in right-hand-side calls and in CPU time, and the verdict; the rows go to "
+        "--out as CSV. CPU times are medians of --repeats runs on this machine and differ "
+        "between runs; the calls do not. It took 91 s with the defaults on a 2-core AMD EPYC "
+        "machine (two runs: 91.7 s and 90.9 s; docs/cli.md).",
+    )
+    advise.add_argument(
+        "--periods",
+        type=float,
+        default=wp.periods,
+        metavar="K",
+        help=f"duration of each run in periods (default {_shown(wp.periods)})",
+    )
+    advise.add_argument(
+        "--repeats",
+        type=int,
+        default=wp.repeats,
+        metavar="R",
+        help=f"timed runs of each setting, the median kept (default {wp.repeats})",
+    )
+    model_options(advise, list(ModelParams.model_fields))
+    advise.add_argument(
+        "--out",
+        default="advice.csv",
+        metavar="FILE.csv",
+        help="where to write the rows (default advice.csv)",
+    )
+
     schema = command(
         "schema",
         "print the JSON Schema of config.yaml",
@@ -539,6 +580,40 @@ def _run_design(args: argparse.Namespace) -> None:
     _write(lambda: write_table(table, study.model_dump_json(), out))
 
 
+def _run_advise(args: argparse.Namespace) -> None:
+    from piperobot.atomic import write_text
+    from piperobot.config import ModelParams, WorkPrecisionStudy
+    from piperobot.studies.workprecision import (
+        advice,
+        advice_verdicts,
+        gather_workprecision,
+        workprecision_part,
+    )
+
+    model = _validate(ModelParams, _model_values(args), "advise", whole="--h1")
+    values = {"periods": args.periods, "repeats": args.repeats, "timing": True}
+    study = _validate(WorkPrecisionStudy, values, "advise")
+    out = _checked_out(args.out)
+    parts = []
+    for k, part in enumerate(study.parts, start=1):
+        print(f"piperobot advise: {part} ({k} of {len(study.parts)})", file=sys.stderr, flush=True)
+        parts.append(workprecision_part(study, model, part))
+    frames = gather_workprecision(study, model, parts)
+    table = advice(frames["reach"], frames["reach_time"])
+    shown = table.copy()
+    shown["target"] = shown["target"].map(lambda v: f"{v:.0e}")
+    shown["rhs_calls"] = shown["rhs_calls"].map(lambda v: "" if v != v else f"{v:,.0f}")
+    shown["cpu_ms"] = shown.pop("cpu_seconds_per_case").map(
+        lambda v: "" if v != v else f"{v * 1e3:.3g}"
+    )
+    columns = ["target", "label", "calls_setting", "rhs_calls", "time_setting", "cpu_ms"]
+    print(shown[columns].to_string(index=False, na_rep=""))
+    for sentence in advice_verdicts(table):
+        print(sentence)
+    _write(lambda: write_text(table.to_csv(index=False), out))
+    print(f"rows written to {out}", file=sys.stderr)
+
+
 def _run_schema(args: argparse.Namespace) -> None:
     import json
 
@@ -562,6 +637,7 @@ COMMANDS: dict[str, Callable[[argparse.Namespace], int | None]] = {
     "compare-metrics": _run_compare_metrics,
     "schema": _run_schema,
     "design": _run_design,
+    "advise": _run_advise,
 }
 
 

@@ -35,6 +35,7 @@ import re
 from typing import Annotated, Any, Literal, get_args
 
 from pydantic import (
+    AfterValidator,
     BaseModel,
     ConfigDict,
     Field,
@@ -72,6 +73,8 @@ MAX_DAMPING = 1e12
 MAX_JOBS = 40_000
 #: Cases of the pipeline (each a few jobs) and points of the design map.
 MAX_CASES = 10_000
+#: Panels of one figure of a sweep (the combinations of its other swept axes).
+MAX_SWEEP_PANELS = 12
 MAX_DESIGN_POINTS = 10_000_000
 #: Numerical cases one design job advances together (about 300 bytes each).
 MAX_BATCH_CASES = 1_000_000
@@ -372,7 +375,52 @@ class Sweep(StrictModel):
             raise ValueError(
                 f"{product} = {size:,} cases exceed the limit of {MAX_CASES:,}; sweep fewer values"
             )
+        if (candidates := self._figure_candidates()) and not self.figure_axes():
+            x, rest, count = min(candidates, key=lambda c: c[2])
+            lengths = {name: len(values) for name, values in self.axes()}
+            product = " x ".join(f"{name} {lengths[name]}" for name in rest)
+            raise ValueError(
+                f"each figure of it would need more than {MAX_SWEEP_PANELS} panels (the fewest, "
+                f"against {x}: {count}, {product}); fix one of {', '.join(rest)} to one value, "
+                "or sweep it in a sweep of its own"
+            )
         return self
+
+    @property
+    def step_axis(self) -> str:
+        """The axis of the time step: ``steps_per_period``, or ``T`` where the sweep gives T."""
+        return "steps_per_period" if self.steps_per_period is not None else "T"
+
+    def log_axis(self, axis: str) -> bool:
+        """Whether the sweep's figures draw ``axis`` on a log scale: a time step, a log range."""
+        if axis in ("steps_per_period", "T"):
+            return True
+        owner = self.model if axis.startswith("model.") else self
+        value = getattr(owner, axis.removeprefix("model."))
+        return isinstance(value, SweepRange) and value.spacing == "log"
+
+    def _figure_candidates(self) -> list[tuple[str, list[str], int]]:
+        """Each swept axis but the method, the other axes that would be panels, and their count."""
+        lengths = {name: len(values) for name, values in self.axes()}
+        swept = [name for name, n in lengths.items() if n > 1 and name != "method"]
+        found = []
+        for x in swept:
+            rest = [name for name in swept if name not in (x, self.step_axis)]
+            found.append((x, rest, math.prod(lengths[name] for name in rest)))
+        return found
+
+    def figure_axes(self) -> list[tuple[str, list[str]]]:
+        """Return the sweep's figures: the axis each is drawn against, the axes of its panels.
+
+        Every swept axis of more than one value but the method is the
+        horizontal axis of a figure whose series are the methods and the
+        time steps (unless the time step is its axis) and whose panels are
+        the combinations of the other swept axes' values, where those are
+        at most :data:`MAX_SWEEP_PANELS`.
+        """
+        return [
+            (x, rest) for x, rest, count in self._figure_candidates() if count <= MAX_SWEEP_PANELS
+        ]
 
     def axes(self) -> list[tuple[str, list]]:
         """Return the swept axes, slowest first, with their values (one-value axes too)."""
@@ -381,8 +429,7 @@ class Sweep(StrictModel):
             for name in ModelSweep.model_fields
             if (values := _sweep_values(getattr(self.model, name))) is not None
         ]
-        step = "steps_per_period" if self.steps_per_period is not None else "T"
-        found.append((step, _sweep_values(getattr(self, step)) or []))
+        found.append((self.step_axis, _sweep_values(getattr(self, self.step_axis)) or []))
         found.append(("method", _sweep_values(self.method) or []))
         if self.periods is not None:
             found.append(("periods", _sweep_values(self.periods) or []))
@@ -718,9 +765,39 @@ class Studies(StrictModel):
     workprecision: WorkPrecisionStudy = WorkPrecisionStudy()
 
 
-class PipelineConfig(StrictModel):
-    """The whole ``config.yaml``; its defaults are the paper's study."""
+#: The checkout's own folders, which an output folder may not be or be inside.
+SOURCE_FOLDERS = (
+    "src", "paper", "workflow", "tests", "configs", "docs", "benchmarks", "scripts",
+    "requirements", "profiles", ".ci", ".git", ".snakemake", ".venv",
+)  # fmt: skip
+_FOLDER_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
 
+
+def _output_folder(path: str) -> str:
+    """Refuse an output folder that is not a plain relative path beside the sources."""
+    parts = path.rstrip("/").split("/")
+    if path.startswith("/") or not all(_FOLDER_NAME.fullmatch(p) for p in parts):
+        raise ValueError(
+            "must be a relative path of plain folder names (letters, digits, _ . -; "
+            "not . or ..), e.g. results-mine"
+        )
+    if parts[0] in SOURCE_FOLDERS:
+        raise ValueError(
+            f"is in the checkout's source folder {parts[0]}/; give a folder of its own, "
+            "e.g. results-mine"
+        )
+    return "/".join(parts)
+
+
+class PipelineConfig(StrictModel):
+    """The whole ``config.yaml``; its defaults are the paper's study.
+
+    ``output_dir`` is the folder, relative to the working folder, that
+    everything a build makes goes under (logs included), so that two
+    studies with their own folders share no file.
+    """
+
+    output_dir: Annotated[str, AfterValidator(_output_folder)] = "results"
     model: ModelParams = ModelParams()
     simulation: SimulationSettings = SimulationSettings()
     cases: CaseList = CaseList()

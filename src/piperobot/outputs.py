@@ -2,33 +2,58 @@
 
 The Snakefile's rules take their output and log paths from here, the LaTeX
 writer its figure files and labels, the HTML report its figure numbers.
-Paths are relative to the working folder; the LaTeX build finds files
-relative to :data:`RESULTS`.
+Paths are relative to the output folder (``output_dir`` of the config,
+:data:`RESULTS` by default), where the LaTeX build finds them too; the
+rules place them there with :func:`under`.
 """
 
 from __future__ import annotations
 
+import os
+from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
+from typing import overload
 
 from piperobot.config import PAPER_CASES
 
+#: The output folder of a config that names none (``output_dir``).
 RESULTS = "results"
-SAMPLES = f"{RESULTS}/simulations/{{case}}.parquet"
-METRICS = f"{RESULTS}/metrics/{{case}}.json"
+SAMPLES = "simulations/{case}.parquet"
+METRICS = "metrics/{case}.json"
 #: The metrics of every case, one row each (make_tables).
-METRICS_TABLE = f"{RESULTS}/metrics.csv"
+METRICS_TABLE = "metrics.csv"
 #: The LaTeX files of make_tables, by output name.
 TABLES = {
-    name: f"{RESULTS}/tables/{name}.tex"
+    name: f"tables/{name}.tex"
     for name in ("tables", "macros", "figures", "appendix", "studyfigures")
 }
 #: The paper (build_paper).
-PAPER_PDF = f"{RESULTS}/paper/main.pdf"
+PAPER_PDF = "paper/main.pdf"
+#: The HTML report, where the last line of a build says to make it.
+REPORT = "report.html"
+#: The files under the output folder that the last full build did not make (listed, never deleted).
+STALE_LIST = "logs/stale-files.txt"
+
+
+@overload
+def under(root: str, paths: str) -> str: ...
+@overload
+def under(root: str, paths: list[str]) -> list[str]: ...
+@overload
+def under(root: str, paths: dict[str, str]) -> dict[str, str]: ...
+def under(root: str, paths: str | list[str] | dict[str, str]) -> str | list[str] | dict[str, str]:
+    """Place ``paths`` (a path, or a list or dict of them) under the output folder ``root``."""
+    if isinstance(paths, str):
+        return f"{root}/{paths}"
+    if isinstance(paths, dict):
+        return {key: f"{root}/{path}" for key, path in paths.items()}
+    return [f"{root}/{path}" for path in paths]
 
 
 def study_file(study: str, name: str) -> str:
-    """Path of a file of a study, ``results/studies/<study>/<name>``."""
-    return f"{RESULTS}/studies/{study}/{name}"
+    """Path of a file of a study, ``studies/<study>/<name>``."""
+    return f"studies/{study}/{name}"
 
 
 #: The files each study's rules write, by rule and output name.
@@ -73,8 +98,8 @@ def study_outputs(rule: str, timed: bool = True) -> dict[str, str]:
 
 
 def log(rule: str, job: str = "") -> str:
-    """Path of a job's log: ``results/logs/<rule>.log``, or ``<rule>/<job>.log`` of many."""
-    return f"{RESULTS}/logs/{rule}/{job}.log" if job else f"{RESULTS}/logs/{rule}.log"
+    """Path of a job's log: ``logs/<rule>.log``, or ``logs/<rule>/<job>.log`` of many."""
+    return f"logs/{rule}/{job}.log" if job else f"logs/{rule}.log"
 
 
 #: The three figures of every case (spec section 7), in the paper's order.
@@ -90,7 +115,7 @@ class StudyFigure:
     Attributes
     ----------
     name : str
-        File stem under ``results/figures/studies``; ``{steps}`` in it makes
+        File stem under ``figures/studies``; ``{steps}`` in it makes
         one figure per step size of the grid.
     rule : str
         The rule that draws it.
@@ -139,12 +164,12 @@ STUDY_FIGURES = (
 
 def case_figure(kind: str, ext: str, case: str = "{case}") -> str:
     """Path of one figure of a case (``{case}`` left as a wildcard by default)."""
-    return f"{RESULTS}/figures/{case}/{kind}.{ext}"
+    return f"figures/{case}/{kind}.{ext}"
 
 
 def study_figure(name: str, ext: str) -> str:
     """Path of one study figure, by its :attr:`StudyFigure.name`."""
-    return f"{RESULTS}/figures/studies/{name}.{ext}"
+    return f"figures/studies/{name}.{ext}"
 
 
 def study_figure_names(grid_steps: list[int], has_grid: bool, timed: bool = False) -> list[str]:
@@ -161,13 +186,25 @@ def study_figure_names(grid_steps: list[int], has_grid: bool, timed: bool = Fals
     return names
 
 
-def figure_numbers(drawn: list[str], studies: list[str]) -> dict[str, int]:
+def sweep_figure(sweep: str, axis: str, ext: str) -> str:
+    """Path of the figure of a sweep against one axis (``model.omega`` or ``omega``)."""
+    return f"figures/sweeps/{sweep}/{axis.removeprefix('model.')}.{ext}"
+
+
+def sweep_key(sweep: str, axis: str) -> str:
+    """Key of a sweep's figure among the figure numbers, ``sweeps/<sweep>/<axis>``."""
+    return f"sweeps/{sweep}/{axis.removeprefix('model.')}"
+
+
+def figure_numbers(
+    drawn: list[str], studies: list[str], sweeps: Sequence[str] = ()
+) -> dict[str, int]:
     """Give every figure of the paper its number, in one sequence (spec section 7).
 
     The paper's own four cases come first, in the paper's order, three
     figures each (Figs 1-12); then the study figures, in the order the text
     first cites them; then, three each, the figures of the other cases, in
-    config order (the paper's appendix).
+    config order, and the figures of the sweeps (the paper's appendix).
 
     Parameters
     ----------
@@ -175,21 +212,55 @@ def figure_numbers(drawn: list[str], studies: list[str]) -> dict[str, int]:
         Ids of the cases that have figures, in config order.
     studies : list of str
         Names of the study figures (:func:`study_figure_names`).
+    sweeps : sequence of str
+        Keys of the sweeps' figures (:func:`sweep_key`), in config order.
 
     Returns
     -------
     dict of str to int
-        ``"<case id>/<kind>"`` for a case's figure and the name for a study
-        figure, to its number.
+        ``"<case id>/<kind>"`` for a case's figure, the name for a study
+        figure and the key for a sweep's, to its number.
     """
     paper = [case for case in PAPER_CASES if case in drawn]
     extra = [case for case in drawn if case not in PAPER_CASES]
     keys = [f"{case}/{kind}" for case in paper for kind in FIGURE_KINDS]
     keys += studies
     keys += [f"{case}/{kind}" for case in extra for kind in FIGURE_KINDS]
+    keys += sweeps
     return {key: number for number, key in enumerate(keys, start=1)}
 
 
-def in_results(path: str) -> str:
-    """``path`` relative to :data:`RESULTS`, as the LaTeX build finds it."""
-    return path.removeprefix(f"{RESULTS}/")
+def stale_files(root: str, made: set[str]) -> list[str]:
+    """Return the files under the output folder ``root`` that are not in ``made``, sorted.
+
+    ``made`` holds every output and log of a full build's jobs (paths as
+    the rules spell them); the report and the list of these files are kept
+    too. A file of a case no longer in the config, or of a study turned
+    off, is what remains.
+    """
+    keep = {os.path.normpath(path) for path in made} | {
+        os.path.normpath(under(root, name)) for name in (REPORT, STALE_LIST)
+    }
+    found = (os.path.join(folder, name) for folder, _, names in os.walk(root) for name in names)
+    return sorted(path for path in map(os.path.normpath, found) if path not in keep)
+
+
+def list_stale_files(root: str, made: set[str]) -> str:
+    """Write the stale files of ``root`` to its :data:`STALE_LIST`; return a line about them.
+
+    Nothing is deleted: the line gives the command that would. Without
+    stale files, an old list is removed and the line is empty.
+    """
+    stale = stale_files(root, made)
+    listing = Path(under(root, STALE_LIST))
+    if not stale:
+        listing.unlink(missing_ok=True)
+        return ""
+    listing.parent.mkdir(parents=True, exist_ok=True)
+    listing.write_text("".join(f"{path}\n" for path in stale))
+    files = f"{len(stale)} files" if len(stale) > 1 else "1 file"
+    return (
+        f"piperobot: {files} under {root}/ not made by this config (cases or studies no "
+        f"longer in it), e.g. {stale[0]}; listed in {listing}; "
+        f"remove them with: xargs rm -- < {listing}"
+    )

@@ -73,6 +73,7 @@ class PaperFigures:
     drawn: list[str]
     grid_steps: list[int]
     timed: bool
+    sweeps: tuple[str, ...] = ()
 
     @property
     def has_grid(self) -> bool:
@@ -96,7 +97,7 @@ class PaperFigures:
     @property
     def numbers(self) -> dict[str, int]:
         """Number of each figure in the paper (:func:`piperobot.outputs.figure_numbers`)."""
-        return outputs.figure_numbers(self.drawn, self.study_names)
+        return outputs.figure_numbers(self.drawn, self.study_names, self.sweeps)
 
 
 def listed(values: list, limit: int = 8) -> str:
@@ -168,8 +169,17 @@ class Plan:
             list(dict.fromkeys(cases.grid.steps_per_period)) if cases.grid.method else []
         )
         self.design_chunks = config.studies.design.n_chunks
+        #: each figure of a sweep by its key: the sweep, the axis drawn against, the panels' axes
+        self.sweep_figures = {
+            outputs.sweep_key(sweep.name, x): (sweep, x, rest)
+            for sweep in cases.sweep
+            for x, rest in sweep.figure_axes()
+        }
         self.figures = PaperFigures(
-            self.drawn, self.grid_steps, config.studies.workprecision.timing
+            self.drawn,
+            self.grid_steps,
+            config.studies.workprecision.timing,
+            tuple(self.sweep_figures),
         )
 
     @property
@@ -216,6 +226,7 @@ class Plan:
             "gather_design": 1,
             "summarise_design": 1,
             "plot_design": 1,
+            "plot_sweep": len(self.sweep_figures),
             "make_tables": 1,
             "build_paper": int(pdf),
             "all": 1,

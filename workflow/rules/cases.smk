@@ -8,9 +8,9 @@ rule simulate_case:
         planned("case", "case"),
         code=script_code("simulate_case"),
     output:
-        samples=outputs.SAMPLES,
+        samples=out(outputs.SAMPLES),
     log:
-        outputs.log("simulate_case", "{case}"),
+        out(outputs.log("simulate_case", "{case}")),
     wildcard_constraints:
         case=NOT_CHUNKED,
     group:
@@ -28,9 +28,9 @@ rule compute_metrics:
         samples=rules.simulate_case.output.samples,
         code=script_code("compute_metrics"),
     output:
-        metrics=outputs.METRICS,
+        metrics=out(outputs.METRICS),
     log:
-        outputs.log("compute_metrics", "{case}"),
+        out(outputs.log("compute_metrics", "{case}")),
     wildcard_constraints:
         case=NOT_CHUNKED,
     group:
@@ -51,7 +51,7 @@ rule plot_case:
         **case_figures("pdf"),
         **case_figures("png"),
     log:
-        outputs.log("plot_case", "{case}"),
+        out(outputs.log("plot_case", "{case}")),
     group:
         "cases"
     params:
@@ -69,10 +69,10 @@ for chunk, ids in enumerate(CASE_CHUNKS):
         input:
             code=script_code("simulate_chunk"),
         output:
-            samples=expand(outputs.SAMPLES, case=ids),
-            metrics=expand(outputs.METRICS, case=ids),
+            samples=expand(out(outputs.SAMPLES), case=ids),
+            metrics=expand(out(outputs.METRICS), case=ids),
         log:
-            outputs.log("simulate_chunk", str(chunk)),
+            out(outputs.log("simulate_chunk", str(chunk))),
         group:
             "chunks"
         params:
@@ -91,6 +91,34 @@ rule simulate_chunk_unplanned:
     output:
         "simulate_chunk_{chunk}",
     log:
-        outputs.log("simulate_chunk", "{chunk}"),
+        out(outputs.log("simulate_chunk", "{chunk}")),
     shell:
         "false"
+
+
+# A sweep's figure against one of its swept axes, from the metrics of its cases
+rule plot_sweep:
+    input:
+        lambda wildcards: sweep_figure_of(wildcards) and [],
+        metrics=lambda wildcards: expand(
+            out(outputs.METRICS), case=sweep_figure_of(wildcards)[0].ids()
+        ),
+        code=script_code("plot_sweep"),
+    output:
+        pdf=sweep_figures("pdf"),
+        png=sweep_figures("png"),
+    log:
+        out(outputs.log("plot_sweep", "{sweep}-{axis}")),
+    wildcard_constraints:
+        sweep=CASE_PATTERN,
+        axis=r"[A-Za-z0-9_]+",
+    params:
+        environment=ENVIRONMENT,
+        sweep=lambda wildcards: sweep_figure_of(wildcards)[0].model_dump_json(),
+        axis=lambda wildcards: sweep_figure_of(wildcards)[1],
+        panel_axes=lambda wildcards: sweep_figure_of(wildcards)[2],
+        cases=lambda wildcards: {
+            i: CASES[i].model_dump_json() for i in sweep_figure_of(wildcards)[0].ids()
+        },
+    script:
+        "../scripts/plot_sweep.py"

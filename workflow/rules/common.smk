@@ -21,7 +21,7 @@ from piperobot.configfile import (  # noqa: E402
 )
 from piperobot.environment import environment_id  # noqa: E402
 from piperobot.imports import code_files  # noqa: E402
-from piperobot.plan import NO_TEX_NOTE, TEX_HINT, builds_pdf, load_plan  # noqa: E402
+from piperobot.plan import NO_TEX_NOTE, TEX_HINT, builds_pdf, listed, load_plan  # noqa: E402
 
 
 def _config_values():
@@ -58,8 +58,8 @@ def _load_plan():
 
 
 def _check_writable():
-    """Stop with one line when a folder of results/ cannot be written (before any job)."""
-    for folder, _, _ in os.walk(outputs.RESULTS):
+    """Stop with one line when a folder of the output folder cannot be written (before any job)."""
+    for folder, _, _ in os.walk(OUT):
         if not os.access(folder, os.W_OK | os.X_OK):
             sys.exit(f"piperobot: {folder} is not writable; make it writable or remove it")
 
@@ -67,6 +67,15 @@ def _check_writable():
 # what this config makes (piperobot.plan); each rule takes its slice of it
 PLAN = _load_plan()
 SETTINGS = PLAN.config
+# everything this config makes goes under its output folder (outputs.under)
+OUT = SETTINGS.output_dir
+
+
+def out(paths):
+    """``paths`` (a path of piperobot.outputs, or a list or dict of them) in the output folder."""
+    return outputs.under(OUT, paths)
+
+
 # the environment the jobs run in: a rule's parameter, so that a change of it reruns the rule
 ENVIRONMENT = environment_id()
 if not (workflow.remote_exec or workflow.subprocess_exec):
@@ -88,8 +97,14 @@ NOT_CHUNKED = (
 GRID_CASES = PLAN.grid_cases
 TIMED = PLAN.figures.timed
 WORKPRECISION_PARTS = SETTINGS.studies.workprecision.parts
-STUDY_FIGURE_FILES = PLAN.figures.study_files
+STUDY_FIGURE_FILES = out(PLAN.figures.study_files)
 FIGURE_NUMBERS = PLAN.figures.numbers
+# each sweep's figures, against each of its swept axes (Plan.sweep_figures)
+SWEEP_FIGURE_FILES = [
+    out(outputs.sweep_figure(sweep.name, x, ext))
+    for sweep, x, _ in PLAN.sweep_figures.values()
+    for ext in outputs.FIGURE_FORMATS
+]
 
 
 wildcard_constraints:
@@ -139,7 +154,7 @@ def case_figures(ext):
     """The three figure files of a case in one format, by kind; the PNGs go into the report."""
     paths = {}
     for kind in outputs.FIGURE_KINDS:
-        path = outputs.case_figure(kind, ext)
+        path = out(outputs.case_figure(kind, ext))
         if ext == "png":
             path = report(
                 path,
@@ -168,15 +183,41 @@ def study_figures(name, key="", **labels):
         return {"figure": ", ".join([number, *shown])}
 
     return {
-        f"{prefix}pdf": outputs.study_figure(name, "pdf"),
+        f"{prefix}pdf": out(outputs.study_figure(name, "pdf")),
         f"{prefix}png": report(
-            outputs.study_figure(name, "png"),
+            out(outputs.study_figure(name, "png")),
             caption=f"../report/{figure.report}.rst",
             category="Studies",
             subcategory=figure.group,
             labels=report_labels,
         ),
     }
+
+
+def sweep_figure_of(wildcards):
+    """The sweep, the axis and the panels' axes of a requested sweep figure; stop if unplanned."""
+    key = outputs.sweep_key(wildcards.sweep, wildcards.axis)
+    if key not in PLAN.sweep_figures:
+        made = listed(list(PLAN.sweep_figures)) or "none"
+        sys.exit(f"piperobot: no figure {key} in this config (its sweep figures: {made})")
+    return PLAN.sweep_figures[key]
+
+
+def sweep_figures(ext):
+    """The file of a sweep's figure against one axis; the PNG goes into the report."""
+    path = out(outputs.sweep_figure("{sweep}", "{axis}", ext))
+    if ext == "pdf":
+        return path
+    return report(
+        path,
+        caption="../report/sweep.rst",
+        category="Sweeps",
+        subcategory="{sweep}",
+        labels=lambda wildcards: {
+            "figure": report_figure_number(outputs.sweep_key(wildcards.sweep, wildcards.axis))
+            + f", against {wildcards.axis}"
+        },
+    )
 
 
 def _builds_pdf():
@@ -202,15 +243,28 @@ BUILDS_PDF = _builds_pdf()
 def build_summary():
     """The last line of a finished build: the PDF (or why there is none), the metrics, the report."""
     if BUILDS_PDF:
-        pdf = outputs.PAPER_PDF
+        pdf = out(outputs.PAPER_PDF)
     elif SETTINGS.paper.pdf == "never":
         pdf = "no PDF (paper.pdf is never)"
     else:
         pdf = "no PDF (latexmk is not installed)"
     return (
-        f"piperobot: done: {pdf}, {outputs.METRICS_TABLE}; the HTML report: "
-        f"snakemake --report {outputs.RESULTS}/report.html"
+        f"piperobot: done: {pdf}, {out(outputs.METRICS_TABLE)}; the HTML report: "
+        f"snakemake --report {out(outputs.REPORT)}"
     )
+
+
+def stale_line():
+    """After a full build, the line about files of the output folder this config no longer makes.
+
+    Only a build of the default target made everything the config makes; a
+    build of named files says nothing. Every job of the build's graph counts,
+    the ones that were up to date too.
+    """
+    if {job.rule.name for job in workflow.dag.targetjobs} != {"all"}:
+        return ""
+    made = {str(path) for job in workflow.dag.jobs for path in [*job.output, *job.log]}
+    return outputs.list_stale_files(OUT, made)
 
 
 def pdf_planned(wildcards):

@@ -8,20 +8,22 @@ rule make_tables:
     output:
         **{
             "csv": report(
-                outputs.METRICS_TABLE, caption="../report/metrics.rst", category="Tables"
+                out(outputs.METRICS_TABLE), caption="../report/metrics.rst", category="Tables"
             )
         },
-        **outputs.TABLES,
+        **out(outputs.TABLES),
     log:
-        outputs.log("make_tables"),
+        out(outputs.log("make_tables")),
     params:
         environment=ENVIRONMENT,
         cases={case_id: case.model_dump_json() for case_id, case in CASES.items()},
         tabled=PLAN.tabled,
-        # the three values of piperobot.plan.PaperFigures, which numbers the figures
+        # the four values of piperobot.plan.PaperFigures, which numbers the figures
         drawn=PLAN.figures.drawn,
         grid_steps=PLAN.figures.grid_steps,
         timed=PLAN.figures.timed,
+        sweep_keys=list(PLAN.figures.sweeps),
+        sweeps=[sweep.model_dump_json() for sweep in SETTINGS.cases.sweep],
         model=SETTINGS.model.model_dump_json(),
     script:
         "../scripts/make_tables.py"
@@ -40,11 +42,14 @@ rule build_paper:
             [rules.plot_case.output[f"{kind}_pdf"] for kind in outputs.FIGURE_KINDS], case=DRAWN
         ),
         study_figures=[path for path in STUDY_FIGURE_FILES if path.endswith(".pdf")],
+        sweep_figures=[path for path in SWEEP_FIGURE_FILES if path.endswith(".pdf")],
     output:
-        pdf=report(outputs.PAPER_PDF, caption="../report/paper.rst", category="Paper"),
+        pdf=report(out(outputs.PAPER_PDF), caption="../report/paper.rst", category="Paper"),
     log:
-        outputs.log("build_paper"),
+        out(outputs.log("build_paper")),
     params:
         environment=ENVIRONMENT,
+        # the folder the LaTeX finds its inputs in (not a file: a move of it reruns nothing)
+        output_dir=OUT,
     script:
         "../scripts/build_paper.py"

@@ -14,7 +14,7 @@ rule plot_errors:
     output:
         **study_figures("errors-n{steps}", step="2 pi / {steps}"),
     log:
-        outputs.log("plot_errors", "n{steps}"),
+        out(outputs.log("plot_errors", "n{steps}")),
     params:
         environment=ENVIRONMENT,
         cases=lambda wildcards: [
@@ -31,7 +31,7 @@ rule plot_force_residuals:
     output:
         **study_figures("force-residuals"),
     log:
-        outputs.log("plot_force_residuals"),
+        out(outputs.log("plot_force_residuals")),
     params:
         environment=ENVIRONMENT,
         cases={case_id: CASES[case_id].model_dump_json() for case_id in GRID_CASES},
@@ -43,9 +43,9 @@ rule compute_sensitivity:
     input:
         code=script_code("compute_sensitivity"),
     output:
-        **outputs.study_outputs("compute_sensitivity"),
+        **out(outputs.study_outputs("compute_sensitivity")),
     log:
-        outputs.log("compute_sensitivity"),
+        out(outputs.log("compute_sensitivity")),
     params:
         environment=ENVIRONMENT,
         study=SETTINGS.studies.sensitivity.model_dump_json(),
@@ -61,7 +61,7 @@ rule plot_sensitivity:
     output:
         **study_figures("sensitivity"),
     log:
-        outputs.log("plot_sensitivity"),
+        out(outputs.log("plot_sensitivity")),
     params:
         environment=ENVIRONMENT,
     script:
@@ -72,9 +72,9 @@ rule compute_workprecision_part:
     input:
         code=script_code("compute_workprecision_part"),
     output:
-        **outputs.study_outputs("compute_workprecision_part", timed=TIMED),
+        **out(outputs.study_outputs("compute_workprecision_part", timed=TIMED)),
     log:
-        outputs.log("compute_workprecision_part", "{part}"),
+        out(outputs.log("compute_workprecision_part", "{part}")),
     wildcard_constraints:
         part="|".join(WORKPRECISION_PARTS),
     params:
@@ -100,9 +100,9 @@ rule compute_workprecision:
         cost=expand(rules.compute_workprecision_part.output.cost, part=WORKPRECISION_PARTS),
         code=script_code("compute_workprecision"),
     output:
-        **outputs.study_outputs("compute_workprecision", timed=TIMED),
+        **out(outputs.study_outputs("compute_workprecision", timed=TIMED)),
     log:
-        outputs.log("compute_workprecision"),
+        out(outputs.log("compute_workprecision")),
     params:
         environment=ENVIRONMENT,
         study=SETTINGS.studies.workprecision.model_dump_json(),
@@ -120,7 +120,7 @@ rule plot_workprecision:
         **study_figures("workprecision", "cost"),
         **(study_figures("workprecision-time", "time") if TIMED else {}),
     log:
-        outputs.log("plot_workprecision"),
+        out(outputs.log("plot_workprecision")),
     params:
         environment=ENVIRONMENT,
     script:
@@ -131,9 +131,9 @@ rule compute_convergence:
     input:
         code=script_code("compute_convergence"),
     output:
-        **outputs.study_outputs("compute_convergence"),
+        **out(outputs.study_outputs("compute_convergence")),
     log:
-        outputs.log("compute_convergence"),
+        out(outputs.log("compute_convergence")),
     params:
         environment=ENVIRONMENT,
         study=SETTINGS.studies.convergence.model_dump_json(),
@@ -149,7 +149,7 @@ rule plot_convergence:
     output:
         **study_figures("convergence"),
     log:
-        outputs.log("plot_convergence"),
+        out(outputs.log("plot_convergence")),
     params:
         environment=ENVIRONMENT,
     script:
@@ -161,9 +161,9 @@ rule compute_design_chunk:
         planned("design", "chunk"),
         code=script_code("compute_design_chunk"),
     output:
-        **outputs.study_outputs("compute_design_chunk"),
+        **out(outputs.study_outputs("compute_design_chunk")),
     log:
-        outputs.log("compute_design_chunk", "{chunk}"),
+        out(outputs.log("compute_design_chunk", "{chunk}")),
     group:
         "design"
     params:
@@ -182,9 +182,9 @@ rule gather_design:
         ),
         code=script_code("gather_design"),
     output:
-        **outputs.study_outputs("gather_design"),
+        **out(outputs.study_outputs("gather_design")),
     log:
-        outputs.log("gather_design"),
+        out(outputs.log("gather_design")),
     params:
         environment=ENVIRONMENT,
         study=SETTINGS.studies.design.model_dump_json(),
@@ -197,9 +197,9 @@ rule summarise_design:
         table=rules.gather_design.output.table,
         code=script_code("summarise_design"),
     output:
-        **outputs.study_outputs("summarise_design"),
+        **out(outputs.study_outputs("summarise_design")),
     log:
-        outputs.log("summarise_design"),
+        out(outputs.log("summarise_design")),
     params:
         environment=ENVIRONMENT,
         study=SETTINGS.studies.design.model_dump_json(),
@@ -218,7 +218,7 @@ rule plot_design:
         **study_figures("design-errors", "errors"),
         **study_figures("design-sawtooth", "sawtooth"),
     log:
-        outputs.log("plot_design"),
+        out(outputs.log("plot_design")),
     params:
         environment=ENVIRONMENT,
         study=SETTINGS.studies.design.model_dump_json(),

@@ -2,9 +2,9 @@
 
 from piperobot.atomic import write_text
 from piperobot.casedata import first_switch_times
-from piperobot.config import Case, ModelParams
+from piperobot.config import Case, ModelParams, Sweep
 from piperobot.jobs import job_log, read_input_metrics
-from piperobot.latex.cases import case_texts
+from piperobot.latex.cases import appendix_tex, case_texts
 from piperobot.latex.studies import study_figures_tex
 from piperobot.metrics import metrics_frame
 from piperobot.plan import PaperFigures
@@ -21,12 +21,16 @@ with job_log(snakemake.log[0], "make_tables") as log:
     # the long tables hold the cases that are not a sweep's
     tabled = {i: cases[i] for i in params.tabled}
     metrics = metrics_frame({i: rows[i] for i in tabled})
-    figures = PaperFigures(list(params.drawn), list(params.grid_steps), bool(params.timed))
+    sweeps = [Sweep.model_validate_json(text) for text in params.sweeps]
+    figures = PaperFigures(
+        list(params.drawn), list(params.grid_steps), bool(params.timed), tuple(params.sweep_keys)
+    )
     numbers = figures.numbers
     switches = first_switch_times(model)
     texts = case_texts(
         metrics, tabled, model, figures.drawn, switches, params.environment, numbers
     )
+    texts["appendix"] = appendix_tex(cases, figures.drawn, sweeps, numbers)
     texts["studyfigures"] = study_figures_tex(
         figures.grid_steps, figures.has_grid, figures.timed, numbers
     )

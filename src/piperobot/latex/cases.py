@@ -7,11 +7,11 @@ Figures are numbered in one sequence (spec section 7,
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 
 import pandas as pd
 
-from piperobot.config import METHODS, PAPER_CASES, Case, ModelParams
+from piperobot.config import METHODS, PAPER_CASES, Case, ModelParams, Sweep
 from piperobot.config import case_id as id_of
 from piperobot.latex.text import (
     case_tex,
@@ -21,7 +21,7 @@ from piperobot.latex.text import (
     macros_tex,
     step_label,
 )
-from piperobot.outputs import FIGURE_KINDS, case_figure, in_results
+from piperobot.outputs import FIGURE_KINDS, case_figure, sweep_figure, sweep_key
 
 #: Caption of each figure of a case, by kind.
 CASE_CAPTIONS = {
@@ -295,7 +295,7 @@ def figures_tex(cases: Mapping[str, Case], drawn: list[str], numbers: Mapping[st
         blocks = []
         for kind in FIGURE_KINDS:
             width = r"0.6\textwidth" if kind == "force" else r"\textwidth"
-            path = in_results(case_figure(kind, "pdf", case_id))
+            path = case_figure(kind, "pdf", case_id)
             blocks.append(
                 rf"\setcounter{{figure}}{{{numbers[f'{case_id}/{kind}'] - 1}}}"
                 r"\casefigurebegin\centering"
@@ -311,27 +311,95 @@ def figures_tex(cases: Mapping[str, Case], drawn: list[str], numbers: Mapping[st
     return "\n".join(lines)
 
 
-def appendix_tex(cases: Mapping[str, Case], drawn: list[str]) -> str:
-    """Write the appendix: the figures of every drawn case beyond the paper's four.
+def appendix_tex(
+    cases: Mapping[str, Case],
+    drawn: list[str],
+    sweeps: Sequence[Sweep] = (),
+    numbers: Mapping[str, int] | None = None,
+) -> str:
+    """Write the appendix: the figures of the drawn cases beyond the paper's four, the sweeps'.
 
     They are set in order where they stand (``H``), as many to a page as fit:
     as floats they would leave the heading alone on a page and most pages
-    part-empty, with no text to fill them.
+    part-empty, with no text to fill them. A sweep's figures
+    (:meth:`piperobot.config.Sweep.figure_axes`) need ``numbers``.
     """
     others = [i for i in cases if i in drawn and i not in PAPER_CASES]
-    if not others:
+    figures = [(sweep, x, rest) for sweep in sweeps for x, rest in sweep.figure_axes()]
+    if not others and not figures:
         return "% No cases beyond the paper's own have figures.\n"
     lines = [
         r"\clearpage",
         r"\appendix",
         r"\renewcommand{\casefigurebegin}{\begin{figure}[H]}",
-        r"\section{Figures of the further cases}\label{sec:appendix}",
-        "The figures of the cases beyond the paper's four, in the order of the config, "
-        "numbered as the paper's rule continues.",
-        "",
     ]
-    lines += [rf"\casefigures{{{case_id}}}" for case_id in others]
+    if others:
+        lines += [
+            r"\section{Figures of the further cases}\label{sec:appendix}",
+            "The figures of the cases beyond the paper's four, in the order of the config, "
+            "numbered as the paper's rule continues.",
+            "",
+        ]
+        lines += [rf"\casefigures{{{case_id}}}" for case_id in others]
+    if figures:
+        assert numbers is not None, "a sweep's figures need their numbers"
+        lines += [
+            "",
+            r"\section{Figures of the sweeps}\label{sec:sweeps}",
+            "Each sweep of the config against each of its swept values; the metrics of every "
+            "case of a sweep, with its parameters, are in \\texttt{metrics.csv}.",
+            "",
+        ]
+        for sweep, x, rest in figures:
+            key = sweep_key(sweep.name, x)
+            lines.append(
+                rf"\setcounter{{figure}}{{{numbers[key] - 1}}}"
+                r"\begin{figure}[H]\centering"
+                rf"\includegraphics[width=\textwidth,height=0.85\textheight,keepaspectratio]"
+                rf"{{{sweep_figure(sweep.name, x, 'pdf')}}}"
+                rf"\caption{{{_sweep_caption(sweep, x, rest, cases)}}}"
+                rf"\label{{fig:sweep-{latex_escape(sweep.name)}-{x.removeprefix('model.')}}}"
+                r"\end{figure}"
+            )
     return "\n".join(lines) + "\n"
+
+
+#: How a sweep's caption writes each parameter.
+_PARAMETER_TEX = {
+    "model.omega": r"\omega",
+    "model.f": "f",
+    "model.h1": "h_1",
+    "model.h2": "h_2",
+    "model.x0": "x_0",
+    "model.v0": "v_0",
+    "steps_per_period": "N",
+    "T": "T",
+}
+
+
+def _sweep_caption(sweep: Sweep, x: str, rest: list[str], cases: Mapping[str, Case]) -> str:
+    """Caption a sweep's figure: what it draws, against what, and the values it holds fixed."""
+    first = cases[sweep.ids()[0]]
+    swept = {name for name, values in sweep.axes() if len(values) > 1}
+    fixed = [
+        rf"${_PARAMETER_TEX[f'model.{name}']} = {format_number(value).strip('$')}$"
+        for name, value in first.model.model_dump().items()
+        if f"model.{name}" not in swept
+    ]
+    if "periods" not in swept:
+        fixed.append(f"{format_number(first.periods)} periods")
+    rows = (
+        " A row per value of " + ", ".join(f"${_PARAMETER_TEX.get(n, n)}$" for n in rest) + "."
+        if rest
+        else ""
+    )
+    return (
+        rf"Sweep {case_tex(sweep.name)} ({sweep.size} cases): the absolute error of the drift per "
+        r"period, the largest displacement error and the force-law residual at the switches "
+        rf"against ${_PARAMETER_TEX.get(x, x)}$, a series per method and time step, and, where "
+        r"both methods ran, the conventional/improved ratio of each."
+        f"{rows} Held fixed: {', '.join(fixed)}."
+    )
 
 
 def case_texts(
@@ -366,7 +434,7 @@ def case_texts(
     Returns
     -------
     dict of str to str
-        ``tables``, ``macros``, ``figures`` and ``appendix``.
+        ``tables``, ``macros`` and ``figures`` (:func:`appendix_tex` writes the appendix).
     """
     values = case_macros(metrics, cases, model, switch_times)
     values["build", "environment"] = latex_escape(environment)
@@ -374,7 +442,6 @@ def case_texts(
         "tables": tables_tex(metrics, cases),
         "macros": macros_tex(values, "Numbers of the cases"),
         "figures": figures_tex(cases, drawn, numbers),
-        "appendix": appendix_tex(cases, drawn),
     }
 
 

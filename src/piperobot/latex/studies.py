@@ -24,7 +24,7 @@ from piperobot.config import (
     WorkPrecisionStudy,
 )
 from piperobot.latex.text import format_number, latex_escape, macros_tex
-from piperobot.outputs import STUDY_FIGURES, in_results, study_figure, study_figure_names
+from piperobot.outputs import STUDY_FIGURES, study_figure, study_figure_names
 from piperobot.studies.convergence import ORDER_METRICS
 from piperobot.studies.design import (
     REFINE_CANDIDATES,
@@ -147,7 +147,7 @@ def study_figures_tex(
             floats.append(
                 rf"\setcounter{{figure}}{{{numbers[name] - 1}}}"
                 r"\begin{figure}[tbp]\centering"
-                rf"\includegraphics[width={width}]{{{in_results(study_figure(name, 'pdf'))}}}"
+                rf"\includegraphics[width={width}]{{{study_figure(name, 'pdf')}}}"
                 rf"\caption{{{caption.replace('{steps}', str(steps))}}}"
                 rf"\label{{{figure.label.format(steps=steps)}}}\end{{figure}}"
             )

@@ -881,3 +881,111 @@ def workprecision_summary(
         improved_smallest=float(improved["max_abs_x_error"].min()) if len(improved) else None,
         time_winners=None if reach_time is None else target_winners(reach_time),
     )
+
+
+#: The error targets of ``piperobot advise``, in units of x.
+ADVICE_TARGETS = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
+#: Columns of :func:`advice`.
+ADVICE_COLUMNS = (
+    "target",
+    "label",
+    "integrator",
+    "calls_setting",
+    "rhs_calls",
+    "calls_error",
+    "time_setting",
+    "cpu_seconds_per_case",
+    "time_error",
+)
+
+
+def _setting_text(row: pd.Series) -> str:
+    """``N = 96`` or ``rtol = 1e-05``: a series' setting, as a reader would give it."""
+    if not row["reached"]:
+        return ""
+    if row["integrator"].startswith("newmark"):
+        return f"N = {int(row['steps_per_period'])}"
+    return f"rtol = {row['rtol']:.0e}"
+
+
+def advice(reach: pd.DataFrame, reach_time: pd.DataFrame) -> pd.DataFrame:
+    """Per error target and series, the cheapest setting in calls and in CPU time.
+
+    Parameters
+    ----------
+    reach : pandas.DataFrame
+        The study's fewest calls to each target (:func:`gather_workprecision`'s ``reach``).
+    reach_time : pandas.DataFrame
+        Its least CPU seconds per case to each (``reach_time``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (target of :data:`ADVICE_TARGETS`, series), columns
+        :data:`ADVICE_COLUMNS`; a setting is empty and its cost NaN where
+        the series does not reach the target (the batch series has no calls
+        of its own: they are the improved Newmark's).
+    """
+    rows = []
+    calls = reach.set_index(["target", "label"])
+    for _, timed in reach_time[reach_time["target"].isin(ADVICE_TARGETS)].iterrows():
+        key = (timed["target"], timed["label"])
+        # the batch series has no row of calls: its calls per case are the improved Newmark's
+        reached = key in calls.index and bool(calls.loc[key, "reached"])
+        called = calls.loc[key] if reached else None
+        rows.append(
+            {
+                "target": timed["target"],
+                "label": timed["label"],
+                "integrator": timed["integrator"],
+                "calls_setting": "" if called is None else _setting_text(called),
+                "rhs_calls": math.nan if called is None else called["cost"],
+                "calls_error": math.nan if called is None else called["max_abs_x_error"],
+                "time_setting": _setting_text(timed),
+                "cpu_seconds_per_case": timed["cost"] if timed["reached"] else math.nan,
+                "time_error": timed["max_abs_x_error"] if timed["reached"] else math.nan,
+            }
+        )
+    return pd.DataFrame(rows, columns=list(ADVICE_COLUMNS))
+
+
+def _cheapest_of(rows: pd.DataFrame, cost: str) -> pd.Series | None:
+    reached = rows[rows[cost].notna()]
+    return None if reached.empty else reached.loc[reached[cost].idxmin()]
+
+
+def advice_verdicts(table: pd.DataFrame) -> list[str]:
+    """One sentence per target of :func:`advice`: the cheapest series in calls and in CPU time.
+
+    Each names the improved Newmark's own costs beside them, so that a
+    reader sees by how much it wins or loses.
+    """
+    sentences = []
+    for target, rows in table.groupby("target", sort=False):
+        calls, time = _cheapest_of(rows, "rhs_calls"), _cheapest_of(rows, "cpu_seconds_per_case")
+        mine = rows[rows["label"] == IMPROVED_LABEL]
+        head = f"To {target:.0e}:"
+        if calls is None and time is None:
+            sentences.append(f"{head} no series reaches it; lengthen their ladders.")
+            continue
+        parts = []
+        if calls is not None:
+            parts.append(
+                f"fewest calls {calls['label']} ({calls['calls_setting']}, "
+                f"{calls['rhs_calls']:,.0f})"
+            )
+        if time is not None:
+            parts.append(
+                f"least CPU time {time['label']} ({time['time_setting']}, "
+                f"{time['cpu_seconds_per_case'] * 1e3:.3g} ms)"
+            )
+        if len(mine) and not math.isnan(mine["rhs_calls"].iloc[0]):
+            own = mine.iloc[0]
+            spent = f"{own['rhs_calls']:,.0f} calls"
+            if not math.isnan(own["cpu_seconds_per_case"]):
+                spent += f", {own['cpu_seconds_per_case'] * 1e3:.3g} ms"
+            parts.append(f"the improved Newmark {spent}")
+        else:
+            parts.append("the improved Newmark does not reach it")
+        sentences.append(f"{head} {'; '.join(parts)}.")
+    return sentences
