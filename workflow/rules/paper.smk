@@ -49,7 +49,5 @@ rule build_paper:
         out(outputs.log("build_paper")),
     params:
         environment=ENVIRONMENT,
-        # the folder the LaTeX finds its inputs in (not a file: a move of it reruns nothing)
-        output_dir=OUT,
     script:
         "../scripts/build_paper.py"
