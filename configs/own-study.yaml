@@ -7,12 +7,17 @@
 # everything this config makes goes here, logs included: results/ is not touched
 output_dir: results-own-study
 
+# no PDF: the paper's prose is written for the paper's model, and some of its
+# sentences do not hold for another one (its numbers and tables would); the
+# figures, tables, metrics and the HTML report are this study's own
+paper: {pdf: never}
+
 # the model of every case and study below (dimensionless): h2 resists forward
 # motion (x' > 0), h1 the rest
 model: {omega: 1.0, f: 2.0, h1: 0.2, h2: 0.05, x0: 0.0, v0: 0.0}
 
 cases:
-  # the grid keeps the four cases the paper's text discusses, now of this model
+  # the grid keeps its four cases (40 and 80 steps per period), now of this model
   sweep:
     # 26 frequencies x 2 steps x 2 methods = 104 cases, ids omega-scan-0000 ...;
     # no figures of their own: they run 50 to a chunk job, and their figure is

@@ -25,7 +25,7 @@ LAYERS = (
     {"numerics.*", "io", "outputs"},
     {"metrics", "plan"},
     {"studies.*", "casedata", "chunkjob", "jobs", "configfile", "baseline"},
-    {"latex.*", "plotting.*"},
+    {"latex.*", "plotting.*", "htmltable"},
     {"cli"},
 )
 

@@ -166,3 +166,14 @@ def test_a_metrics_table_says_what_each_case_was_before_its_metrics():
     assert frame.set_index("case").loc["n40-improved", "steps_per_period"] == 40
     # and the metrics are those of the frame without parameters
     pd.testing.assert_frame_equal(frame[["case", *METRIC_NAMES]], metrics_frame(rows))
+
+
+def test_a_case_is_described_in_one_line_with_its_parameters():
+    from piperobot.metrics import case_description
+
+    said = case_description(Case(steps_per_period=40, method="improved"))
+    assert said == (
+        "omega = 1, f = 1, h1 = 1, h2 = 0.1, x0 = 0, v0 = 0; "
+        "T = 0.15708 (40 steps per period); improved method; 10 periods"
+    )
+    assert "; T = 0.05; conventional" in case_description(Case(T=0.05, method="conventional"))

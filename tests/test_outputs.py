@@ -90,3 +90,20 @@ def test_the_timings_are_a_work_precision_output_only_when_timed():
     assert list(timed) == ["timings", "cost", "reach", "search", "table", "macros"]
     assert list(study_outputs("compute_workprecision", timed=False)) == list(timed)[1:]
     assert study_outputs("gather_design") == {"table": "studies/design/design.parquet"}
+
+
+def test_an_html_table_shows_every_row_and_escapes_its_text():
+    import pandas as pd
+
+    from piperobot.htmltable import html_table
+
+    frame = pd.DataFrame(
+        {"case": ["a<b", "c"], "steps_per_period": pd.array([40, None], dtype="Int64")}
+    )
+    frame["x"] = [0.1234567891, float("nan")]
+    page = html_table(frame, "Metrics & more")
+    assert "<title>Metrics &amp; more</title>" in page
+    assert "<td>a&lt;b</td>" in page and '<td class="n">40</td>' in page
+    assert '<td class="n">0.123457</td>' in page
+    assert page.count("<tr>") == 3 and page.count("<td></td>") == 2
+    assert html_table(frame, "Metrics & more") == page

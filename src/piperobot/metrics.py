@@ -274,6 +274,17 @@ def case_parameters(case: Case) -> dict[str, float | int | str | None]:
     }
 
 
+def case_description(case: Case) -> str:
+    """Describe a case in one plain line: its model, time step, method and duration."""
+    p = case.model
+    model = ", ".join(f"{name} = {value:g}" for name, value in p.model_dump().items())
+    if case.steps_per_period is not None:
+        step = f"T = {case.time_step:.6g} ({case.steps_per_period} steps per period)"
+    else:
+        step = f"T = {case.time_step:.6g}"
+    return f"{model}; {step}; {case.method} method; {case.periods:g} periods"
+
+
 def metrics_frame(rows: dict[str, dict], cases: dict[str, Case] | None = None) -> pd.DataFrame:
     """One row per case: column ``case``, the case's parameters if ``cases`` is given, the metrics.
 

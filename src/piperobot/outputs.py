@@ -28,6 +28,8 @@ TABLES = {
     name: f"tables/{name}.tex"
     for name in ("tables", "macros", "figures", "appendix", "studyfigures")
 }
+#: The metrics of the cases that are not a sweep's, as a table the HTML report shows.
+METRICS_HTML = "tables/metrics.html"
 #: The paper (build_paper).
 PAPER_PDF = "paper/main.pdf"
 #: The HTML report, where the last line of a build says to make it.
@@ -104,6 +106,8 @@ def log(rule: str, job: str = "") -> str:
 
 #: The three figures of every case (spec section 7), in the paper's order.
 FIGURE_KINDS = ("dynamics", "phase", "force")
+#: What each figure of a case shows, in a few words (the report's labels).
+FIGURE_TITLES = {"dynamics": "time histories", "phase": "phase planes", "force": "friction force"}
 #: Every figure is written in both; the PDFs go into the paper, the PNGs into the report.
 FIGURE_FORMATS = ("pdf", "png")
 
@@ -189,6 +193,11 @@ def study_figure_names(grid_steps: list[int], has_grid: bool, timed: bool = Fals
 def sweep_figure(sweep: str, axis: str, ext: str) -> str:
     """Path of the figure of a sweep against one axis (``model.omega`` or ``omega``)."""
     return f"figures/sweeps/{sweep}/{axis.removeprefix('model.')}.{ext}"
+
+
+def sweep_table(sweep: str) -> str:
+    """Path of the HTML table of a sweep's cases (parameters and metrics), for the report."""
+    return f"tables/sweeps/{sweep}.html"
 
 
 def sweep_key(sweep: str, axis: str) -> str:

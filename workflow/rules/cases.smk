@@ -57,6 +57,8 @@ rule plot_case:
     params:
         environment=ENVIRONMENT,
         case=case_json,
+        # for the report's captions (the script draws from the case itself)
+        described=case_described,
     script:
         "../scripts/plot_case.py"
 

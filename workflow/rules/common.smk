@@ -21,6 +21,7 @@ from piperobot.configfile import (  # noqa: E402
 )
 from piperobot.environment import environment_id  # noqa: E402
 from piperobot.imports import code_files  # noqa: E402
+from piperobot.metrics import case_description  # noqa: E402
 from piperobot.plan import NO_TEX_NOTE, TEX_HINT, builds_pdf, listed, load_plan  # noqa: E402
 
 
@@ -145,6 +146,11 @@ def case_json(wildcards):
     return CASES[wildcards.case].model_dump_json()
 
 
+def case_described(wildcards):
+    """A case's parameters in one line, for the captions of its figures in the report."""
+    return case_description(CASES[wildcards.case])
+
+
 def report_figure_number(key):
     """The paper's number of a figure (``<case>/<kind>`` or a study figure's name), for the report."""
     return f"Fig. {FIGURE_NUMBERS[key]}" if key in FIGURE_NUMBERS else "not in the paper"
@@ -163,7 +169,8 @@ def case_figures(ext):
                 subcategory="{case}",
                 labels=lambda wildcards, kind=kind: {
                     "case": wildcards.case,
-                    "figure": report_figure_number(f"{wildcards.case}/{kind}"),
+                    "figure": f"{report_figure_number(f'{wildcards.case}/{kind}')}, "
+                    + outputs.FIGURE_TITLES[kind],
                 },
             )
         paths[f"{kind}_{ext}"] = path

@@ -9,7 +9,21 @@ rule make_tables:
         **{
             "csv": report(
                 out(outputs.METRICS_TABLE), caption="../report/metrics.rst", category="Tables"
+            ),
+            "html": report(
+                out(outputs.METRICS_HTML),
+                caption="../report/metrics-table.rst",
+                category="Tables",
+            ),
+        },
+        **{
+            f"sweep_{k}": report(
+                out(outputs.sweep_table(sweep.name)),
+                caption="../report/sweep-table.rst",
+                category="Sweeps",
+                subcategory=sweep.name,
             )
+            for k, sweep in enumerate(SETTINGS.cases.sweep)
         },
         **out(outputs.TABLES),
     log:

@@ -3,6 +3,7 @@
 from piperobot.atomic import write_text
 from piperobot.casedata import first_switch_times
 from piperobot.config import Case, ModelParams, Sweep
+from piperobot.htmltable import html_table
 from piperobot.jobs import job_log, read_input_metrics
 from piperobot.latex.cases import appendix_tex, case_texts
 from piperobot.latex.studies import study_figures_tex
@@ -17,11 +18,19 @@ with job_log(snakemake.log[0], "make_tables") as log:
         for i, path in zip(cases, snakemake.input.metrics, strict=True)
     }
     model = ModelParams.model_validate_json(params.model)
-    write_text(metrics_frame(rows, cases).to_csv(index=False), snakemake.output.csv)
+    table = metrics_frame(rows, cases)
+    write_text(table.to_csv(index=False), snakemake.output.csv)
     # the long tables hold the cases that are not a sweep's
     tabled = {i: cases[i] for i in params.tabled}
     metrics = metrics_frame({i: rows[i] for i in tabled})
     sweeps = [Sweep.model_validate_json(text) for text in params.sweeps]
+    # the tables the report shows in its page: the cases that are not a sweep's, and each sweep
+    shown = table[table["case"].isin(params.tabled)]
+    write_text(html_table(shown, "Metrics of the cases"), snakemake.output.html)
+    for k, sweep in enumerate(sweeps):
+        rows_of = table[table["case"].isin(sweep.ids())]
+        title = f"Sweep {sweep.name}: {sweep.size} cases"
+        write_text(html_table(rows_of, title), snakemake.output[f"sweep_{k}"])
     figures = PaperFigures(
         list(params.drawn), list(params.grid_steps), bool(params.timed), tuple(params.sweep_keys)
     )

@@ -346,8 +346,9 @@ def appendix_tex(
         lines += [
             "",
             r"\section{Figures of the sweeps}\label{sec:sweeps}",
-            "Each sweep of the config against each of its swept values; the metrics of every "
-            "case of a sweep, with its parameters, are in \\texttt{metrics.csv}.",
+            "Each sweep of the config is drawn against each of its swept values, its figures "
+            "numbered after those of the further cases; the metrics of every case of a sweep, "
+            "with its parameters, are rows of \\texttt{metrics.csv}.",
             "",
         ]
         for sweep, x, rest in figures:
@@ -388,6 +389,7 @@ def _sweep_caption(sweep: Sweep, x: str, rest: list[str], cases: Mapping[str, Ca
     ]
     if "periods" not in swept:
         fixed.append(f"{format_number(first.periods)} periods")
+    step = "steps per period" if sweep.step_axis == "steps_per_period" else "time step"
     rows = (
         " A row per value of " + ", ".join(f"${_PARAMETER_TEX.get(n, n)}$" for n in rest) + "."
         if rest
@@ -396,7 +398,7 @@ def _sweep_caption(sweep: Sweep, x: str, rest: list[str], cases: Mapping[str, Ca
     return (
         rf"Sweep {case_tex(sweep.name)} ({sweep.size} cases): the absolute error of the drift per "
         r"period, the largest displacement error and the force-law residual at the switches "
-        rf"against ${_PARAMETER_TEX.get(x, x)}$, a series per method and time step, and, where "
+        rf"against ${_PARAMETER_TEX.get(x, x)}$, a series per method and {step}, and, where "
         r"both methods ran, the conventional/improved ratio of each."
         f"{rows} Held fixed: {', '.join(fixed)}."
     )
