@@ -1,6 +1,6 @@
 """Open Snakemake's HTML report in headless Chromium and check it as a reader would.
 
-    python scripts/check_report.py REPORT.html [--build-dir DIR]
+    python scripts/check_report.py REPORT.html [--build-dir DIR] [--output-dir results]
         [--chromium /usr/bin/chromium] [--screenshots DIR]
 
 Run it with an interpreter that has Playwright for Python (``.ci/run report``
@@ -21,7 +21,7 @@ every result table
 
 It fails when a result of the page's data is never reached that way, a
 caption is empty or not shown, the report's PNG figures are not exactly the
-PNG files under ``DIR/results/figures``, the page logs a console error or an
+PNG files under ``DIR/<output dir>/figures``, the page logs a console error or an
 uncaught exception, or it requests anything from outside (it must work
 offline; the browser's own PDF viewer is not the page). Console warnings are
 printed, not failed on. It prints one line per result and a summary, and
@@ -192,10 +192,19 @@ def caption_shown(page: Page, row: int, path: str, caption: str) -> bool:
     """Click the information button of one row; say whether ``caption`` is shown."""
     page.locator(ROWS).nth(row).locator("a[iconname='information-circle']").click()
     page.get_by_text(path, exact=True).first.wait_for()  # the sidebar names its result
-    return caption in plain(page.locator("body").inner_text())
+    # spaces aside: a tag of the caption (a literal's <tt>) is a space in plain() but
+    # none on screen, where "<tt>n40</tt>:" reads "n40:"
+    shown = "".join(plain(page.locator("body").inner_text()).split())
+    return "".join(caption.split()) in shown
 
 
-def check(report: Path, build: Path | None, chromium: str, shots: Path | None) -> Findings:
+def check(
+    report: Path,
+    build: Path | None,
+    chromium: str,
+    shots: Path | None,
+    output_dir: str = "results",
+) -> Findings:
     """Open ``report`` in Chromium, walk every result, and collect the findings.
 
     Parameters
@@ -203,12 +212,14 @@ def check(report: Path, build: Path | None, chromium: str, shots: Path | None) -
     report : Path
         The HTML file ``snakemake --report`` wrote.
     build : Path or None
-        The folder Snakemake ran in: its ``results/figures/**/*.png`` must be
-        exactly the report's figures, at the same sizes. None skips this.
+        The folder Snakemake ran in: its ``<output_dir>/figures/**/*.png`` must
+        be exactly the report's figures, at the same sizes. None skips this.
     chromium : str
         The browser's executable.
     shots : Path or None
         A folder for one screenshot per figure, or None.
+    output_dir : str
+        The build's output folder under ``build`` (its config's ``output_dir``).
 
     Returns
     -------
@@ -274,7 +285,7 @@ def check(report: Path, build: Path | None, chromium: str, shots: Path | None) -
     for path in sorted(results.keys() - found.shown.keys()):
         found.problems.append(f"{path}: in the report's data, never shown by its menu")
     if build is not None:
-        made = {str(p.relative_to(build)) for p in (build / "results" / "figures").rglob("*.png")}
+        made = {str(p.relative_to(build)) for p in (build / output_dir / "figures").rglob("*.png")}
         reported = {p for p, r in results.items() if r["mime_type"] == "image/png"}
         for path in sorted(made - reported):
             found.problems.append(f"{path}: a figure of the build, not in the report")
@@ -288,12 +299,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("report", type=Path)
     parser.add_argument("--build-dir", type=Path, help="the folder Snakemake ran in")
+    parser.add_argument("--output-dir", default="results", help="the build's output_dir")
     parser.add_argument("--chromium", default="/usr/bin/chromium")
     parser.add_argument("--screenshots", type=Path, help="folder for a screenshot per figure")
     args = parser.parse_args(argv)
     if args.screenshots is not None:
         args.screenshots.mkdir(parents=True, exist_ok=True)
-    found = check(args.report, args.build_dir, args.chromium, args.screenshots)
+    found = check(args.report, args.build_dir, args.chromium, args.screenshots, args.output_dir)
     found.problems = list(dict.fromkeys(found.problems))  # each reload repeats the page's
     for path, seen in sorted(found.shown.items()):
         print(f"check_report: {path}: {seen}")

@@ -743,7 +743,7 @@ def test_html_report_holds_every_figure_with_its_label(small_builds):
         assert caption in html
     # a case's figure is named by what it shows, its caption gives the case's parameters
     assert "Fig. 2, phase planes" in html and "Fig. 12, friction force" in html
-    assert "h2 = 0.1; T = 0.15708 (40 steps per period); improved method; 10 periods" in html
+    assert "v0 = 0; T = 0.15708 (40 steps per period); improved method; 10 periods" in html
     # the metrics are a table in the page as well as a download
     assert "tables/metrics.html" in html and "Metrics of the cases" in html
 
