@@ -94,7 +94,7 @@ CI: set[str] = {
     "bash tests/slurm/run_sweep.sh",
     ".venv/bin/ruff check src tests benchmarks workflow/scripts scripts",
     ".venv/bin/ruff format --check src tests benchmarks workflow/scripts scripts",
-    ".venv/bin/mypy src/piperobot",
+    ".venv/bin/mypy src/piperobot src/snakemake_logger_plugin_piperobot",
     ".venv/bin/snakefmt --check Snakefile workflow/rules",
     ".venv/bin/piperobot compare-metrics results/metrics.csv tests/baseline/metrics.csv",
     ".venv/bin/snakemake -c2 --configfile configs/own-study.yaml",

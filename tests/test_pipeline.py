@@ -171,8 +171,17 @@ def test_the_build_prints_a_few_lines_a_job(small_builds):
     output = (small_builds[0] / "build-output.txt").read_text()
     jobs = sum(planned_jobs_from(output).values())
     lines = output.splitlines()
-    assert len(lines) <= 6 * jobs + 25, output
+    # a line as each job starts, naming it, one as it ends with the count done
+    # (profiles/default's logger); the job table and a few lines of Snakemake's
+    started = [line for line in lines if line.startswith("started  ")]
+    finished = [line for line in lines if line.startswith("finished ")]
+    assert len(started) == len(finished) == jobs, output
+    assert "started  simulate_case n40-improved (" in output
+    assert finished[-1] == f"finished all: {jobs} of {jobs} steps (100%) done"
+    assert len(lines) <= 2 * jobs + jobs // 2 + 30, output
     assert "input:" not in output and '"model"' not in output
+    # the build's last line is piperobot's, naming the PDF
+    assert lines[-1].startswith("piperobot: done: results/paper/main.pdf, results/metrics.csv")
 
 
 def planned_jobs_from(output: str) -> dict[str, int]:

@@ -5,7 +5,9 @@
 scheduler: greedy
 # a job killed mid-write (power loss, kill -9) is redone on the next run
 rerun-incomplete: true
-# short output: progress and a line or two a job. For Snakemake's full
-# report of every job (inputs, outputs, reasons), delete this line or run
-# with --workflow-profile none (which drops the settings above as well).
-quiet: [rules, host]
+# short output: a line as each job starts and one as it ends
+# (src/snakemake_logger_plugin_piperobot). For Snakemake's full report of
+# every job (inputs, outputs, reasons), delete these two lines or run with
+# --workflow-profile none (which drops the settings above as well).
+logger: [piperobot]
+quiet: [host, reason]
