@@ -86,6 +86,8 @@ def test_sensitivity_macros_quote_the_summary_and_place_the_papers_steps():
     # held for (1 - offset) T
     assert values["sens", "held_backward_n40"] == f"{0.25 * 2 * math.pi / 40:#.3g}"
     assert values["sens", "held_forward_n80"] == f"{0.5 * 2 * math.pi / 80:#.3g}"
+    # the largest share of a step held, of both phases at both steps: 1 - 0.5
+    assert values["sens", "heldshare_max"] == "50"
     # integers 38..59 (22) at the first switches, 60..82 (23) at a settled one
     assert (values["sens", "origin_first_count"], values["sens", "origin_settled_count"]) == (
         "22",

@@ -270,7 +270,7 @@ def sensitivity_macros(
     ``held_forward_n<N>``: how long the conventional step that holds the
     run's last switch into each phase keeps the old coefficient, (1 -
     offset) T, in units of time, and ``heldshare_<phase>_n<N>``, the same in
-    per cent of T.
+    per cent of T; ``heldshare_max``, the largest of those shares.
 
     Parameters
     ----------
@@ -313,6 +313,7 @@ def sensitivity_macros(
         values["sens", "smallest_at"] = _steps(lowest["steps_per_period_at_min"])
         values["sens", "exceeds_one"] = "1" if lowest["min"] > 1.0 else "0"
     by_steps = ratios.set_index("steps_per_period")
+    shares: list[float] = []
     for n in PAPER_STEPS:
         if float(n) not in by_steps.index:
             continue
@@ -329,6 +330,9 @@ def sensitivity_macros(
             share = 1.0 - float(row[f"offset_{phase}"])
             values["sens", f"held_{phase}_n{n}"] = format_number(share * float(row["T"]), "num3")
             values["sens", f"heldshare_{phase}_n{n}"] = f"{100.0 * share:.0f}"
+            shares.append(share)
+    if shares:
+        values["sens", "heldshare_max"] = f"{100.0 * max(shares):.0f}"
     return values
 
 
