@@ -209,6 +209,8 @@ def test_the_appendix_places_each_sweep_figure_with_its_number_and_fixed_values(
     assert "Figures of the further cases" not in text  # the grid's case is the paper's own
     assert r"\setcounter{figure}{3}" in text and r"\setcounter{figure}{4}" in text
     assert "{figures/sweeps/w_scan/omega.pdf}" in text and "{figures/sweeps/w_scan/f.pdf}" in text
+    # a label as the cases' are, the name as it is (an escaped _ would break \label)
+    assert r"\label{fig:sweep-w_scan-omega}" in text
     caption = text.split(r"\caption{")[1]
     assert r"\texttt{w\_scan} (12 cases)" in caption and r"against $\omega$" in caption
     assert "$h_1 = 0.2$" in caption and r"\omega =" not in caption.split("Held fixed")[1]

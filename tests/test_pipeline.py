@@ -560,7 +560,11 @@ def test_thirty_extra_cases_build_the_pdf(tmp_path, small_builds):
         f"{'improved' if k % 2 else 'conventional'}, figures: {str(k < 3).lower()}}}"
         for k in range(30)
     ]
-    (root / "many.yaml").write_text(ALWAYS + "cases:\n  extra:\n" + "\n".join(extra) + "\n")
+    # and a sweep, whose figure goes to the appendix too (an underscore in its name)
+    sweep = "  sweep:\n    - {name: w_scan, model: {omega: [0.5, 2.0]}, steps_per_period: 40}\n"
+    (root / "many.yaml").write_text(
+        ALWAYS + "cases:\n  extra:\n" + "\n".join(extra) + "\n" + sweep
+    )
     snakemake(root, "--configfile", "many.yaml")
     pdf = root / "results" / "paper" / "main.pdf"
     info = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True).stdout
@@ -571,6 +575,7 @@ def test_thirty_extra_cases_build_the_pdf(tmp_path, small_builds):
     force = figure_numbers(drawn, STUDY_NAMES)["extra_02/force"]
     assert f"Figure {force}" in info and force == 12 + len(STUDY_NAMES) + 9
     assert "Figures of the further cases" in info
+    assert "Figures of the sweeps" in info and "Sweep w_scan (4 cases)" in info
 
 
 TIMED = (

@@ -359,7 +359,7 @@ def appendix_tex(
                 rf"\includegraphics[width=\textwidth,height=0.85\textheight,keepaspectratio]"
                 rf"{{{sweep_figure(sweep.name, x, 'pdf')}}}"
                 rf"\caption{{{_sweep_caption(sweep, x, rest, cases)}}}"
-                rf"\label{{fig:sweep-{latex_escape(sweep.name)}-{x.removeprefix('model.')}}}"
+                rf"\label{{fig:sweep-{sweep.name}-{x.removeprefix('model.')}}}"
                 r"\end{figure}"
             )
     return "\n".join(lines) + "\n"
