@@ -735,9 +735,10 @@ def target_winners(reach: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=list(WINNER_COLUMNS))
 
 
-def _cheapest(rows: pd.DataFrame) -> pd.Series | None:
-    """Return the row of least ``cost`` (the first of a tie), or None of no rows."""
-    return None if rows.empty else rows.loc[rows["cost"].idxmin()]
+def _cheapest(rows: pd.DataFrame, cost: str = "cost") -> pd.Series | None:
+    """Return the row of least ``cost`` (the first of a tie), or None of no rows with one."""
+    priced = rows[rows[cost].notna()]
+    return None if priced.empty else priced.loc[priced[cost].idxmin()]
 
 
 def newmark_targets(reach: pd.DataFrame) -> list[float]:
@@ -949,11 +950,6 @@ def advice(reach: pd.DataFrame, reach_time: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=list(ADVICE_COLUMNS))
 
 
-def _cheapest_of(rows: pd.DataFrame, cost: str) -> pd.Series | None:
-    reached = rows[rows[cost].notna()]
-    return None if reached.empty else reached.loc[reached[cost].idxmin()]
-
-
 def advice_verdicts(table: pd.DataFrame) -> list[str]:
     """One sentence per target of :func:`advice`: the cheapest series in calls and in CPU time.
 
@@ -962,7 +958,7 @@ def advice_verdicts(table: pd.DataFrame) -> list[str]:
     """
     sentences = []
     for target, rows in table.groupby("target", sort=False):
-        calls, time = _cheapest_of(rows, "rhs_calls"), _cheapest_of(rows, "cpu_seconds_per_case")
+        calls, time = _cheapest(rows, "rhs_calls"), _cheapest(rows, "cpu_seconds_per_case")
         mine = rows[rows["label"] == IMPROVED_LABEL]
         head = f"To {target:.0e}:"
         if calls is None and time is None:
