@@ -14,6 +14,20 @@ def pytest_configure(config):
     quickloop.quick = "not sweep" in (config.option.markexpr or "")
 
 
+#: The session's builds: under pytest-xdist every test of one build runs in the
+#: worker that made it (``--dist loadgroup``, pyproject.toml), so no build is made twice.
+SHARED_BUILDS = ("small_builds", "paper_build")
+
+
+def pytest_collection_modifyitems(config, items):
+    if not config.pluginmanager.hasplugin("xdist"):
+        return  # -p no:xdist: one process, whose sessions are shared anyway
+    for item in items:
+        shared = [name for name in SHARED_BUILDS if name in item.fixturenames]
+        if shared:
+            item.add_marker(pytest.mark.xdist_group(shared[0]))
+
+
 @pytest.fixture
 def paper_params() -> ModelParams:
     return ModelParams()
