@@ -188,6 +188,7 @@ def test_workprecision_macros_say_who_wins_as_the_rows_show():
     # RK45 without events reaches 1e-2 for 100 calls, not 1e-3 below the improved's 400
     assert values["wp", "beat_improved_count"] == "1"
     assert values["wp", "beat_improved"] == r"\texttt{RK45} with events"
+    assert values["wp", "adaptive_count"] == "2"  # RK45 with events and without
     # the common grid's errors are 2 and 4 times those at the points
     assert values["wp", "own_points_factor_max"] == "4.00"
     assert (values["wp", "points_min"], values["wp", "points_max"]) == ("10", "401")
@@ -226,6 +227,24 @@ def test_the_verdict_names_the_newmark_targets_when_newmark_is_cheapest():
     )
     # the improved Newmark is the best: set beside the cheapest solve_ivp solver (0)
     assert r"{20 calls}{0}{300 calls}{\texttt{RK45} with events}{15.0}" in values["wp", "who_wins"]
+
+
+def test_the_start_up_pair_gives_the_signed_change_per_step_count():
+    startup = pd.DataFrame(
+        [
+            [40, "law", 0.2, -0.5],
+            [40, "force", 0.15, -0.5],
+            [80, "law", 0.1, -0.25],
+            [80, "force", 0.11, -0.25 + 3e-15],
+        ],
+        columns=["steps_per_period", "start", "max_abs_x_error", "drift_rel_error"],
+    )
+    cost = _cost()
+    values = workprecision_macros(cost, _reach(cost), STUDY, startup=startup)
+    # (0.15 - 0.2) / 0.2 = -25 %, (0.11 - 0.1) / 0.1 = +10 %: signed, per N
+    assert values["wp", "startup_n40"] == r"\ensuremath{-25.0}"
+    assert values["wp", "startup_n80"] == "10.0"
+    assert values["wp", "startup_drift"] == r"\ensuremath{3.00\times10^{-15}}"
 
 
 def test_timed_macros_name_the_cpu_and_switch_the_text():
@@ -304,7 +323,7 @@ def test_design_macros_quote_the_refined_maxima_and_the_signs():
     # each method's sign for the text's \designsign: 0 negative everywhere, 2 changes sign
     assert values["design", "sign_text"] == (
         r"\designsign{conventional}{0}{}; "
-        r"\designsign{improved}{2}{$\omega = 3.50$ ($N = 40$, $h_2/h_1 = 0.100$)}"
+        r"\designsign{improved}{2}{$\omega = 3.50$ ($N = 40$, $h_2/h_1 = 0.1$)}"
     )
     assert values["design", "best_frequency"] == "0"
     # falls (0) under constant forcing, rises (1) under the unbalance
@@ -361,7 +380,7 @@ def test_design_macros_report_an_interior_maximum_as_a_best_frequency():
     values = design_macros(_summary(signs, ["peaks", "rises"]), np.array([1.0]), study)
     assert values["design", "best_frequency"] == "1"
     assert values["design", "best_frequency_places"] == (
-        r"$\omega = 1.50$ (constant, $h_2/h_1 = 0.100$)"
+        r"$\omega = 1.50$ (constant, $h_2/h_1 = 0.1$)"
     )
     assert values["design", "constant_trend"] == "2"  # no one trend: the list says
     assert values["design", "constant_trend_list"] == r"\designtrendat{2}{0.100}{1.50}"

@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -13,7 +14,7 @@ from piperobot.metrics import compute_metrics
 from piperobot.numerics.exact import solve_exact
 from piperobot.numerics.integrators import newmark_step
 from piperobot.numerics.methods import simulate
-from piperobot.numerics.model import friction_coefficient
+from piperobot.numerics.model import forward_phase, friction_coefficient
 from piperobot.numerics.samples import samples_frame
 from piperobot.numerics.stepping import MERGE_FRACTION, full_steps
 
@@ -28,6 +29,24 @@ def test_first_step_uses_h1_and_starts_from_rest(method):
     # v = 0 and a = 0 at t = 0: law (4) picks 2 h1 (spec section 2)
     assert samples.coef.iloc[0] == 2.0 and samples.coef.iloc[1] == 2.0
     assert not samples.crossing.iloc[1]
+
+
+@pytest.mark.parametrize("method", ["conventional", "improved"])
+def test_a_start_by_the_force_changes_the_first_coefficient_only_where_law_4_differs(method):
+    # catches the start option being ignored, or applied beyond the first pass
+    rest = Case(steps_per_period=40, method=method)
+    by_force, by_law = simulate(rest, "force"), simulate(rest)
+    # from rest at t = 0 the force turns forward: 2 h2, where law (4) gives 2 h1
+    assert by_force.coef.iloc[0] == 0.2 and by_law.coef.iloc[0] == 2.0
+    # every later step's coefficient is law (4)'s at its start, in both runs
+    for run in (by_force, by_law):
+        v, a, coef = run.v.to_numpy(), run.a.to_numpy(), run.coef.to_numpy()
+        by_rule = np.where(forward_phase(v[:-1], a[:-1]), 0.2, 2.0)
+        assert (coef[2:] == by_rule[1:]).all()
+    assert by_force.coef.iloc[1] == 0.2 and by_law.coef.iloc[1] == 2.0
+    # a moving start: law (4) and the direction from rest agree, bit for bit
+    moving = Case(model=ModelParams(v0=0.3), steps_per_period=40, method=method)
+    pd.testing.assert_frame_equal(simulate(moving, "force"), simulate(moving))
 
 
 def test_improved_reduced_steps_follow_eqs_9_to_12():

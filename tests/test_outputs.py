@@ -87,7 +87,7 @@ def test_a_log_is_one_per_rule_or_one_per_job_of_a_rule():
 
 def test_the_timings_are_a_work_precision_output_only_when_timed():
     timed = study_outputs("compute_workprecision", timed=True)
-    assert list(timed) == ["timings", "cost", "reach", "search", "table", "macros"]
+    assert list(timed) == ["timings", "cost", "reach", "search", "startup", "table", "macros"]
     assert list(study_outputs("compute_workprecision", timed=False)) == list(timed)[1:]
     assert study_outputs("gather_design") == {"table": "studies/design/design.parquet"}
 

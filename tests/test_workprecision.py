@@ -28,6 +28,7 @@ from piperobot.studies.workprecision import (
     gather_workprecision,
     newmark_search,
     part_description,
+    startup_pair,
     workprecision_cost,
     workprecision_part,
     workprecision_settings,
@@ -195,10 +196,10 @@ def test_timings_only_when_asked():
     quick = WorkPrecisionStudy(
         periods=1, steps_per_period=[20], rtol=[1e-3], solvers=["RK45"], batch_cases=2
     )
-    assert set(workprecision_study(quick, P)) == {"cost", "search", "reach"}
+    assert set(workprecision_study(quick, P)) == {"cost", "search", "reach", "startup"}
     timed = WorkPrecisionStudy.model_validate(quick.model_dump() | {"timing": True, "repeats": 2})
     frames = workprecision_study(timed, P)
-    assert set(frames) == {"cost", "search", "reach", "timings", "reach_time"}
+    assert set(frames) == {"cost", "search", "reach", "startup", "timings", "reach_time"}
     timings = frames["timings"]
     assert tuple(timings.columns) == TIMING_COLUMNS and len(timings) == len(frames["cost"])
     assert (timings["cpu_seconds"] >= 0).all() and (timings["repeats"] == 2).all()
@@ -351,6 +352,28 @@ def test_the_parts_joined_are_the_whole_study_in_order(searched):
         pd.testing.assert_frame_equal(joined[name], searched[name])
     descriptions = {part_description(SEARCHED, P, part) for part in SEARCHED.parts}
     assert len(descriptions) == 2
+
+
+def test_the_start_up_pair_differs_in_the_first_step_only(exact):
+    # catches the pair run alike (no start-up difference) or scored off the common grid
+    pair = startup_pair(WorkPrecisionStudy(), P)
+    assert pair[["steps_per_period", "start"]].values.tolist() == [
+        [40, "law"],
+        [40, "force"],
+        [80, "law"],
+        [80, "force"],
+    ]
+    study = WorkPrecisionStudy()
+    grid = common_grid(exact, study.periods * P.period, study.grid_points)
+    for row in pair.itertuples():
+        case = Case(steps_per_period=row.steps_per_period, method="improved", periods=10)
+        samples = simulate(case, row.start)
+        assert row.max_abs_x_error == grid_x_error(samples, grid, exact(grid)[0])
+    law, force = (pair[pair["start"] == s].set_index("steps_per_period") for s in ("law", "force"))
+    # from rest, the forward start is nearer the exact motion (which starts forward)
+    assert (force["max_abs_x_error"] < law["max_abs_x_error"]).all()
+    # and by the last period the start is forgotten: the drifts agree to rounding
+    np.testing.assert_allclose(force["drift_rel_error"], law["drift_rel_error"], rtol=1e-9)
 
 
 def test_events_are_compared_at_equal_cost(searched):

@@ -74,6 +74,7 @@ STUDY_OUTPUTS = {
         "cost": study_file("workprecision", "cost.csv"),
         "reach": study_file("workprecision", "reach.csv"),
         "search": study_file("workprecision", "search.csv"),
+        "startup": study_file("workprecision", "startup.csv"),
         "table": study_file("workprecision", "reach.tex"),
         "macros": study_file("workprecision", "macros.tex"),
     },

@@ -21,6 +21,7 @@ with job_log(snakemake.log[0], "compute_workprecision") as log:
     write_text(frames["cost"].to_csv(index=False), out.cost)
     write_text(frames["reach"].to_csv(index=False), out.reach)
     write_text(frames["search"].to_csv(index=False), out.search)
+    write_text(frames["startup"].to_csv(index=False), out.startup)
     write_text(reach_table_tex(frames["reach"]), out.table)
     if study.timing:
         write_text(frames["timings"].to_csv(index=False), out.timings)
@@ -31,6 +32,7 @@ with job_log(snakemake.log[0], "compute_workprecision") as log:
         frames.get("timings"),
         frames.get("reach_time"),
         frames["search"],
+        frames["startup"],
     )
     write_text(workprecision_tex(values, study.timing), out.macros)
     log.info(

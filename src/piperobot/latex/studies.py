@@ -35,7 +35,7 @@ from piperobot.studies.design import (
     design_findings,
 )
 from piperobot.studies.sensitivity import RATIO_METRICS
-from piperobot.studies.workprecision import IMPROVED_LABEL, workprecision_summary
+from piperobot.studies.workprecision import ADAPTIVE, IMPROVED_LABEL, workprecision_summary
 
 #: Width and caption of each study figure, by the name in :data:`piperobot.outputs.STUDY_FIGURES`
 #: (``{steps}`` stands for the step size of a grid figure).
@@ -102,8 +102,8 @@ STUDY_CAPTIONS = {
         r"at constant force amplitude (under the unbalance forcing from rest the "
         r"relative errors are the same); one panel per friction ratio. The vertical "
         r"axis is logarithmic in the size of the error on either side of a linear "
-        r"band around zero, so a change of sign crosses the zero line: "
-        r"\pr{design}{sign_caption}.",
+        r"band around zero, so a change of sign crosses the zero line "
+        r"(Section~\ref{sec:design} lists where).",
     ),
     "design-sawtooth": (
         r"0.86\textwidth",
@@ -347,6 +347,7 @@ def workprecision_macros(
     timings: pd.DataFrame | None = None,
     reach_time: pd.DataFrame | None = None,
     search: pd.DataFrame | None = None,
+    startup: pd.DataFrame | None = None,
 ) -> dict[tuple[str, str], str]:
     r"""Numbers of the work-precision study for the text, and its choices: key ``wp``.
 
@@ -390,10 +391,15 @@ def workprecision_macros(
     (``conv``, ``impr``), ``<m>_<t>_steps``, ``<m>_<t>_calls`` (the
     search's) and ``<m>_<t>_ladder`` (the ladder's calls). ``beat_improved``
     and its ``_count``: the series that reach every target the improved
-    Newmark reaches with fewer calls; ``events_cheaper`` and its ``_count``:
+    Newmark reaches with fewer calls, of ``adaptive_count`` solver series;
+    ``events_cheaper`` and its ``_count``:
     the solvers that need fewer calls with events at every target both
     ways reach; ``events_dearer``, the others, each with the targets where
-    events cost more (``\wpnothing`` if none).
+    events cost more (``\wpnothing`` if none). With ``startup``, per step
+    count ``<N>`` of the pair, ``startup_n<N>`` (the relative change of the
+    improved Newmark's largest displacement error when it starts as the
+    solvers do, in per cent, signed) and ``startup_drift`` (the largest
+    change of the drift's relative error, a number).
 
     Parameters
     ----------
@@ -404,8 +410,8 @@ def workprecision_macros(
         The study's settings.
     timings, reach_time : pandas.DataFrame, optional
         Its frames ``timings`` and ``reach_time``, when it was timed.
-    search : pandas.DataFrame, optional
-        Its frame ``search``.
+    search, startup : pandas.DataFrame, optional
+        Its frames ``search`` and ``startup``.
     """
     timed = timings is not None and reach_time is not None
     summary = workprecision_summary(cost, reach, study, reach_time if timed else None)
@@ -453,7 +459,11 @@ def workprecision_macros(
     )
     if search is not None:
         values |= _search_macros(search, reach, cost)
+    if startup is not None:
+        values |= _startup_macros(startup)
     values |= _listed("beat_improved", [_series_tex(label) for label in summary.beat_improved])
+    adaptive = reach[reach["integrator"].isin(ADAPTIVE)]["label"]
+    values["wp", "adaptive_count"] = str(adaptive.nunique())
     cheaper, dearer = [], []
     for method, rows in summary.events_at_cost.groupby("method", sort=False):
         worse = rows[rows["with_events"] >= rows["without_events"]]
@@ -480,6 +490,20 @@ def _listed(name: str, items: list[str]) -> dict[tuple[str, str], str]:
         ("wp", name): _words(items) if items else r"\wpnothing",
         ("wp", f"{name}_count"): str(len(items)),
     }
+
+
+def _startup_macros(startup: pd.DataFrame) -> dict[tuple[str, str], str]:
+    """Per step count, the change of the largest error from the law's start to the force's."""
+    values = {}
+    pairs = startup.pivot(index="steps_per_period", columns="start")
+    for n, row in pairs.iterrows():
+        law, force = row["max_abs_x_error"]["law"], row["max_abs_x_error"]["force"]
+        values["wp", f"startup_n{n}"] = format_number(100.0 * (force - law) / law, "num3")
+    drift = pairs["drift_rel_error"]
+    values["wp", "startup_drift"] = format_number(
+        float((drift["force"] - drift["law"]).abs().max()), "sci"
+    )
+    return values
 
 
 def _search_macros(
@@ -703,10 +727,10 @@ def design_macros(
     relative change, in per cent, of a refined value when it is refined
     from every other frequency instead); ``unbalance_same`` (1 where the
     unbalance maxima equal the constant ones, else 0); ``refine_rounds``,
-    ``refine_points``, ``refine_candidates``; ``sign_caption`` and
-    ``sign_text``, per method ``\designsign{<method>}{<sign>}{<places>}``
-    (see :func:`_signs`); ``<forcing>_trend`` (0: the mean velocity falls
-    with omega for every friction ratio, 1: rises, 2: neither, then
+    ``refine_points``, ``refine_candidates``; ``sign_text``, per method
+    ``\designsign{<method>}{<sign>}{<places>}`` (see :func:`_signs`);
+    ``<forcing>_trend`` (0: the mean velocity falls with omega for every
+    friction ratio, 1: rises, 2: neither, then
     ``<forcing>_trend_list`` says per ratio with ``\designtrendat``);
     ``best_frequency`` (1 where a velocity peaks inside the map, at
     ``best_frequency_places``, else 0); for the
@@ -758,7 +782,7 @@ def design_macros(
             percent = format_number(100.0 * error, "num3")
             where = (
                 rf"$\omega = {format_number(omega, 'num3')}$, "
-                rf"$h_2/h_1 = {format_number(row.h_ratio, 'num3')}$"
+                rf"$h_2/h_1 = {format_number(row.h_ratio)}$"
             )
             suffix = "" if kind == "refined" else "_grid"
             values["design", f"{name}{suffix}"] = percent
@@ -792,8 +816,7 @@ def design_macros(
     values["design", "half_shift"] = format_number(100.0 * found.half_shift, "num3")
     if found.unbalance_same is not None:
         values["design", "unbalance_same"] = "1" if found.unbalance_same else "0"
-    values["design", "sign_caption"] = _signs(found, short=True)
-    values["design", "sign_text"] = _signs(found, short=False)
+    values["design", "sign_text"] = _signs(found)
     for forcing, part in found.trends.items():
         values["design", f"{forcing}_trend"] = str(TREND_CODES[found.monotonic[forcing]])
         values["design", f"{forcing}_trend_list"] = _words(
@@ -807,7 +830,7 @@ def design_macros(
     values["design", "best_frequency_places"] = _words(
         [
             rf"$\omega = {format_number(r.omega_best, 'num3')}$ ({r.forcing}, "
-            rf"$h_2/h_1 = {format_number(r.h_ratio, 'num3')}$)"
+            rf"$h_2/h_1 = {format_number(r.h_ratio)}$)"
             for r in found.interior.itertuples()
         ]
     )
@@ -839,7 +862,7 @@ def _weak_macros(weak: pd.DataFrame | None, study: DesignStudy) -> dict[tuple[st
         values["design", "weak_smallest"] = format_number(float(row["smallest_factor"]), "num3")
         values["design", "weak_smallest_where"] = (
             rf"$N = {int(row['steps_per_period'])}$, "
-            rf"$h_2/h_1 = {format_number(float(row['h_ratio']), 'num3')}$, "
+            rf"$h_2/h_1 = {format_number(float(row['h_ratio']))}$, "
             rf"$\omega = {format_number(float(row['omega_at_smallest']), 'num3')}$"
         )
     return values
@@ -850,21 +873,19 @@ def _weak_macros(weak: pd.DataFrame | None, study: DesignStudy) -> dict[tuple[st
 TREND_CODES = {"falls": 0, "rises": 1, "peaks": 2, None: 2}
 
 
-def _signs(found: DesignFindings, short: bool) -> str:
+def _signs(found: DesignFindings) -> str:
     r"""Per method, ``\designsign{<method>}{<sign>}{<places>}``, ``; ``-separated.
 
     Sign 0 and 1: the error is negative or positive everywhere; 2: it
-    changes sign at the places, of which the ``short`` form lists three.
+    changes sign at the places.
     """
     parts = []
     for method, sign in found.everywhere.items():
         places = [
             rf"$\omega = {format_number(r.omega, 'num3')}$ ($N = {r.steps_per_period}$, "
-            rf"$h_2/h_1 = {format_number(r.h_ratio, 'num3')}$)"
+            rf"$h_2/h_1 = {format_number(r.h_ratio)}$)"
             for r in found.sign_changes[method].itertuples()
         ]
-        if short and len(places) > 3:
-            places = [*places[:3], f"{len(places) - 3} more"]
         code = {-1: 0, 1: 1, 0: 2}[sign]
         parts.append(rf"\designsign{{{method}}}{{{code}}}{{{_words(places)}}}")
     return "; ".join(parts)

@@ -12,31 +12,41 @@ import math
 from array import array
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from piperobot.config import Case, ModelParams
 from piperobot.numerics.integrators import newmark_stepper, reduced_step
-from piperobot.numerics.model import forward_phase, phase_coefficients
+from piperobot.numerics.model import forward_phase, moves_forward, phase_coefficients
 from piperobot.numerics.samples import as_frame, sample_columns, samples_frame
 from piperobot.numerics.stepping import last_full_start
 
 if TYPE_CHECKING:
     import pandas as pd
 
+#: What picks a run's first coefficient (:func:`simulate`).
+Start = Literal["law", "force"]
+
 
 class SimulationError(ArithmeticError):
     """A run whose state left the floating-point range; the message is one line."""
 
 
-def simulate(case: Case) -> pd.DataFrame:
+def simulate(case: Case, start: Start = "law") -> pd.DataFrame:
     """Integrate one case and return its samples.
 
     Parameters
     ----------
     case : Case
         Model, time step, method and duration.
+    start : {"law", "force"}
+        What picks the first step's coefficient: law (4), as every step
+        (the paper's rule: 2 h1 from rest at t = 0), or ``force``, the
+        direction the motion leaves rest in (the forcing's derivative
+        where the acceleration is zero), as the exact solution and the
+        event-located solvers start. Only the work-precision study's
+        start-up pair runs ``force``.
 
     Returns
     -------
@@ -50,10 +60,10 @@ def simulate(case: Case) -> pd.DataFrame:
     SimulationError
         When the state overflows to an infinity or NaN.
     """
-    return as_frame(simulate_columns(case))
+    return as_frame(simulate_columns(case, start))
 
 
-def simulate_columns(case: Case) -> dict[str, np.ndarray]:
+def simulate_columns(case: Case, start: Start = "law") -> dict[str, np.ndarray]:
     """Return the samples of :func:`simulate` as arrays, without building a frame.
 
     A command that only writes them to Parquet (``piperobot simulate``, the
@@ -69,7 +79,7 @@ def simulate_columns(case: Case) -> dict[str, np.ndarray]:
     SimulationError
         When the state overflows to an infinity or NaN.
     """
-    run = step_loop(case)
+    run = step_loop(case, start)
     # the arrays share the record's memory: no copy of a million floats
     t, x, v, a = (
         np.frombuffer(values, dtype=np.float64) for values in (run.t, run.x, run.v, run.a)
@@ -156,10 +166,12 @@ class LoopRecord:
     crossing_rows: list[int] = field(default_factory=list)
 
 
-def step_loop(case: Case) -> LoopRecord:
+def step_loop(case: Case, start: Start = "law") -> LoopRecord:
     """Run the stepping loop of ``case.method`` on plain floats.
 
-    Each pass chooses the coefficient by law (4) from the state at the start,
+    Each pass chooses the coefficient by law (4) from the state at the start
+    (the first pass, with ``start="force"``, by the direction from rest:
+    :func:`~piperobot.numerics.model.moves_forward`),
     takes full steps that keep the sign of v on the fast path
     (:func:`_steps_keeping_sign`), and then one general step: the full step
     that leaves the sign (reduced to the zero of v by the improved method),
@@ -181,7 +193,10 @@ def step_loop(case: Case) -> LoopRecord:
         array("d", [now.t]), array("d", [now.x]), array("d", [now.v]), array("d", [now.a])
     )
     while now.t < t_end:
-        forward = bool(forward_phase(now.v, now.a))
+        if start == "force" and not run.coefs:
+            forward = bool(moves_forward(now.v, f, omega, now.t))
+        else:
+            forward = bool(forward_phase(now.v, now.a))
         c = c_forward if forward else c_backward
         # the stretch of this c starts at the next row; the first one at row 0,
         # whose sample records the first step's coefficient

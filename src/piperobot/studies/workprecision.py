@@ -52,7 +52,7 @@ from typing import cast
 import numpy as np
 import pandas as pd
 
-from piperobot.config import METHODS, Case, Method, ModelParams, WorkPrecisionStudy
+from piperobot.config import METHODS, PAPER_STEPS, Case, Method, ModelParams, WorkPrecisionStudy
 from piperobot.metrics import common_grid, compute_metrics, crossing_times, grid_x_error
 from piperobot.numerics.batch import drift_last_period_batch
 from piperobot.numerics.exact import ExactSolution, solve_exact
@@ -343,6 +343,49 @@ def workprecision_cost(
         for s in settings
     ]
     return pd.DataFrame(rows, columns=list(COST_COLUMNS))
+
+
+#: Columns of :func:`startup_pair`.
+STARTUP_COLUMNS = ("steps_per_period", "start", "max_abs_x_error", "drift_rel_error")
+
+
+def startup_pair(study: WorkPrecisionStudy, model: ModelParams) -> pd.DataFrame:
+    """Run the improved Newmark method started both ways, at the original's steps per period.
+
+    Law (4) picks the first coefficient from the state at t = 0, which
+    from rest with no force there gives 2 h1; the exact solution and the
+    event-located solvers take the direction the motion leaves rest in
+    (2 h2 for the paper's model). These runs measure what that difference
+    of start-up alone changes, scored as the study scores every row.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Per step count of :data:`~piperobot.config.PAPER_STEPS` and start
+        (``law``, then ``force``; see :func:`~piperobot.numerics.methods.simulate`),
+        the largest displacement error on the common grid and the relative
+        error of the drift over the last period: :data:`STARTUP_COLUMNS`.
+    """
+    t_end = study.periods * model.period
+    exact = solve_exact(model, t_end)
+    grid = common_grid(exact, t_end, study.grid_points)
+    x_grid = exact(grid)[0]
+    rows = []
+    for n in PAPER_STEPS:
+        case = Case(model=model, steps_per_period=n, method="improved", periods=study.periods)
+        for start in ("law", "force"):
+            samples = simulate(case, start)
+            metrics = compute_metrics(samples, case, exact)
+            rows.append(
+                {
+                    "steps_per_period": n,
+                    "start": start,
+                    "max_abs_x_error": grid_x_error(samples, grid, x_grid),
+                    "drift_rel_error": metrics["drift_per_period_error"]
+                    / metrics["drift_per_period_exact"],
+                }
+            )
+    return pd.DataFrame(rows, columns=list(STARTUP_COLUMNS))
 
 
 #: Columns of :func:`newmark_search`, one row per run it made.
@@ -670,7 +713,8 @@ def gather_workprecision(
         (:func:`newmark_search`) and ``reach`` (the fewest right-hand-side
         calls to each target: :func:`cheapest_to_reach` with the Newmark
         rows from the search, :func:`searched_reach`; the batch series,
-        whose calls per case are the improved Newmark's, is left out); with
+        whose calls per case are the improved Newmark's, is left out),
+        ``startup`` (:func:`startup_pair`); with
         ``study.timing`` also ``timings`` (:func:`workprecision_timings`)
         and ``reach_time`` (the cheapest setting run in CPU seconds per case).
     """
@@ -679,7 +723,12 @@ def gather_workprecision(
     # in calls a batch row is its single run's row: the search answers for both
     single = cost[cost["integrator"] != "newmark-batch"]
     reach = searched_reach(cheapest_to_reach(single, "rhs_calls"), search, cost)
-    frames = {"cost": cost, "search": search, "reach": reach}
+    frames = {
+        "cost": cost,
+        "search": search,
+        "reach": reach,
+        "startup": startup_pair(study, model),
+    }
     if study.timing:
         timings = pd.concat([part["timings"] for part in parts], ignore_index=True)
         frames["timings"] = timings
