@@ -7,7 +7,9 @@ each round, one after the other and base first:
 - the quick loop, as each side's ``docs/development.md`` writes it: CPU time
   (user + system, the children it waited for included) and wall time;
 - the whole suite (``python -m pytest``), wall time (``--suite`` only: about
-  ten minutes a side);
+  ten minutes a side), as ``.ci/run`` runs it: a side whose tests read a
+  given build of the paper (``PIPEROBOT_TEST_PAPER_BUILD``) is given one,
+  built before the rounds and not timed, as CI's rebuild is;
 - ``bash .ci/run`` in a fresh clone, as CI runs it, wall time (``--ci``
   only: about 15 minutes a side).
 
@@ -16,7 +18,7 @@ Every command runs with a stock environment (``PATH=/usr/bin:/bin``, ``HOME``,
 figures. Reported are each figure's median over ``--rounds`` with its range,
 and the ratio now/base of the medians. Run it on an otherwise idle machine:
 
-    python benchmarks/bench_tests.py [--base cdc276b] [--rounds 3] [--suite] [--ci]
+    python benchmarks/bench_tests.py [--base cdc276b] [--rounds 3] [--suite] [--ci] [--no-quick]
 """
 
 from __future__ import annotations
@@ -70,12 +72,23 @@ def run(root: Path, command: list[str], env: dict[str, str]) -> tuple[float, flo
     return wall, usage.ru_utime + usage.ru_stime
 
 
+def suite_environment(root: Path) -> dict[str, str]:
+    """The environment of the side's suite: its paper built first, where its tests read one."""
+    if "PIPEROBOT_TEST_PAPER_BUILD" not in (root / "tests" / "conftest.py").read_text():
+        return STOCK  # the side's suite builds the paper itself
+    (root / "ci.yaml").write_text("paper: {pdf: always}\n")
+    build = [".venv/bin/snakemake", "-c2", "--configfile", "ci.yaml"]
+    subprocess.run(build, cwd=root, env=STOCK, check=True, capture_output=True)
+    return {**STOCK, "PIPEROBOT_TEST_PAPER_BUILD": str(root)}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--base", default="cdc276b", help="the commit to compare with")
     parser.add_argument("--rounds", type=int, default=3, help="rounds of every measurement")
     parser.add_argument("--suite", action="store_true", help="time the whole suite too")
     parser.add_argument("--ci", action="store_true", help="time .ci/run too")
+    parser.add_argument("--no-quick", action="store_true", help="leave out the quick loop")
     args = parser.parse_args()
     head = subprocess.run(
         ["git", "-C", str(HERE), "rev-parse", "--short", "HEAD"],
@@ -83,7 +96,7 @@ def main() -> None:
         text=True,
         check=True,
     ).stdout.strip()
-    names = ["quick loop CPU (s)", "quick loop wall (s)"]
+    names = [] if args.no_quick else ["quick loop CPU (s)", "quick loop wall (s)"]
     names += ["suite wall (s)"] if args.suite else []
     names += ["ci wall (s)"] if args.ci else []
     figures: dict[str, dict[str, list[float]]] = {name: {"base": [], "now": []} for name in names}
@@ -92,14 +105,15 @@ def main() -> None:
             "base": clone(args.base, Path(scratch) / "base"),
             "now": clone(head, Path(scratch) / "now"),
         }
+        suite_env = {side: suite_environment(root) for side, root in sides.items() if args.suite}
         for k in range(args.rounds):
-            for side, root in sides.items():
+            for side, root in sides.items() if not args.no_quick else ():
                 wall, cpu = run(root, quick_loop(root), STOCK)
                 figures["quick loop CPU (s)"][side].append(cpu)
                 figures["quick loop wall (s)"][side].append(wall)
                 print(f"round {k + 1}, {side}: quick loop {cpu:.1f} s CPU, {wall:.1f} s wall")
             for side, root in sides.items() if args.suite else ():
-                wall, _ = run(root, [".venv/bin/python", "-m", "pytest", "-q"], STOCK)
+                wall, _ = run(root, [".venv/bin/python", "-m", "pytest", "-q"], suite_env[side])
                 figures["suite wall (s)"][side].append(wall)
                 print(f"round {k + 1}, {side}: suite {wall:.1f} s wall")
             for side in sides if args.ci else ():
